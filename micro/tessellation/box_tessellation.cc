@@ -1,0 +1,552 @@
+// Voronoi tessellation clipped to the box.
+//
+// The nuclei near each side are mirrored across it. A mirror image never
+// owns a point of the box (every point inside is at least as close to the
+// original), so the Delaunay triangulation of nuclei + mirrors has, for each
+// nucleus, exactly its clipped Voronoi cell: the bisector of a nucleus and
+// its own mirror is the side itself. Which nuclei need mirrors is checked
+// after triangulating (a cell corner beyond a side means a missing mirror)
+// and the set grows until none is missing. Nuclei lying on a side have no
+// distinct mirror; their (symmetric) cells are clipped to the box
+// explicitly (Sutherland-Hodgman), which also creates the corner vertices
+// and the side vertices that are not circumcentres.
+
+#include <micro/base/exceptions.h>
+#include <micro/tessellation/tessellation.h>
+#include <micro/tessellation/union_find.h>
+
+#include <CGAL/Delaunay_triangulation_2.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Triangulation_face_base_with_info_2.h>
+#include <CGAL/Triangulation_vertex_base_with_info_2.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <sstream>
+
+namespace hottear::micro::internal
+{
+  namespace
+  {
+    using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+    using VertexBase = CGAL::Triangulation_vertex_base_with_info_2<int, Kernel>;
+    using FaceBase   = CGAL::Triangulation_face_base_with_info_2<int, Kernel>;
+    using Tds        = CGAL::Triangulation_data_structure_2<VertexBase, FaceBase>;
+    using Delaunay   = CGAL::Delaunay_triangulation_2<Kernel, Tds>;
+    using CgalPoint  = Kernel::Point_2;
+
+    /**
+     * Vertex info: k >= 0 is nucleus k; k < 0 encodes an image:
+     * -(4 n + s + 1) is the mirror of nucleus n across side s, and
+     * far_point marks the far points that bound every cell.
+     */
+    constexpr int far_point = std::numeric_limits<int>::min();
+
+    int
+    mirror_info(const unsigned nucleus, const Side s)
+    {
+      return -static_cast<int>(4 * nucleus + static_cast<unsigned>(s) + 1);
+    }
+
+    bool
+    is_mirror_of(const int info, const unsigned nucleus, Side &side)
+    {
+      if (info >= 0 || info == far_point)
+        return false;
+      const unsigned code = static_cast<unsigned>(-info - 1);
+      side                = static_cast<Side>(code % 4);
+      return code / 4 == nucleus;
+    }
+
+    Point
+    mirror(const Point &p, const Box &box, const Side s)
+    {
+      switch (s)
+        {
+          case Side::left:
+            return Point(-p.x(), p.y());
+          case Side::right:
+            return Point(2 * box.width - p.x(), p.y());
+          case Side::bottom:
+            return Point(p.x(), -p.y());
+          case Side::top:
+          default:
+            return Point(p.x(), 2 * box.height - p.y());
+        }
+    }
+
+    /** Puts @p p exactly on every side it is within @p tol of; returns the side bits. */
+    unsigned
+    snap_to_sides(Point &p, const Box &box, const double tol)
+    {
+      unsigned bits = 0;
+      for (const Side s : all_sides)
+        if (std::abs(box.distance_inside(p, s)) <= tol)
+          {
+            bits |= side_bit(s);
+            if (s == Side::left || s == Side::right)
+              p.x() = box.side_coordinate(s);
+            else
+              p.y() = box.side_coordinate(s);
+          }
+      return bits;
+    }
+
+    /** A corner of a cell while it is being clipped. */
+    struct RingPoint
+    {
+      Point    position;
+      int      face_class = -1; // circumcentre class, or -1 for a point made by clipping
+      unsigned sides      = 0;
+      // What lies across the edge that ends at this point: a nucleus (>= 0),
+      // an image or far point (vertex info < 0), or a side (boundary_label).
+      long long incoming = 0;
+    };
+
+    constexpr long long boundary_label_base = static_cast<long long>(1) << 40;
+
+    long long
+    boundary_label(const Side s)
+    {
+      return boundary_label_base + static_cast<long long>(s);
+    }
+
+    /** Sutherland-Hodgman step against one side (points on the side count as inside). */
+    std::vector<RingPoint>
+    clip(const std::vector<RingPoint> &ring, const Box &box, const Side s, const double tol)
+    {
+      std::vector<RingPoint> out;
+      const std::size_t      n = ring.size();
+      for (std::size_t k = 0; k < n; ++k)
+        {
+          const RingPoint &a   = ring[k];
+          const RingPoint &b   = ring[(k + 1) % n];
+          const double     da  = box.distance_inside(a.position, s);
+          const double     db  = box.distance_inside(b.position, s);
+          const bool       ina = da >= -tol, inb = db >= -tol;
+          const auto       crossing = [&]() {
+            RingPoint  c;
+            const auto t = da / (da - db);
+            c.position   = a.position + t * (b.position - a.position);
+            c.sides      = snap_to_sides(c.position, box, tol) | side_bit(s);
+            if (s == Side::left || s == Side::right)
+              c.position.x() = box.side_coordinate(s);
+            else
+              c.position.y() = box.side_coordinate(s);
+            return c;
+          };
+          if (ina && inb)
+            out.push_back(b);
+          else if (ina && !inb)
+            {
+              RingPoint c = crossing();
+              c.incoming  = b.incoming;
+              out.push_back(c);
+            }
+          else if (!ina && inb)
+            {
+              RingPoint c = crossing();
+              c.incoming  = boundary_label(s);
+              out.push_back(c);
+              out.push_back(b);
+            }
+        }
+      return out;
+    }
+
+    /** Where a cell corner on a side goes before vertices are numbered. */
+    struct SidePoint
+    {
+      double   coordinate; // along the side
+      unsigned grain;
+      unsigned corner;
+    };
+  } // namespace
+
+  Topology
+  tessellate_box(const Nuclei &nuclei, const TessellationOptions &options)
+  {
+    const Box     &box = nuclei.box;
+    const unsigned n   = nuclei.n_nuclei();
+    check_distinct(nuclei.positions, "nuclei");
+
+    const double spacing = std::sqrt(box.area() / n);
+    const double tol     = options.edge_tolerance * spacing;
+    // Side tolerance: circumcentres of a nucleus and its mirror are on the
+    // side up to rounding of the mirrored coordinate.
+    const double side_tol = std::max(tol, 64 * std::numeric_limits<double>::epsilon() *
+                                            std::max(box.width, box.height));
+
+    Delaunay triangulation;
+    {
+      std::vector<std::pair<CgalPoint, int>> points;
+      points.reserve(n + n / 8 + 16);
+      for (unsigned k = 0; k < n; ++k)
+        points.emplace_back(CgalPoint(nuclei.positions[k].x(), nuclei.positions[k].y()),
+                            static_cast<int>(k));
+      const double far = 10 * (box.width + box.height);
+      for (const auto &[fx, fy] : std::array<std::pair<double, double>, 4>{
+             {{-far, -far}, {far + box.width, -far}, {far + box.width, far + box.height},
+              {-far, far + box.height}}})
+        points.emplace_back(CgalPoint(fx, fy), far_point);
+      triangulation.insert(points.begin(), points.end());
+    }
+
+    // Mirrors: first every nucleus within 3 spacings of a side, then any
+    // nucleus whose cell still reaches beyond a side.
+    std::vector<std::array<bool, 4>> mirrored(n, {false, false, false, false});
+    const auto add_mirrors = [&](const std::vector<std::pair<unsigned, Side>> &requests) {
+      std::vector<std::pair<CgalPoint, int>> points;
+      for (const auto &[k, s] : requests)
+        {
+          if (mirrored[k][static_cast<unsigned>(s)])
+            continue;
+          mirrored[k][static_cast<unsigned>(s)] = true;
+          const Point &p                        = nuclei.positions[k];
+          if (box.distance_inside(p, s) == 0)
+            continue; // on the side: its mirror is itself
+          const Point m = mirror(p, box, s);
+          points.emplace_back(CgalPoint(m.x(), m.y()), mirror_info(k, s));
+        }
+      triangulation.insert(points.begin(), points.end());
+      return points.size();
+    };
+    {
+      std::vector<std::pair<unsigned, Side>> requests;
+      for (unsigned k = 0; k < n; ++k)
+        for (const Side s : all_sides)
+          if (box.distance_inside(nuclei.positions[k], s) < 3 * spacing)
+            requests.emplace_back(k, s);
+      add_mirrors(requests);
+    }
+    for (unsigned round = 0;; ++round)
+      {
+        std::vector<std::pair<unsigned, Side>> requests;
+        for (auto f = triangulation.finite_faces_begin(); f != triangulation.finite_faces_end();
+             ++f)
+          {
+            const auto c = triangulation.circumcenter(f);
+            const Point centre(c.x(), c.y());
+            for (const Side s : all_sides)
+              if (box.distance_inside(centre, s) < -side_tol)
+                for (int i = 0; i < 3; ++i)
+                  {
+                    const int info = f->vertex(i)->info();
+                    if (info >= 0 && !mirrored[info][static_cast<unsigned>(s)])
+                      requests.emplace_back(static_cast<unsigned>(info), s);
+                  }
+          }
+        if (requests.empty())
+          break;
+        add_mirrors(requests);
+        if (round > 64)
+          throw TessellationError("box tessellation: mirror images did not converge after 64 "
+                                  "rounds (" +
+                                  std::to_string(n) + " nuclei)");
+      }
+    if (triangulation.number_of_vertices() < n + 4)
+      throw TessellationError("box tessellation: CGAL merged " +
+                              std::to_string(n + 4 - triangulation.number_of_vertices()) +
+                              " nuclei with mirror images (nuclei within rounding of a side)");
+
+    // Circumcentres, and classes of faces whose circumcentres coincide
+    // (co-circular nuclei) or lie closer than the edge tolerance.
+    int n_faces = 0;
+    for (auto f = triangulation.finite_faces_begin(); f != triangulation.finite_faces_end(); ++f)
+      f->info() = n_faces++;
+    std::vector<Point> centres(n_faces);
+    for (auto f = triangulation.finite_faces_begin(); f != triangulation.finite_faces_end(); ++f)
+      {
+        const auto c         = triangulation.circumcenter(f);
+        centres[f->info()]   = Point(c.x(), c.y());
+      }
+    UnionFind classes(n_faces);
+    for (auto e = triangulation.finite_edges_begin(); e != triangulation.finite_edges_end(); ++e)
+      {
+        const auto f = e->first;
+        const auto g = f->neighbor(e->second);
+        if (triangulation.is_infinite(f) || triangulation.is_infinite(g))
+          continue;
+        if ((centres[f->info()] - centres[g->info()]).norm() <= tol ||
+            triangulation.side_of_oriented_circle(f, g->vertex(g->index(f))->point(), true) ==
+              CGAL::ON_ORIENTED_BOUNDARY)
+          classes.unite(f->info(), g->info());
+      }
+    std::vector<Point>    class_position(n_faces);
+    std::vector<unsigned> class_sides(n_faces, 0);
+    for (int f = 0; f < n_faces; ++f)
+      if (classes.find(f) == static_cast<unsigned>(f))
+        {
+          class_position[f] = centres[f];
+          class_sides[f]    = snap_to_sides(class_position[f], box, side_tol);
+        }
+
+    // Cells: rings of circumcentre classes, clipped where needed.
+    std::vector<std::vector<RingPoint>> rings(n);
+    std::vector<Delaunay::Vertex_handle> handles(n);
+    for (auto v = triangulation.finite_vertices_begin(); v != triangulation.finite_vertices_end();
+         ++v)
+      if (v->info() >= 0)
+        handles[v->info()] = v;
+
+    for (unsigned k = 0; k < n; ++k)
+      {
+        const auto v = handles[k];
+        auto       f = triangulation.incident_faces(v), done = f;
+        std::vector<RingPoint> ring;
+        do
+          {
+            if (triangulation.is_infinite(f))
+              throw TessellationError("box tessellation: nucleus " + std::to_string(k) +
+                                      " has an unbounded cell");
+            const int  i   = f->index(v);
+            const auto cls = static_cast<int>(classes.find(f->info()));
+            // The edge leaving this corner (counter-clockwise) is dual to the
+            // Delaunay edge from v to the vertex cw(i) of this face.
+            const int across = f->vertex(Delaunay::cw(i))->info();
+            if (ring.empty() || ring.back().face_class != cls)
+              {
+                RingPoint p;
+                p.position   = class_position[cls];
+                p.face_class = cls;
+                p.sides      = class_sides[cls];
+                ring.push_back(p);
+              }
+            ring.back().incoming = across; // temporarily: label of the outgoing edge
+          }
+        while (++f != done);
+        // A run of one class may wrap around the start of the ring; its
+        // leaving edge is the one of its last face, already on the front.
+        while (ring.size() > 1 && ring.front().face_class == ring.back().face_class)
+          ring.pop_back();
+        // Labels so far are of the edge leaving each point; shift them to the
+        // edge arriving at the next point.
+        std::vector<RingPoint> shifted(ring);
+        for (std::size_t j = 0; j < ring.size(); ++j)
+          shifted[(j + 1) % ring.size()].incoming = ring[j].incoming;
+        ring.swap(shifted);
+
+        const bool inside = std::all_of(ring.begin(), ring.end(), [&](const RingPoint &p) {
+          return p.sides == 0 && box.contains(p.position);
+        });
+        if (!inside)
+          for (const Side s : all_sides)
+            ring = clip(ring, box, s, side_tol);
+        rings[k].swap(ring);
+      }
+
+    // Number the vertices: interior circumcentre classes directly; points on
+    // the sides by their coordinate along the side (merged within the edge
+    // tolerance), corners by corner.
+    Topology topology;
+    topology.box      = box;
+    topology.boundary = BoundaryKind::box;
+    std::vector<unsigned>              class_vertex(n_faces, invalid_index);
+    std::vector<std::vector<unsigned>> corner_vertex_of(n);
+    std::array<std::vector<SidePoint>, 4> side_points;
+    std::array<unsigned, 4>               box_corner_vertex = {invalid_index, invalid_index,
+                                                 invalid_index, invalid_index};
+    const auto corner_index = [](const unsigned bits) {
+      const bool right = bits & side_bit(Side::right), top = bits & side_bit(Side::top);
+      return (right ? 1u : 0u) + (top ? 2u : 0u);
+    };
+    const auto add_vertex = [&](const Point &p, const unsigned sides) {
+      Vertex vertex;
+      vertex.position = p;
+      vertex.sides    = sides;
+      topology.vertices.push_back(vertex);
+      return topology.n_vertices() - 1;
+    };
+    for (unsigned k = 0; k < n; ++k)
+      {
+        auto &ring = rings[k];
+        corner_vertex_of[k].assign(ring.size(), invalid_index);
+        for (unsigned j = 0; j < ring.size(); ++j)
+          {
+            const RingPoint &p      = ring[j];
+            const unsigned   n_bits = __builtin_popcount(p.sides);
+            if (n_bits >= 2)
+              {
+                auto &vertex = box_corner_vertex[corner_index(p.sides)];
+                if (vertex == invalid_index)
+                  vertex = add_vertex(p.position, p.sides);
+                corner_vertex_of[k][j] = vertex;
+              }
+            else if (n_bits == 1)
+              {
+                const Side s = static_cast<Side>(__builtin_ctz(p.sides));
+                const double t =
+                  (s == Side::left || s == Side::right) ? p.position.y() : p.position.x();
+                side_points[static_cast<unsigned>(s)].push_back({t, k, j});
+              }
+            else
+              {
+                if (!box.contains(p.position))
+                  throw TessellationError("box tessellation: cell of nucleus " +
+                                          std::to_string(k) + " has a corner outside the box");
+                auto &vertex = class_vertex[p.face_class];
+                if (vertex == invalid_index)
+                  vertex = add_vertex(p.position, 0);
+                corner_vertex_of[k][j] = vertex;
+              }
+          }
+      }
+    for (const Side s : all_sides)
+      {
+        auto &list = side_points[static_cast<unsigned>(s)];
+        std::sort(list.begin(), list.end(), [](const SidePoint &a, const SidePoint &b) {
+          return a.coordinate < b.coordinate;
+        });
+        unsigned current = invalid_index;
+        double   first   = 0;
+        for (const auto &sp : list)
+          {
+            if (current == invalid_index || sp.coordinate - first > tol)
+              {
+                current = add_vertex(rings[sp.grain][sp.corner].position, side_bit(s));
+                first   = sp.coordinate;
+              }
+            corner_vertex_of[sp.grain][sp.corner] = current;
+          }
+      }
+
+    // Grains, channels and boundary faces from the numbered rings.
+    topology.grains.resize(n);
+    std::vector<std::vector<std::pair<unsigned, unsigned>>> channels_of(n); // (neighbour, channel)
+    for (unsigned k = 0; k < n; ++k)
+      {
+        Grain &grain      = topology.grains[k];
+        grain.nucleus     = nuclei.positions[k];
+        grain.position    = nuclei.positions[k];
+        grain.orientation = nuclei.orientations[k];
+        const auto &ring  = rings[k];
+        const auto &ids   = corner_vertex_of[k];
+        const auto  size  = static_cast<unsigned>(ring.size());
+        // Drop corners merged with their predecessor (edges shorter than the
+        // tolerance), starting where a run of equal vertices begins so that
+        // no run wraps around the end of the ring.
+        unsigned start = 0;
+        while (start < size && ids[start] == ids[(start + size - 1) % size])
+          ++start;
+        std::vector<unsigned> keep;
+        for (unsigned step = 0; step < size && start < size; ++step)
+          {
+            const unsigned j = (start + step) % size;
+            if (keep.empty() || ids[keep.back()] != ids[j])
+              keep.push_back(j);
+          }
+        if (keep.size() < 3)
+          throw TessellationError("box tessellation: cell of nucleus " + std::to_string(k) +
+                                  " collapsed to " + std::to_string(keep.size()) +
+                                  " corners (edge tolerance too large?)");
+        for (const unsigned j : keep)
+          {
+            grain.vertices.push_back(ids[j]);
+            grain.corners.push_back(topology.vertices[ids[j]].position);
+          }
+        const unsigned m = static_cast<unsigned>(keep.size());
+        for (unsigned e = 0; e < m; ++e)
+          {
+            const unsigned ju = keep[e], jv = keep[(e + 1) % m];
+            const unsigned u = ids[ju], w = ids[jv];
+            // The label of the edge arriving at jv; corners merged away in
+            // between carry the edges of zero length, whose labels are dropped.
+            const long long label = ring[jv].incoming;
+            Grain::Edge     edge;
+            Side            side = Side::left;
+            const Point    &pu = topology.vertices[u].position, &pw = topology.vertices[w].position;
+            const unsigned  common_sides = topology.vertices[u].sides & topology.vertices[w].sides;
+            if (label >= boundary_label_base || (label < 0 && label != far_point &&
+                                                 is_mirror_of(static_cast<int>(label), k, side)))
+              {
+                if (label >= boundary_label_base)
+                  side = static_cast<Side>(label - boundary_label_base);
+                if (!(common_sides & side_bit(side)))
+                  throw TessellationError("box tessellation: boundary face of nucleus " +
+                                          std::to_string(k) + " on the " + side_name(side) +
+                                          " side has an end off that side");
+                BoundaryFace face;
+                face.grain    = k;
+                face.side     = side;
+                face.vertices = {u, w};
+                face.length   = (pw - pu).norm();
+                face.height   = box.distance_inside(grain.nucleus, side);
+                topology.boundary_faces.push_back(face);
+                edge.is_boundary = true;
+                edge.index       = topology.n_boundary_faces() - 1;
+              }
+            else if (label >= 0)
+              {
+                const unsigned q = static_cast<unsigned>(label);
+                if (k < q)
+                  {
+                    Channel channel;
+                    channel.grains    = {k, q};
+                    const Point d     = nuclei.positions[q] - nuclei.positions[k];
+                    channel.normal    = d.normalized();
+                    channel.tangent   = Point(-channel.normal.y(), channel.normal.x());
+                    channel.height    = 0.5 * d.norm();
+                    channel.vertices  = {u, w};
+                    channel.end_points = {pu, pw};
+                    channel.length    = (pw - pu).norm();
+                    topology.channels.push_back(channel);
+                    channels_of[k].emplace_back(q, topology.n_channels() - 1);
+                    edge.index = topology.n_channels() - 1;
+                  }
+                else
+                  {
+                    for (const auto &[neighbour, c] : channels_of[q])
+                      if (neighbour == k)
+                        edge.index = c;
+                    if (edge.index == invalid_index)
+                      throw TessellationError("box tessellation: grain " + std::to_string(k) +
+                                              " sees a channel to grain " + std::to_string(q) +
+                                              " that grain " + std::to_string(q) + " does not");
+                    const auto &channel = topology.channels[edge.index];
+                    if (channel.vertices[0] != w || channel.vertices[1] != u)
+                      throw TessellationError(
+                        "box tessellation: grains " + std::to_string(q) + " and " +
+                        std::to_string(k) + " disagree on the end vertices of their channel");
+                  }
+              }
+            else if (common_sides != 0)
+              {
+                // Along a side, but across a foreign image: only possible for a
+                // nucleus on that side, whose own mirror is itself.
+                side = static_cast<Side>(__builtin_ctz(common_sides));
+                BoundaryFace face;
+                face.grain    = k;
+                face.side     = side;
+                face.vertices = {u, w};
+                face.length   = (pw - pu).norm();
+                face.height   = box.distance_inside(grain.nucleus, side);
+                topology.boundary_faces.push_back(face);
+                edge.is_boundary = true;
+                edge.index       = topology.n_boundary_faces() - 1;
+              }
+            else
+              throw TessellationError("box tessellation: cell of nucleus " + std::to_string(k) +
+                                      " has an edge inside the box facing no grain (vertices " +
+                                      std::to_string(u) + ", " + std::to_string(w) + ")");
+            grain.edges.push_back(edge);
+          }
+      }
+    // Every channel must have been seen from both grains.
+    std::vector<unsigned> seen(topology.n_channels(), 0);
+    for (const auto &grain : topology.grains)
+      for (const auto &edge : grain.edges)
+        if (!edge.is_boundary)
+          ++seen[edge.index];
+    for (unsigned c = 0; c < topology.n_channels(); ++c)
+      if (seen[c] != 2)
+        throw TessellationError("box tessellation: channel between grains " +
+                                std::to_string(topology.channels[c].grains[0]) + " and " +
+                                std::to_string(topology.channels[c].grains[1]) +
+                                " is seen from one grain only");
+    for (const auto &grain : topology.grains)
+      for (const unsigned v : grain.vertices)
+        ++topology.vertices[v].n_grains;
+    return topology;
+  }
+} // namespace hottear::micro::internal

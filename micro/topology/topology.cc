@@ -1,0 +1,118 @@
+#include <micro/base/exceptions.h>
+#include <micro/topology/topology.h>
+
+#include <cmath>
+#include <string>
+
+namespace hottear::micro
+{
+  double
+  cell_area(const Topology &topology, const unsigned g)
+  {
+    const auto &corners = topology.grains[g].corners;
+    double      twice   = 0;
+    for (std::size_t k = 0; k < corners.size(); ++k)
+      {
+        const Point &p = corners[k];
+        const Point &q = corners[(k + 1) % corners.size()];
+        twice += p.x() * q.y() - q.x() * p.y();
+      }
+    return 0.5 * twice;
+  }
+
+  int
+  euler_characteristic(const Topology &topology)
+  {
+    const int n_faces = static_cast<int>(topology.n_grains()) +
+                        (topology.boundary == BoundaryKind::box ? 1 : 0);
+    return static_cast<int>(topology.n_vertices()) -
+           static_cast<int>(topology.n_channels() + topology.n_boundary_faces()) + n_faces;
+  }
+
+  void
+  build_elementary_triangles(Topology &topology)
+  {
+    topology.triangles.clear();
+    topology.triangles.reserve(2 * topology.channels.size() + topology.boundary_faces.size());
+    for (unsigned g = 0; g < topology.n_grains(); ++g)
+      for (const auto &edge : topology.grains[g].edges)
+        {
+          ElementaryTriangle t;
+          t.grain       = g;
+          t.edge        = edge.index;
+          t.is_boundary = edge.is_boundary;
+          if (edge.is_boundary)
+            {
+              const auto &face = topology.boundary_faces[edge.index];
+              t.height         = face.height;
+              t.base           = face.length;
+            }
+          else
+            {
+              const auto &channel = topology.channels[edge.index];
+              t.height            = channel.height;
+              t.base              = channel.length;
+            }
+          topology.triangles.push_back(t);
+        }
+  }
+
+  void
+  check_topology(const Topology &topology)
+  {
+    const auto fail = [](const std::string &what) {
+      throw TessellationError("invalid grain network: " + what);
+    };
+    for (unsigned c = 0; c < topology.n_channels(); ++c)
+      {
+        const auto &channel = topology.channels[c];
+        for (const unsigned g : channel.grains)
+          if (g >= topology.n_grains())
+            fail("channel " + std::to_string(c) + " refers to grain " + std::to_string(g));
+        for (const unsigned v : channel.vertices)
+          if (v >= topology.n_vertices())
+            fail("channel " + std::to_string(c) + " refers to vertex " + std::to_string(v));
+        if (channel.vertices[0] == channel.vertices[1])
+          fail("channel " + std::to_string(c) + " between grains " +
+               std::to_string(channel.grains[0]) + " and " + std::to_string(channel.grains[1]) +
+               " starts and ends at vertex " + std::to_string(channel.vertices[0]));
+        if (!(channel.length > 0) || !(channel.height >= 0))
+          fail("channel " + std::to_string(c) + " has length " + std::to_string(channel.length) +
+               " and height " + std::to_string(channel.height));
+      }
+    for (unsigned g = 0; g < topology.n_grains(); ++g)
+      {
+        const auto &grain = topology.grains[g];
+        if (grain.vertices.size() < 3 || grain.edges.size() != grain.vertices.size() ||
+            grain.corners.size() != grain.vertices.size())
+          fail("grain " + std::to_string(g) + " has " + std::to_string(grain.vertices.size()) +
+               " corners and " + std::to_string(grain.edges.size()) + " edges");
+        for (std::size_t k = 0; k < grain.edges.size(); ++k)
+          {
+            const auto &edge = grain.edges[k];
+            if (edge.is_boundary)
+              {
+                if (edge.index >= topology.n_boundary_faces() ||
+                    topology.boundary_faces[edge.index].grain != g)
+                  fail("grain " + std::to_string(g) + " lists boundary face " +
+                       std::to_string(edge.index) + " that is not its own");
+              }
+            else
+              {
+                if (edge.index >= topology.n_channels())
+                  fail("grain " + std::to_string(g) + " lists channel " +
+                       std::to_string(edge.index));
+                const auto &channel = topology.channels[edge.index];
+                if (channel.grains[0] != g && channel.grains[1] != g)
+                  fail("grain " + std::to_string(g) + " lists channel " +
+                       std::to_string(edge.index) + " between grains " +
+                       std::to_string(channel.grains[0]) + " and " +
+                       std::to_string(channel.grains[1]));
+              }
+          }
+        if (!(cell_area(topology, g) > 0))
+          fail("grain " + std::to_string(g) + " has a cell of area " +
+               std::to_string(cell_area(topology, g)) + " m^2 (corners not counter-clockwise)");
+      }
+  }
+} // namespace hottear::micro

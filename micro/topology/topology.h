@@ -1,0 +1,176 @@
+#pragma once
+
+#include <micro/base/box.h>
+
+#include <array>
+#include <vector>
+
+namespace hottear::micro
+{
+  /** Marker for "no such index". */
+  constexpr unsigned invalid_index = static_cast<unsigned>(-1);
+
+  /** One grain: a Voronoi cell around its nucleus. */
+  struct Grain
+  {
+    /** Nucleus (the cell's generator), metres. */
+    Point nucleus;
+    /** Current position of the grain's reference point (the nucleus until grains move), metres. */
+    Point position;
+    /** Crystal orientation theta in [0, pi/3), radians. */
+    double orientation = 0;
+    /** Cell corners, counter-clockwise, as indices into Topology::vertices. */
+    std::vector<unsigned> vertices;
+    /**
+     * Cell corners in this grain's own unwrapped frame (for periodic RVEs a
+     * corner can lie outside the box; Topology::vertices holds it wrapped).
+     */
+    std::vector<Point> corners;
+    /**
+     * Edges of the cell, counter-clockwise; edge k joins corners k and k+1.
+     * Each is a channel (is_boundary = false) or a boundary face.
+     */
+    struct Edge
+    {
+      bool     is_boundary = false;
+      unsigned index       = invalid_index;
+    };
+    std::vector<Edge> edges;
+  };
+
+  /** A cell corner: a triple (or multiple) junction, a pressure node. */
+  struct Vertex
+  {
+    /** Position in the box, metres (wrapped into the box for periodic RVEs). */
+    Point position;
+    /** Bits side_bit(Side) of the box sides it lies on (0 inside, 2 bits at a corner). */
+    unsigned sides = 0;
+    /** Number of grains meeting here (3 for a triple junction; 4+ at co-circular nuclei). */
+    unsigned n_grains = 0;
+  };
+
+  /**
+   * A Voronoi edge between two grains a < b: a liquid channel (or later a
+   * solid bridge). Local frame: n from a to b, t from vertex i to vertex j,
+   * chosen so that (n, t) is right-handed.
+   */
+  struct Channel
+  {
+    std::array<unsigned, 2> grains   = {invalid_index, invalid_index};
+    std::array<unsigned, 2> vertices = {invalid_index, invalid_index};
+    /** Edge length L_tot, metres. */
+    double length = 0;
+    /** Distance H from either nucleus to the edge, metres (half the nucleus distance). */
+    double height = 0;
+    /** Unit normal from grain a to grain b. */
+    Point normal;
+    /** Unit tangent from vertex i to vertex j. */
+    Point tangent;
+    /** End points i and j in grain a's unwrapped frame, metres. */
+    std::array<Point, 2> end_points;
+    /**
+     * Periodic shift of grain b: its nucleus as seen across this channel is
+     * nucleus_b + offset (zero for box RVEs and for channels inside the box).
+     */
+    Point offset = Point::Zero();
+  };
+
+  /** A face of a boundary grain lying on a box side. */
+  struct BoundaryFace
+  {
+    unsigned                grain = invalid_index;
+    Side                    side  = Side::left;
+    std::array<unsigned, 2> vertices = {invalid_index, invalid_index};
+    /** Face length L_b, metres. */
+    double length = 0;
+    /** Distance from the grain's nucleus to the side, metres. */
+    double height = 0;
+  };
+
+  /**
+   * Elementary triangle: a nucleus and one edge of its cell. Channels have
+   * two mirror triangles (one per grain), boundary faces one.
+   */
+  struct ElementaryTriangle
+  {
+    unsigned grain = invalid_index;
+    /** Channel or boundary face index, per is_boundary. */
+    unsigned edge        = invalid_index;
+    bool     is_boundary = false;
+    /** Distance from the nucleus to the edge (H), metres. */
+    double height = 0;
+    /** Edge length, metres. */
+    double base = 0;
+
+    double
+    area() const
+    {
+      return 0.5 * base * height;
+    }
+  };
+
+  /**
+   * The grain network of an RVE: the Voronoi tessellation of its nuclei
+   * with the adjacency the mechanics needs. Built by tessellate(); holds
+   * geometry only (no solid fraction: see SolidState).
+   */
+  struct Topology
+  {
+    Box                             box;
+    BoundaryKind                    boundary = BoundaryKind::box;
+    std::vector<Grain>              grains;
+    std::vector<Vertex>             vertices;
+    std::vector<Channel>            channels;
+    std::vector<BoundaryFace>       boundary_faces;
+    std::vector<ElementaryTriangle> triangles;
+
+    unsigned
+    n_grains() const
+    {
+      return static_cast<unsigned>(grains.size());
+    }
+    unsigned
+    n_vertices() const
+    {
+      return static_cast<unsigned>(vertices.size());
+    }
+    unsigned
+    n_channels() const
+    {
+      return static_cast<unsigned>(channels.size());
+    }
+    unsigned
+    n_boundary_faces() const
+    {
+      return static_cast<unsigned>(boundary_faces.size());
+    }
+  };
+
+  /** Area of grain @p g's cell (shoelace on its corners), m^2. */
+  double
+  cell_area(const Topology &topology, unsigned g);
+
+  /**
+   * V - E + F of the cell graph, counting the outer face for box RVEs
+   * (expected 2) and none for periodic ones (a torus: expected 0). Edges
+   * are channels plus boundary faces.
+   */
+  int
+  euler_characteristic(const Topology &topology);
+
+  /**
+   * Fills Topology::triangles from the grains' edges. Called by the
+   * tessellation; public for callers that build a topology by hand.
+   */
+  void
+  build_elementary_triangles(Topology &topology);
+
+  /**
+   * Checks the invariants of a topology (indices in range, every channel
+   * and face listed by its grains, consistent end points, positive lengths)
+   * and throws TessellationError naming the first grain, channel or vertex
+   * that breaks one.
+   */
+  void
+  check_topology(const Topology &topology);
+} // namespace hottear::micro
