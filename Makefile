@@ -9,7 +9,8 @@ CMAKE_FLAGS   ?=
 
 DEB_PACKAGES := cmake g++ make pkg-config \
   libdeal.ii-dev libeigen3-dev libcgal-dev libsundials-dev libmumps-dev \
-  libsuitesparse-dev libopenblas-dev libgtest-dev libgmock-dev
+  libsuitesparse-dev libopenblas-dev libgtest-dev libgmock-dev \
+  openmpi-bin librsvg2-bin
 
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 

@@ -10,6 +10,7 @@ add_library(hottear_micro
   solid/solid_state.cc
   output/atomic_file.cc
   output/rve_pictures.cc
+  output/network_tables.cc
 )
 target_include_directories(hottear_micro PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hottear_micro PUBLIC Eigen3::Eigen CGAL::CGAL)

@@ -14,7 +14,7 @@ namespace hottear::micro
     format_double(const double v)
     {
       std::ostringstream s;
-      s.precision(17);
+      s.precision(10);
       s << v;
       return s.str();
     }

@@ -17,6 +17,9 @@
 
 #include <CGAL/Delaunay_triangulation_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Spatial_sort_traits_adapter_2.h>
+#include <CGAL/hilbert_sort.h>
+#include <CGAL/property_map.h>
 #include <CGAL/Triangulation_face_base_with_info_2.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 
@@ -73,6 +76,32 @@ namespace hottear::micro::internal
           case Side::top:
           default:
             return Point(p.x(), 2 * box.height - p.y());
+        }
+    }
+
+    /**
+     * Inserts points with their info in Hilbert order, one by one with the
+     * previous vertex as hint. CGAL's range insertion shuffles with a global
+     * random generator, so the same nuclei could give a differently
+     * numbered (and rounded) network on a second call; this order is fixed.
+     */
+    void
+    insert_in_fixed_order(Delaunay &triangulation, std::vector<std::pair<CgalPoint, int>> &points)
+    {
+      using Traits =
+        CGAL::Spatial_sort_traits_adapter_2<Kernel,
+                                            CGAL::First_of_pair_property_map<std::pair<CgalPoint, int>>>;
+      CGAL::hilbert_sort(points.begin(), points.end(), Traits());
+      Delaunay::Vertex_handle hint;
+      for (const auto &[point, info] : points)
+        {
+          const auto n_before = triangulation.number_of_vertices();
+          hint = hint == Delaunay::Vertex_handle() ? triangulation.insert(point) :
+                                                     triangulation.insert(point, hint->face());
+          if (triangulation.number_of_vertices() == n_before)
+            throw TessellationError("box tessellation: point " + std::to_string(info) +
+                                    " coincides with an earlier one after mirroring");
+          hint->info() = info;
         }
     }
 
@@ -190,7 +219,7 @@ namespace hottear::micro::internal
              {{-far, -far}, {far + box.width, -far}, {far + box.width, far + box.height},
               {-far, far + box.height}}})
         points.emplace_back(CgalPoint(fx, fy), far_point);
-      triangulation.insert(points.begin(), points.end());
+      insert_in_fixed_order(triangulation, points);
     }
 
     // Mirrors: first every nucleus within 3 spacings of a side, then any
@@ -209,7 +238,7 @@ namespace hottear::micro::internal
           const Point m = mirror(p, box, s);
           points.emplace_back(CgalPoint(m.x(), m.y()), mirror_info(k, s));
         }
-      triangulation.insert(points.begin(), points.end());
+      insert_in_fixed_order(triangulation, points);
       return points.size();
     };
     {

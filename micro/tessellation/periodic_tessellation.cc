@@ -12,6 +12,9 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Periodic_2_Delaunay_triangulation_2.h>
 #include <CGAL/Periodic_2_Delaunay_triangulation_traits_2.h>
+#include <CGAL/Spatial_sort_traits_adapter_2.h>
+#include <CGAL/hilbert_sort.h>
+#include <CGAL/property_map.h>
 #include <CGAL/Triangulation_face_base_with_info_2.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 
@@ -36,7 +39,7 @@ namespace hottear::micro::internal
     format(const double v)
     {
       std::ostringstream s;
-      s.precision(17);
+      s.precision(10);
       s << v;
       return s.str();
     }
@@ -81,7 +84,18 @@ namespace hottear::micro::internal
       points.reserve(n);
       for (unsigned k = 0; k < n; ++k)
         points.emplace_back(CgalPoint(wrapped[k].x(), wrapped[k].y()), k);
-      triangulation.insert(points.begin(), points.end(), true);
+      // Fixed Hilbert order, one by one (see box_tessellation.cc: CGAL's
+      // range insertion shuffles with a global random generator).
+      using SortTraits = CGAL::Spatial_sort_traits_adapter_2<
+        Kernel, CGAL::First_of_pair_property_map<std::pair<CgalPoint, unsigned>>>;
+      CGAL::hilbert_sort(points.begin(), points.end(), SortTraits());
+      Periodic::Vertex_handle hint;
+      for (const auto &[point, info] : points)
+        {
+          hint = hint == Periodic::Vertex_handle() ? triangulation.insert(point) :
+                                                     triangulation.insert(point, hint->face());
+          hint->info() = info;
+        }
     }
     if (triangulation.number_of_vertices() != n)
       throw TessellationError("periodic tessellation: CGAL holds " +

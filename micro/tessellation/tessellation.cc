@@ -25,7 +25,7 @@ namespace hottear::micro
             const unsigned    a = std::min(order[k], order[k - 1]);
             const unsigned    b = std::max(order[k], order[k - 1]);
             std::ostringstream s;
-            s.precision(17);
+            s.precision(10);
             s << origin << ": nuclei " << a << " and " << b << " coincide at ("
               << positions[a].x() << ", " << positions[a].y()
               << ") m; two grains cannot grow from one point.";

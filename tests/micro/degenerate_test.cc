@@ -150,8 +150,7 @@ TEST(Degenerate, NucleusOutsideTheBoxIsNamed)
   nuclei.positions    = {Point(1e-4, 1e-4), Point(5e-4, 1.5e-3)};
   nuclei.orientations = {0, 0};
   EXPECT_EQ(message_of<InputError>([&] { tessellate(nuclei, BoundaryKind::box); }),
-            "nuclei: nucleus 1 at (0.00050000000000000001, 0.0015) m lies outside the box [0, "
-            "0.001] x [0, 0.001] m.");
+            "nuclei: nucleus 1 at (0.0005, 0.0015) m lies outside the box [0, 0.001] x [0, 0.001] m.");
 }
 
 TEST(Degenerate, NucleusOnACorner)

@@ -93,7 +93,7 @@ TEST(Nuclei, BadParametersAreNamed)
   p          = {};
   p.mean_grain_diameter = -1e-6;
   EXPECT_EQ(message_of<InputError>([&] { generate_random_nuclei(p); }),
-            "Mean grain diameter = -9.9999999999999995e-07 m: it must be a positive length.");
+            "Mean grain diameter = -1e-06 m: it must be a positive length.");
   p                    = {};
   p.minimum_separation = 1.5;
   EXPECT_EQ(message_of<InputError>([&] { generate_random_nuclei(p); }),
@@ -103,7 +103,7 @@ TEST(Nuclei, BadParametersAreNamed)
   p.n_grains           = 500;
   p.minimum_separation = 0.99; // far past random close packing of the hard cores
   EXPECT_NE(message_of<InputError>([&] { generate_random_nuclei(p); })
-              .find("Minimum separation = 0.98999999999999999: could not place nucleus"),
+              .find("Minimum separation = 0.99: could not place nucleus"),
             std::string::npos);
 }
 
@@ -146,8 +146,7 @@ TEST(NucleiFile, NucleusOutsideBoxIsNamed)
   const auto path = write_file("nuclei_out.csv", "1e-4,1e-4\n5e-4,1e-4\n");
   EXPECT_EQ(message_of<InputError>([&] { read_nuclei_csv(path, Box{4e-4, 4e-4}, 1); }),
             "Nuclei file '" + path +
-              "': nucleus 1 at (0.00050000000000000001, 0.0001) m lies outside the box [0, "
-              "0.00040000000000000002] x [0, 0.00040000000000000002] m.");
+              "': nucleus 1 at (0.0005, 0.0001) m lies outside the box [0, 0.0004] x [0, 0.0004] m.");
 }
 
 TEST(NucleiFile, EmptyFile)

@@ -111,6 +111,6 @@ TEST(PeriodicTessellation, NonSquareBoxIsAnError)
   nuclei.box.width *= 1.5;
   EXPECT_EQ(message_of<InputError>([&] { tessellate(nuclei, BoundaryKind::periodic); }),
             "Boundary = periodic needs a square box (the periodic domain of CGAL's "
-            "Periodic_2_Delaunay_triangulation_2): Box width = 0.00093998560298662521 m, Box "
-            "height = 0.00062665706865775014 m.");
+            "Periodic_2_Delaunay_triangulation_2): Box width = 0.000939985603 m, Box "
+            "height = 0.0006266570687 m.");
 }

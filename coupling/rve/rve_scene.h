@@ -1,0 +1,57 @@
+#pragma once
+
+#include <micro/microstructure/nuclei.h>
+#include <micro/tessellation/tessellation.h>
+
+#include <cstdint>
+#include <string>
+
+namespace dealii
+{
+  class ParameterHandler;
+}
+
+namespace hottear::coupling
+{
+  /**
+   * Everything an RVE scene asks for, in micro's plain structs. Filled from
+   * a ParameterHandler by parse_rve_scene(); micro never sees deal.II.
+   */
+  struct RveScene
+  {
+    std::string output_directory;
+
+    // subsection Microstructure
+    micro::BoundaryKind            boundary = micro::BoundaryKind::box;
+    micro::RandomNucleiParameters  random_nuclei;
+    /** CSV of nucleus positions (m); empty: random nuclei. */
+    std::string                    nuclei_file;
+    /** Box of a nuclei file (m). */
+    micro::Box                     box;
+    micro::TessellationOptions     tessellation;
+
+    // subsection Solidification
+    std::string model          = "uniform";
+    double      solid_fraction = 0.92;
+
+    // subsection Output
+    bool pictures     = true;
+    bool label_grains = false;
+  };
+
+  /** Declares every RVE scene entry with default, pattern and documentation (units). */
+  void
+  declare_rve_parameters(dealii::ParameterHandler &prm);
+
+  /**
+   * Reads the declared entries and checks those that depend on each other.
+   * @p scene names the scene in messages. Throws SceneError naming the
+   * entries involved.
+   */
+  RveScene
+  parse_rve_scene(dealii::ParameterHandler &prm, const std::string &scene);
+
+  /** The nuclei the scene asks for (random from the seed, or read from the nuclei file). */
+  micro::Nuclei
+  make_nuclei(const RveScene &scene);
+} // namespace hottear::coupling

@@ -1,0 +1,94 @@
+# Driver tests: bad scenes fail with a message naming the entry and the file
+# and leave no result behind; good scenes produce the expected network.
+set(SCENES ${CMAKE_CURRENT_SOURCE_DIR}/scenes)
+set(RUNS ${CMAKE_CURRENT_BINARY_DIR}/runs)
+
+function(hottear_expect_failure name expect)
+  add_test(NAME coupling.bad_input.${name}
+    COMMAND ${CMAKE_COMMAND} -DHOTTEAR=$<TARGET_FILE:hottear> "-DARGS=${ARGN}"
+            "-DEXPECT=${expect}" -DOUTDIR=${RUNS}/${name} -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.cmake)
+  set_tests_properties(coupling.bad_input.${name} PROPERTIES LABELS coupling)
+endfunction()
+
+function(hottear_expect_summary name files expect)
+  add_test(NAME coupling.run.${name}
+    COMMAND ${CMAKE_COMMAND} -DHOTTEAR=$<TARGET_FILE:hottear> "-DARGS=${ARGN}"
+            "-DEXPECT=${expect}" "-DFILES=${files}" -DOUTDIR=${RUNS}/${name}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/check_summary.cmake)
+  set_tests_properties(coupling.run.${name} PROPERTIES LABELS coupling)
+endfunction()
+
+hottear_expect_failure(unknown_entry
+  "Line 2 of file .*unknown_entry.prm: No entry with name Number of grain was declared"
+  rve ${SCENES}/unknown_entry.prm --output ${RUNS}/unknown_entry)
+hottear_expect_failure(unknown_section
+  "Line 1 of file .*unknown_section.prm: There is no such subsection to be entered: Microstructur"
+  rve ${SCENES}/unknown_section.prm --output ${RUNS}/unknown_section)
+hottear_expect_failure(solid_fraction_out_of_range
+  "solid_fraction_range.prm: The entry value 1.5 for the entry named Solid fraction does not match"
+  rve ${SCENES}/solid_fraction_range.prm --output ${RUNS}/solid_fraction_out_of_range)
+hottear_expect_failure(solid_fraction_one
+  "Solidification/Solid fraction = 1: it must lie in \\(0, 1\\)"
+  rve ${SCENES}/small.prm --set "Solidification/Solid fraction=1" --output ${RUNS}/solid_fraction_one)
+hottear_expect_failure(wrong_type
+  "wrong_type.prm: The entry value many for the entry named Number of grains does not match"
+  rve ${SCENES}/wrong_type.prm --output ${RUNS}/wrong_type)
+hottear_expect_failure(zero_grain_size
+  "Scene '.*zero_grain_size.prm': Microstructure/Mean grain diameter = 0: it must be a positive length"
+  rve ${SCENES}/zero_grain_size.prm --output ${RUNS}/zero_grain_size)
+hottear_expect_failure(bad_set
+  "--set \"Microstructure/Seed=x\": The string x does not match the given pattern"
+  rve ${SCENES}/small.prm --set "Microstructure/Seed=x" --output ${RUNS}/bad_set)
+hottear_expect_failure(set_unknown_entry
+  "--set \"Microstructure/Grains=5\": .*Grains"
+  rve ${SCENES}/small.prm --set "Microstructure/Grains=5" --output ${RUNS}/set_unknown_entry)
+hottear_expect_failure(missing_scene
+  "Scene file '.*no_such_scene.prm' cannot be opened for reading"
+  rve ${SCENES}/no_such_scene.prm --output ${RUNS}/missing_scene)
+hottear_expect_failure(missing_nuclei_file
+  "Nuclei file '.*missing_nuclei.csv' cannot be opened for reading"
+  rve ${SCENES}/missing_nuclei_file.prm --output ${RUNS}/missing_nuclei_file)
+hottear_expect_failure(nuclei_file_without_box
+  "Microstructure/Nuclei file = nuclei_outside.csv needs Microstructure/Box width and Microstructure/Box height \\(> 0, m\\)"
+  rve ${SCENES}/nuclei_without_box.prm --output ${RUNS}/nuclei_file_without_box)
+hottear_expect_failure(nucleus_outside_box
+  "Nuclei file '.*nuclei_outside.csv': nucleus 2 at \\(0.0002, 0.0005\\) m lies outside the box \\[0, 0.0004\\] x \\[0, 0.0004\\] m"
+  rve ${SCENES}/nuclei_outside.prm --output ${RUNS}/nucleus_outside_box)
+hottear_expect_failure(nuclei_nan
+  "Nuclei file '.*nuclei_nan.csv', line 3, column 1: 'nan' is not a finite number"
+  rve ${SCENES}/nuclei_nan.prm --output ${RUNS}/nuclei_nan)
+hottear_expect_failure(nuclei_columns
+  "Nuclei file '.*nuclei_columns.csv', line 3: expected 2 columns \\(x,y in metres\\), found 1"
+  rve ${SCENES}/nuclei_columns.prm --output ${RUNS}/nuclei_columns)
+hottear_expect_failure(nuclei_duplicate
+  "nuclei 0 and 2 coincide at \\(0.0001, 0.0001\\) m"
+  rve ${SCENES}/nuclei_duplicate.prm --output ${RUNS}/nuclei_duplicate)
+hottear_expect_failure(periodic_too_few
+  "Boundary = periodic: the Delaunay triangulation of these 2 nuclei is not valid in one sheet"
+  rve ${SCENES}/periodic_too_few.prm --output ${RUNS}/periodic_too_few)
+hottear_expect_failure(unwritable_output
+  "Output directory = /proc/hottear-test: cannot create the directory"
+  rve ${SCENES}/small.prm --output /proc/hottear-test)
+hottear_expect_failure(unknown_option
+  "unknown option '--frobnicate'"
+  rve ${SCENES}/small.prm --frobnicate)
+hottear_expect_failure(unknown_command
+  "unknown command 'tessellate'"
+  tessellate ${SCENES}/small.prm)
+
+set(NETWORK_FILES "grains.csv;vertices.csv;channels.csv;boundary_faces.csv;rve.svg;rve.vtu;summary.json;parameters_used.prm")
+hottear_expect_summary(small_box "${NETWORK_FILES}"
+  "n_grains=50;euler_characteristic=2;boundary=box;solid_fraction=0.92=1e-12"
+  rve ${SCENES}/small.prm)
+hottear_expect_summary(small_periodic "${NETWORK_FILES}"
+  "n_grains=50;euler_characteristic=0;n_boundary_faces=0;n_vertices=100;n_channels=150;solid_fraction=0.9=1e-12"
+  rve ${SCENES}/small.prm --set "Microstructure/Boundary=periodic" --set "Solidification/Solid fraction=0.9")
+add_test(NAME coupling.run.validate_only
+  COMMAND ${CMAKE_COMMAND} -DHOTTEAR=$<TARGET_FILE:hottear> -DSUCCESS=ON
+          "-DARGS=rve;${SCENES}/small.prm;--validate;--output;${RUNS}/validate_only"
+          "-DEXPECT=scene '.*small.prm' is valid \\(50 nuclei\\)" -DOUTDIR=${RUNS}/validate_only
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.cmake)
+set_tests_properties(coupling.run.validate_only PROPERTIES LABELS coupling)
+add_test(NAME coupling.run.print_parameters COMMAND hottear rve --print-parameters)
+set_tests_properties(coupling.run.print_parameters PROPERTIES LABELS coupling
+  PASS_REGULAR_EXPRESSION "Microstructure/Mean grain diameter = 100e-6\n *Mean grain diameter D_av in m")
