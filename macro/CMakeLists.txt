@@ -1,0 +1,20 @@
+# hottear_macro: the deal.II casting model (thermal part, issue 6).
+# deal.II translation units are few on purpose (each takes about a minute):
+# explicit instantiation for dim = 2 and 3 lives in the .cc of each class.
+
+add_library(hottear_macro
+  material/solidification_path.cc
+  material/enthalpy_relation.cc
+  thermal/solver_statistics.cc
+  thermal/thermal_parameters.cc
+  geometry/casting_geometry.cc
+  thermal/thermal_model.cc
+)
+target_include_directories(hottear_macro PUBLIC ${PROJECT_SOURCE_DIR})
+# DEAL_II_SETUP_TARGET adds deal.II's headers privately; users of the library need them too.
+target_include_directories(hottear_macro SYSTEM PUBLIC ${DEAL_II_INCLUDE_DIRS})
+DEAL_II_SETUP_TARGET(hottear_macro)
+# deal.II's imported flags carry its own warning set; keep ours quiet about
+# the deprecations inside deal.II's headers.
+target_compile_options(hottear_macro PRIVATE -Wno-deprecated-declarations)
+

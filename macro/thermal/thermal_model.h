@@ -1,0 +1,268 @@
+#pragma once
+
+#include <deal.II/base/function.h>
+#include <deal.II/base/index_set.h>
+#include <deal.II/distributed/tria.h>
+#include <deal.II/dofs/dof_handler.h>
+#include <deal.II/fe/fe_q.h>
+#include <deal.II/lac/solver_control.h>
+#include <deal.II/lac/trilinos_precondition.h>
+#include <deal.II/lac/trilinos_solver.h>
+#include <deal.II/lac/trilinos_sparse_matrix.h>
+#include <deal.II/lac/trilinos_vector.h>
+
+#include <macro/material/enthalpy_relation.h>
+#include <macro/material/solidification_path.h>
+#include <macro/thermal/solver_statistics.h>
+#include <macro/thermal/thermal_parameters.h>
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace hottear::macro
+{
+  /**
+   * Transient heat conduction with latent heat in a casting and its mould
+   * (docs/macro.md, eq. 1): rho c dT/dt + rho L d(g_s)/dt = div(k grad T),
+   * written in the enthalpy form M de/dt = -A T(e) + b with continuous Q1
+   * elements, lumped (nodal) mass and lumped Robin terms, and advanced by
+   * SUNDIALS ARKode (DIRK, adaptive steps) through deal.II's wrapper. The
+   * unknown is the nodal enthalpy divided by the alloy's rho c (an "enthalpy
+   * temperature", K), plus one scalar: the heat that entered the domain
+   * since t = 0 (the energy-balance check).
+   *
+   * Distributed over the ranks of the communicator (p4est). Usage: construct,
+   * setup(), add observers, run(). Observers see the state at t = 0 and at
+   * each output time.
+   */
+  template <int dim>
+  class ThermalModel
+  {
+  public:
+    /** Called on every rank at t = 0 and at each output step. */
+    using Observer = std::function<void(const ThermalModel<dim> &model)>;
+
+    ThermalModel(const ThermalParameters &parameters, const MPI_Comm communicator);
+
+    /**
+     * Optional volumetric heat source (W/m^3, evaluated with set_time()),
+     * used by the manufactured-solution tests. Set before setup().
+     */
+    void
+    set_heat_source(std::shared_ptr<dealii::Function<dim>> source);
+
+    /**
+     * Optional initial temperature field (K), replacing the uniform entries of
+     * Initial conditions (manufactured-solution tests). Set before run().
+     */
+    void
+    set_initial_temperature(std::shared_ptr<dealii::Function<dim>> temperature);
+
+    /** Mesh, unknowns, matrices, boundary and probe checks (InputError). */
+    void
+    setup();
+
+    void
+    add_observer(const Observer &observer);
+
+    /** Integrates to Time/End time. Throws SolverError if ARKode gives up. */
+    void
+    run();
+
+    /** @name State at the current output step (valid inside observers and after run()) */
+    ///@{
+    double
+    time() const
+    {
+      return current_time;
+    }
+    const dealii::DoFHandler<dim> &
+    get_dof_handler() const
+    {
+      return dof_handler;
+    }
+    const dealii::parallel::distributed::Triangulation<dim> &
+    get_triangulation() const
+    {
+      return triangulation;
+    }
+    const ThermalParameters &
+    get_parameters() const
+    {
+      return parameters;
+    }
+    /** Nodal temperature (K), with ghost entries. */
+    const dealii::TrilinosWrappers::MPI::Vector &
+    temperature() const
+    {
+      return temperature_ghosted;
+    }
+    /** Nodal solid fraction, with ghost entries (0 in the mould). */
+    const dealii::TrilinosWrappers::MPI::Vector &
+    solid_fraction() const
+    {
+      return solid_fraction_ghosted;
+    }
+    /** Nodal dT/dt (K/s), with ghost entries. */
+    const dealii::TrilinosWrappers::MPI::Vector &
+    temperature_rate() const
+    {
+      return temperature_rate_ghosted;
+    }
+    /**
+     * Nodal time (s) at which g_s first exceeded 0 (@p liquidus) or reached 1,
+     * interpolated between output steps; -1 where it has not happened.
+     */
+    const dealii::TrilinosWrappers::MPI::Vector &
+    solidification_time(const bool liquidus) const
+    {
+      return liquidus ? liquidus_time_ghosted : solidus_time_ghosted;
+    }
+    /** Total enthalpy of the domain (J; J/m in 2-D). */
+    double
+    total_enthalpy() const;
+    /** Heat that entered the domain through its boundary and sources since t = 0 (J). */
+    double
+    heat_received() const;
+    /** Volume of solid metal, integral of g_s (m^3; m^2 in 2-D). */
+    double
+    solid_volume() const;
+    /**
+     * Slab: the front position (m), solid volume over the cross-section; it is
+     * the g_s = 0.5 position for a front along x with a symmetric mushy zone.
+     */
+    double
+    front_position() const;
+    /** T (K) and g_s at each Output/Probe points entry (same on all ranks). */
+    std::vector<std::pair<double, double>>
+    probe_values() const;
+    const SolverStatistics &
+    statistics() const
+    {
+      return solver_statistics;
+    }
+    /** "direct" or "cg-amg": the linear solver in use. */
+    const std::string &
+    linear_solver_name() const
+    {
+      return linear_solver_type;
+    }
+    ///@}
+
+  private:
+    using Vector = dealii::TrilinosWrappers::MPI::Vector;
+
+    void
+    make_boundary_conditions();
+    void
+    assemble_operators();
+    void
+    locate_probes();
+    void
+    set_initial_state(Vector &state) const;
+
+    /** Nodal T from the state (owned entries of @p state -> @p temperature_out). */
+    void
+    compute_temperature(const Vector &state, Vector &temperature_out) const;
+    void
+    assemble_source(const double t);
+
+    /** ARKode callbacks; they return 0, >0 (retry with smaller step) or <0. */
+    int
+    implicit_function(const double t, const Vector &state, Vector &rate);
+    int
+    setup_newton_matrix(const Vector &state, const double gamma);
+    int
+    solve_newton_system(const Vector &rhs, Vector &solution);
+
+    void
+    record_output_step(const double t, const Vector &state);
+    void
+    update_statistics(void *arkode_memory);
+    std::string
+    failure_report(const std::string &reason) const;
+
+    ThermalParameters parameters;
+    MPI_Comm          communicator;
+
+    dealii::parallel::distributed::Triangulation<dim> triangulation;
+    dealii::FE_Q<dim>                                 fe;
+    dealii::DoFHandler<dim>                           dof_handler;
+    dealii::IndexSet                                  owned_dofs;
+    dealii::IndexSet                                  relevant_dofs;
+    /** Owned dofs plus, on the last rank, the heat-received entry n_dofs. */
+    dealii::IndexSet owned_state;
+    bool             owns_heat_entry = false;
+
+    std::unique_ptr<SolidificationPath>    path;
+    std::shared_ptr<dealii::Function<dim>> heat_source;
+    std::shared_ptr<dealii::Function<dim>> initial_temperature;
+
+    /** Reference volumetric heat capacity rho c of the alloy (J/m^3/K). */
+    double reference_capacity = 1.;
+    /** Capacity of the heat-received entry: reference_capacity * domain volume. */
+    double heat_capacity_scale = 1.;
+
+    /** K + lumped Robin (W/K), and the same with fixed-temperature rows/columns removed. */
+    dealii::TrilinosWrappers::SparseMatrix conduction;
+    dealii::TrilinosWrappers::SparseMatrix conduction_free;
+    dealii::TrilinosWrappers::SparseMatrix newton_matrix;
+    /** Robin load h T_inf (W), source load (W) and d(heat flow)/dT (W/K). */
+    Vector robin_load, source_load, heat_flow_derivative;
+
+    /** Per owned dof (local index): lumped volume, enthalpy relation, fixed temperature. */
+    std::vector<double>           lumped_volume;
+    std::vector<double>           metal_volume;
+    std::vector<double>           robin_diagonal_local;
+    std::vector<EnthalpyRelation> enthalpy_relation;
+    std::vector<char>             is_fixed;
+    std::vector<double>           fixed_state;
+    std::map<dealii::types::boundary_id, double> fixed_temperatures;
+    std::vector<dealii::types::boundary_id>      heat_transfer_ids;
+
+    /** Newton data: gamma and dT/dy at the last set-up. */
+    double              newton_gamma = 0.;
+    std::vector<double> temperature_slope;
+    std::string         linear_solver_type;
+    dealii::SolverControl                                       direct_control{1, 0.};
+    std::unique_ptr<dealii::TrilinosWrappers::SolverDirect>     direct_solver;
+    std::unique_ptr<dealii::TrilinosWrappers::PreconditionAMG> amg;
+
+    /** Work vectors on the dof map. */
+    mutable Vector work_temperature, work_product, work_rhs, work_solution;
+
+    /** Current output state. */
+    double           current_time = 0.;
+    Vector           state_now;
+    Vector           temperature_ghosted, solid_fraction_ghosted, temperature_rate_ghosted;
+    Vector           liquidus_time, solidus_time, liquidus_time_ghosted, solidus_time_ghosted;
+    Vector           previous_solid_fraction;
+    double           previous_time = 0.;
+    SolverStatistics solver_statistics;
+    double           wall_start = 0.;
+
+    /** Probes: per point, the owning rank's cell and reference point. */
+    struct Probe
+    {
+      bool                                                    found_here = false;
+      typename dealii::DoFHandler<dim>::active_cell_iterator cell;
+      dealii::Point<dim>                                      reference_point;
+    };
+    std::vector<Probe> probes;
+
+    std::vector<Observer> observers;
+
+    void *arkode_memory = nullptr;
+
+    /** First failure seen inside a callback or reported by ARKode. */
+    std::string failure_message;
+
+  public:
+    /** Internal: ARKode's error handler forwards here. */
+    void
+    record_arkode_error(const int code, const char *function, const char *message);
+  };
+} // namespace hottear::macro

@@ -1,0 +1,19 @@
+# Macro (deal.II casting model) tests: one ctest per GoogleTest case, label
+# "macro"; the MPI case runs on 2 ranks ("macro;mpi"); long cases "slow".
+# A custom main initialises MPI (deal.II's p4est meshes need it).
+
+add_library(hottear_macro_test_main OBJECT macro_test_main.cc)
+target_link_libraries(hottear_macro_test_main PRIVATE hottear_macro GTest::gtest)
+
+function(hottear_add_macro_gtest name)
+  add_executable(${name} ${ARGN} $<TARGET_OBJECTS:hottear_macro_test_main>)
+  target_link_libraries(${name} PRIVATE hottear_macro GTest::gtest)
+  target_compile_options(${name} PRIVATE -Wno-deprecated-declarations)
+  gtest_discover_tests(${name}
+    PROPERTIES LABELS "macro"
+    DISCOVERY_TIMEOUT 60
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endfunction()
+
+hottear_add_macro_gtest(macro_neumann_test neumann_test.cc)
+hottear_add_macro_gtest(macro_mms_test mms_test.cc)
