@@ -17,3 +17,12 @@ endfunction()
 
 hottear_add_macro_gtest(macro_neumann_test neumann_test.cc)
 hottear_add_macro_gtest(macro_mms_test mms_test.cc)
+
+# 1 rank = 2 ranks (one ctest, run under mpirun).
+add_executable(macro_mpi_test mpi_test.cc $<TARGET_OBJECTS:hottear_macro_test_main>)
+target_link_libraries(macro_mpi_test PRIVATE hottear_macro GTest::gtest)
+target_compile_options(macro_mpi_test PRIVATE -Wno-deprecated-declarations)
+find_program(HOTTEAR_MPIEXEC NAMES mpirun mpiexec)
+add_test(NAME macro.Parallel.TwoRanksMatchOneRank
+  COMMAND ${HOTTEAR_MPIEXEC} --allow-run-as-root --oversubscribe -np 2 $<TARGET_FILE:macro_mpi_test>)
+set_tests_properties(macro.Parallel.TwoRanksMatchOneRank PROPERTIES LABELS "macro;mpi" TIMEOUT 300)

@@ -50,3 +50,43 @@ namespace
     EXPECT_LT(worst, 0.02);
   }
 } // namespace
+
+namespace
+{
+  /**
+   * Enthalpy change = heat that entered through the boundary, at every output
+   * step, to a small multiple of the time-integration tolerance.
+   */
+  void
+  check_energy_balance(const ThermalParameters &p, const double relative_bound)
+  {
+    ThermalModel<2> model(p, MPI_COMM_SELF);
+    model.setup();
+    double initial = 0., worst = 0., largest_flow = 0.;
+    unsigned int n_steps = 0;
+    model.add_observer([&](const ThermalModel<2> &m) {
+      if (m.time() == 0.)
+        initial = m.total_enthalpy();
+      const double change = m.total_enthalpy() - initial;
+      largest_flow        = std::max(largest_flow, std::abs(m.heat_received()));
+      worst               = std::max(worst, std::abs(change - m.heat_received()));
+      ++n_steps;
+    });
+    model.run();
+    std::cout << "largest |heat received| = " << largest_flow << " J/m, worst imbalance = " << worst
+              << " J/m (relative " << worst / largest_flow << ")" << std::endl;
+    EXPECT_EQ(n_steps, 11u);
+    EXPECT_GT(largest_flow, 0.);
+    EXPECT_LT(worst, relative_bound * largest_flow);
+  }
+
+  TEST(EnergyBalance, SlabWithFixedTemperatureSide)
+  {
+    check_energy_balance(test_scenes::neumann_slab(50, 10.), 1e-9);
+  }
+
+  TEST(EnergyBalance, CastingInMouldWithHeatTransfer)
+  {
+    check_energy_balance(test_scenes::casting(2, 200.), 1e-9);
+  }
+} // namespace

@@ -33,3 +33,32 @@ namespace hottear::macro::test_scenes
     return p;
   }
 } // namespace hottear::macro::test_scenes
+
+namespace hottear::macro::test_scenes
+{
+  /**
+   * The default casting: a 100 x 10 mm bar with a 20 x 20 mm feeder in a
+   * 20 mm sand-like mould that loses heat to 300 K air (h = 50 W/m^2/K),
+   * with a linear path 920 -> 850 K.
+   */
+  inline ThermalParameters
+  casting(const unsigned int cells_across = 2, const double end_time = 20.)
+  {
+    ThermalParameters p;
+    p.geometry.type               = "casting";
+    p.geometry.cells_across_width = cells_across;
+    p.mould.density               = 1500.;
+    p.mould.specific_heat         = 1000.;
+    p.mould.thermal_conductivity  = 1.;
+    p.initial.temperature         = 950.;
+    p.initial.mould_temperature   = 300.;
+    p.boundary.heat_transfer_ids  = {0};
+    p.boundary.heat_transfer_coefficient = 50.;
+    p.boundary.ambient_temperature       = 300.;
+    p.time.end_time                      = end_time;
+    p.time.output_interval               = end_time / 10.;
+    p.output.write_fields                = false;
+    p.output.probe_points                = {{0.05, 0.005}, {0.01, 0.005}, {0.05, 0.025}};
+    return p;
+  }
+} // namespace hottear::macro::test_scenes
