@@ -15,3 +15,8 @@ add_library(hottear_micro
 target_include_directories(hottear_micro PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hottear_micro PUBLIC Eigen3::Eigen CGAL::CGAL)
 target_compile_features(hottear_micro PUBLIC cxx_std_17)
+
+if(HOTTEAR_BUILD_BENCHMARKS)
+  add_executable(bench_tessellation bench/bench_tessellation.cc)
+  target_link_libraries(bench_tessellation PRIVATE hottear_micro)
+endif()

@@ -2,6 +2,7 @@
 #include <micro/base/random.h>
 #include <micro/microstructure/nuclei.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -64,6 +65,52 @@ namespace hottear::micro
       int                                n_x, n_y;
       std::vector<std::vector<unsigned>> buckets;
     };
+
+    /** Index of cell (x, y) along a Hilbert curve over a 2^16 x 2^16 grid. */
+    std::uint64_t
+    hilbert_index(std::uint32_t x, std::uint32_t y)
+    {
+      std::uint64_t d = 0;
+      for (std::uint32_t s = 1u << 15; s > 0; s >>= 1)
+        {
+          const std::uint32_t rx = (x & s) ? 1 : 0, ry = (y & s) ? 1 : 0;
+          d += static_cast<std::uint64_t>(s) * s * ((3 * rx) ^ ry);
+          if (ry == 0)
+            {
+              if (rx == 1)
+                {
+                  x = (s - 1) - (x & (s - 1));
+                  y = (s - 1) - (y & (s - 1));
+                }
+              std::swap(x, y);
+            }
+        }
+      return d;
+    }
+
+    /**
+     * Renumbers points along a Hilbert curve: neighbouring grains get nearby
+     * numbers, so every array indexed by grain is walked with good memory
+     * locality (this matters from ~10^5 grains on) and the sparse systems of
+     * the mechanics come out with a small bandwidth. Deterministic.
+     */
+    void
+    sort_along_hilbert_curve(std::vector<Point> &points, const Box &box)
+    {
+      const double                                    scale = 65535.;
+      std::vector<std::pair<std::uint64_t, unsigned>> keys(points.size());
+      for (unsigned k = 0; k < points.size(); ++k)
+        {
+          const auto ix = static_cast<std::uint32_t>(points[k].x() / box.width * scale);
+          const auto iy = static_cast<std::uint32_t>(points[k].y() / box.height * scale);
+          keys[k]       = {hilbert_index(std::min(ix, 65535u), std::min(iy, 65535u)), k};
+        }
+      std::sort(keys.begin(), keys.end());
+      std::vector<Point> sorted(points.size());
+      for (unsigned k = 0; k < points.size(); ++k)
+        sorted[k] = points[keys[k].second];
+      points.swap(sorted);
+    }
   } // namespace
 
   double
@@ -128,6 +175,7 @@ namespace hottear::micro
                            " after " + std::to_string(max_tries) +
                            " tries; lower the separation.");
       }
+    sort_along_hilbert_curve(nuclei.positions, nuclei.box);
     nuclei.orientations = random_orientations(parameters.n_grains, parameters.seed);
     return nuclei;
   }

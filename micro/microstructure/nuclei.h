@@ -45,7 +45,8 @@ namespace hottear::micro
 
   /**
    * Random hard-core nuclei by random sequential addition, bit-reproducible
-   * from the seed. Throws InputError for bad parameters or when the
+   * from the seed, numbered along a Hilbert curve (neighbouring grains get
+   * nearby numbers). Throws InputError for bad parameters or when the
    * separation cannot be met.
    */
   Nuclei

@@ -187,9 +187,8 @@ namespace hottear::micro::internal
     /** Where a cell corner on a side goes before vertices are numbered. */
     struct SidePoint
     {
-      double   coordinate; // along the side
-      unsigned grain;
-      unsigned corner;
+      double      coordinate; // along the side
+      std::size_t corner;     // index into the ring points
     };
   } // namespace
 
@@ -208,6 +207,11 @@ namespace hottear::micro::internal
                                             std::max(box.width, box.height));
 
     Delaunay triangulation;
+    // Nuclei in Hilbert order: cells are built in this order so that the
+    // neighbours a cell looks up are close in memory (nucleus indices are in
+    // random order), and channels are numbered along the curve.
+    std::vector<unsigned> order;
+    order.reserve(n);
     {
       std::vector<std::pair<CgalPoint, int>> points;
       points.reserve(n + n / 8 + 16);
@@ -220,6 +224,9 @@ namespace hottear::micro::internal
               {-far, far + box.height}}})
         points.emplace_back(CgalPoint(fx, fy), far_point);
       insert_in_fixed_order(triangulation, points);
+      for (const auto &point : points)
+        if (point.second >= 0)
+          order.push_back(static_cast<unsigned>(point.second));
     }
 
     // Mirrors: first every nucleus within 3 spacings of a side, then any
@@ -311,19 +318,25 @@ namespace hottear::micro::internal
           class_sides[f]    = snap_to_sides(class_position[f], box, side_tol);
         }
 
-    // Cells: rings of circumcentre classes, clipped where needed.
-    std::vector<std::vector<RingPoint>> rings(n);
+    // Cells: rings of circumcentre classes, clipped where needed, stored one
+    // after the other (ring k is ring_points[ring_begin[k] .. ring_begin[k+1]),
+    // in the Hilbert order) -- millions of small vectors would cost more in
+    // malloc and free than the geometry.
+    std::vector<RingPoint>               ring_points;
+    std::vector<std::size_t>             ring_begin(n + 1, 0), ring_end(n, 0);
     std::vector<Delaunay::Vertex_handle> handles(n);
+    ring_points.reserve(7 * static_cast<std::size_t>(n));
     for (auto v = triangulation.finite_vertices_begin(); v != triangulation.finite_vertices_end();
          ++v)
       if (v->info() >= 0)
         handles[v->info()] = v;
 
-    for (unsigned k = 0; k < n; ++k)
+    std::vector<RingPoint> ring, shifted;
+    for (const unsigned k : order)
       {
         const auto v = handles[k];
         auto       f = triangulation.incident_faces(v), done = f;
-        std::vector<RingPoint> ring;
+        ring.clear();
         do
           {
             if (triangulation.is_infinite(f))
@@ -351,7 +364,7 @@ namespace hottear::micro::internal
           ring.pop_back();
         // Labels so far are of the edge leaving each point; shift them to the
         // edge arriving at the next point.
-        std::vector<RingPoint> shifted(ring);
+        shifted = ring;
         for (std::size_t j = 0; j < ring.size(); ++j)
           shifted[(j + 1) % ring.size()].incoming = ring[j].incoming;
         ring.swap(shifted);
@@ -362,7 +375,9 @@ namespace hottear::micro::internal
         if (!inside)
           for (const Side s : all_sides)
             ring = clip(ring, box, s, side_tol);
-        rings[k].swap(ring);
+        ring_begin[k] = ring_points.size();
+        ring_points.insert(ring_points.end(), ring.begin(), ring.end());
+        ring_end[k] = ring_points.size();
       }
 
     // Number the vertices: interior circumcentre classes directly; points on
@@ -372,7 +387,7 @@ namespace hottear::micro::internal
     topology.box      = box;
     topology.boundary = BoundaryKind::box;
     std::vector<unsigned>              class_vertex(n_faces, invalid_index);
-    std::vector<std::vector<unsigned>> corner_vertex_of(n);
+    std::vector<unsigned>              corner_vertex(ring_points.size(), invalid_index);
     std::array<std::vector<SidePoint>, 4> side_points;
     std::array<unsigned, 4>               box_corner_vertex = {invalid_index, invalid_index,
                                                  invalid_index, invalid_index};
@@ -387,27 +402,25 @@ namespace hottear::micro::internal
       topology.vertices.push_back(vertex);
       return topology.n_vertices() - 1;
     };
-    for (unsigned k = 0; k < n; ++k)
+    for (const unsigned k : order)
       {
-        auto &ring = rings[k];
-        corner_vertex_of[k].assign(ring.size(), invalid_index);
-        for (unsigned j = 0; j < ring.size(); ++j)
+        for (std::size_t j = ring_begin[k]; j < ring_end[k]; ++j)
           {
-            const RingPoint &p      = ring[j];
+            const RingPoint &p      = ring_points[j];
             const unsigned   n_bits = __builtin_popcount(p.sides);
             if (n_bits >= 2)
               {
                 auto &vertex = box_corner_vertex[corner_index(p.sides)];
                 if (vertex == invalid_index)
                   vertex = add_vertex(p.position, p.sides);
-                corner_vertex_of[k][j] = vertex;
+                corner_vertex[j] = vertex;
               }
             else if (n_bits == 1)
               {
                 const Side s = static_cast<Side>(__builtin_ctz(p.sides));
                 const double t =
                   (s == Side::left || s == Side::right) ? p.position.y() : p.position.x();
-                side_points[static_cast<unsigned>(s)].push_back({t, k, j});
+                side_points[static_cast<unsigned>(s)].push_back({t, j});
               }
             else
               {
@@ -417,7 +430,7 @@ namespace hottear::micro::internal
                 auto &vertex = class_vertex[p.face_class];
                 if (vertex == invalid_index)
                   vertex = add_vertex(p.position, 0);
-                corner_vertex_of[k][j] = vertex;
+                corner_vertex[j] = vertex;
               }
           }
       }
@@ -433,32 +446,41 @@ namespace hottear::micro::internal
           {
             if (current == invalid_index || sp.coordinate - first > tol)
               {
-                current = add_vertex(rings[sp.grain][sp.corner].position, side_bit(s));
+                current = add_vertex(ring_points[sp.corner].position, side_bit(s));
                 first   = sp.coordinate;
               }
-            corner_vertex_of[sp.grain][sp.corner] = current;
+            corner_vertex[sp.corner] = current;
           }
       }
 
     // Grains, channels and boundary faces from the numbered rings.
     topology.grains.resize(n);
-    std::vector<std::vector<std::pair<unsigned, unsigned>>> channels_of(n); // (neighbour, channel)
-    for (unsigned k = 0; k < n; ++k)
+    topology.channels.reserve(3 * n + 4);
+    topology.boundary_faces.reserve(4 * static_cast<std::size_t>(std::sqrt(n)) + 16);
+    // Channels created for a grain by a neighbour that came first, as
+    // (neighbour, channel); grain q's slots are slots[ring_begin[q] ...], at
+    // most one per corner of its ring.
+    std::vector<std::pair<unsigned, unsigned>> slots(ring_points.size());
+    std::vector<unsigned>                      n_slots(n, 0);
+    std::vector<char>                          done(n, 0);
+    std::vector<unsigned>                      keep;
+    for (const unsigned k : order)
       {
+        done[k] = 1;
         Grain &grain      = topology.grains[k];
         grain.nucleus     = nuclei.positions[k];
         grain.position    = nuclei.positions[k];
         grain.orientation = nuclei.orientations[k];
-        const auto &ring  = rings[k];
-        const auto &ids   = corner_vertex_of[k];
-        const auto  size  = static_cast<unsigned>(ring.size());
+        const RingPoint *ring = ring_points.data() + ring_begin[k];
+        const unsigned  *ids  = corner_vertex.data() + ring_begin[k];
+        const auto       size = static_cast<unsigned>(ring_end[k] - ring_begin[k]);
         // Drop corners merged with their predecessor (edges shorter than the
         // tolerance), starting where a run of equal vertices begins so that
         // no run wraps around the end of the ring.
         unsigned start = 0;
         while (start < size && ids[start] == ids[(start + size - 1) % size])
           ++start;
-        std::vector<unsigned> keep;
+        keep.clear();
         for (unsigned step = 0; step < size && start < size; ++step)
           {
             const unsigned j = (start + step) % size;
@@ -469,6 +491,9 @@ namespace hottear::micro::internal
           throw TessellationError("box tessellation: cell of nucleus " + std::to_string(k) +
                                   " collapsed to " + std::to_string(keep.size()) +
                                   " corners (edge tolerance too large?)");
+        grain.vertices.reserve(keep.size());
+        grain.corners.reserve(keep.size());
+        grain.edges.reserve(keep.size());
         for (const unsigned j : keep)
           {
             grain.vertices.push_back(ids[j]);
@@ -508,32 +533,41 @@ namespace hottear::micro::internal
             else if (label >= 0)
               {
                 const unsigned q = static_cast<unsigned>(label);
-                if (k < q)
+                if (!done[q])
                   {
-                    Channel channel;
-                    channel.grains    = {k, q};
-                    const Point d     = nuclei.positions[q] - nuclei.positions[k];
+                    // First of the two grains in the order: create the
+                    // channel, oriented from the lower to the higher index.
+                    const bool     forward = k < q;
+                    const unsigned a = forward ? k : q, b = forward ? q : k;
+                    Channel        channel;
+                    channel.grains    = {a, b};
+                    const Point d     = nuclei.positions[b] - nuclei.positions[a];
                     channel.normal    = d.normalized();
                     channel.tangent   = Point(-channel.normal.y(), channel.normal.x());
                     channel.height    = 0.5 * d.norm();
-                    channel.vertices  = {u, w};
-                    channel.end_points = {pu, pw};
-                    channel.length    = (pw - pu).norm();
+                    // Grain a walks the channel from i to j counter-clockwise.
+                    channel.vertices   = forward ? std::array<unsigned, 2>{u, w} :
+                                                   std::array<unsigned, 2>{w, u};
+                    channel.end_points = forward ? std::array<Point, 2>{pu, pw} :
+                                                   std::array<Point, 2>{pw, pu};
+                    channel.length     = (pw - pu).norm();
                     topology.channels.push_back(channel);
-                    channels_of[k].emplace_back(q, topology.n_channels() - 1);
+                    slots[ring_begin[q] + n_slots[q]++] = {k, topology.n_channels() - 1};
                     edge.index = topology.n_channels() - 1;
                   }
                 else
                   {
-                    for (const auto &[neighbour, c] : channels_of[q])
-                      if (neighbour == k)
-                        edge.index = c;
+                    for (unsigned t = 0; t < n_slots[k]; ++t)
+                      if (slots[ring_begin[k] + t].first == q)
+                        edge.index = slots[ring_begin[k] + t].second;
                     if (edge.index == invalid_index)
                       throw TessellationError("box tessellation: grain " + std::to_string(k) +
                                               " sees a channel to grain " + std::to_string(q) +
                                               " that grain " + std::to_string(q) + " does not");
                     const auto &channel = topology.channels[edge.index];
-                    if (channel.vertices[0] != w || channel.vertices[1] != u)
+                    const bool  forward = channel.grains[0] == k;
+                    if (channel.vertices[forward ? 0 : 1] != u ||
+                        channel.vertices[forward ? 1 : 0] != w)
                       throw TessellationError(
                         "box tessellation: grains " + std::to_string(q) + " and " +
                         std::to_string(k) + " disagree on the end vertices of their channel");
