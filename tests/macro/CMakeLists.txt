@@ -26,3 +26,4 @@ find_program(HOTTEAR_MPIEXEC NAMES mpirun mpiexec)
 add_test(NAME macro.Parallel.TwoRanksMatchOneRank
   COMMAND ${HOTTEAR_MPIEXEC} --allow-run-as-root --oversubscribe -np 2 $<TARGET_FILE:macro_mpi_test>)
 set_tests_properties(macro.Parallel.TwoRanksMatchOneRank PROPERTIES LABELS "macro;mpi" TIMEOUT 300)
+hottear_add_macro_gtest(macro_robustness_test robustness_test.cc)
