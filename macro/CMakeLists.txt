@@ -9,6 +9,7 @@ add_library(hottear_macro
   thermal/thermal_parameters.cc
   geometry/casting_geometry.cc
   thermal/thermal_model.cc
+  output/thermal_output.cc
 )
 target_include_directories(hottear_macro PUBLIC ${PROJECT_SOURCE_DIR})
 # DEAL_II_SETUP_TARGET adds deal.II's headers privately; users of the library need them too.
