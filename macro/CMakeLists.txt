@@ -19,3 +19,7 @@ DEAL_II_SETUP_TARGET(hottear_macro)
 # the deprecations inside deal.II's headers.
 target_compile_options(hottear_macro PRIVATE -Wno-deprecated-declarations)
 
+
+if(HOTTEAR_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -27,3 +27,18 @@ add_test(NAME macro.Parallel.TwoRanksMatchOneRank
   COMMAND ${HOTTEAR_MPIEXEC} --allow-run-as-root --oversubscribe -np 2 $<TARGET_FILE:macro_mpi_test>)
 set_tests_properties(macro.Parallel.TwoRanksMatchOneRank PROPERTIES LABELS "macro;mpi" TIMEOUT 300)
 hottear_add_macro_gtest(macro_robustness_test robustness_test.cc)
+
+# `hottear cast` end to end (the driver is built by coupling/).
+if(TARGET hottear)
+  add_executable(macro_cast_command_test cast_command_test.cc)
+  target_include_directories(macro_cast_command_test PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(macro_cast_command_test PRIVATE GTest::gtest_main)
+  target_compile_definitions(macro_cast_command_test PRIVATE
+    HOTTEAR_EXECUTABLE="$<TARGET_FILE:hottear>"
+    HOTTEAR_MACRO_SCENES="${CMAKE_CURRENT_SOURCE_DIR}/scenes")
+  add_dependencies(macro_cast_command_test hottear)
+  gtest_discover_tests(macro_cast_command_test
+    PROPERTIES LABELS "macro"
+    DISCOVERY_TIMEOUT 60
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endif()

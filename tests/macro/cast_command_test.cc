@@ -1,0 +1,122 @@
+// `hottear cast` end to end: the Neumann scene through the driver (front.csv
+// against the closed form), the files a run leaves, and bad input through the
+// command line (non-zero exit, message naming the entry, no result files).
+#include <macro/verification/neumann_solution.h>
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace
+{
+  const std::string scenes = HOTTEAR_MACRO_SCENES;
+
+  struct Result
+  {
+    int         exit_code;
+    std::string output;
+  };
+
+  Result
+  hottear(const std::string &arguments)
+  {
+    const std::string command = std::string(HOTTEAR_EXECUTABLE) + " cast " + arguments + " 2>&1";
+    FILE             *pipe    = popen(command.c_str(), "r");
+    std::string       output;
+    std::array<char, 4096> buffer;
+    while (fgets(buffer.data(), buffer.size(), pipe) != nullptr)
+      output += buffer.data();
+    const int status = pclose(pipe);
+    return {WEXITSTATUS(status), output};
+  }
+
+  TEST(CastCommand, NeumannSceneFrontMatchesTheClosedForm)
+  {
+    const std::string dir = "cast-neumann";
+    std::filesystem::remove_all(dir);
+    const Result r = hottear(scenes + "/neumann_slab.prm --output " + dir);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_NE(r.output.find("*** Output step 10: t = 10 s"), std::string::npos) << r.output;
+    for (const char *file : {"front.csv", "probes.csv", "statistics.csv", "energy.csv",
+                             "fields.pvd", "fields-00010.pvtu", "solidification_time.pvtu",
+                             "parameters_used.prm"})
+      EXPECT_TRUE(std::filesystem::exists(dir + "/" + file)) << file;
+    for (const auto &entry : std::filesystem::directory_iterator(dir))
+      EXPECT_NE(entry.path().extension(), ".partial") << entry.path();
+
+    const hottear::macro::verification::NeumannSolution exact(2700., 1000., 100., 4e5, 900., 300., 950.);
+    std::ifstream front(dir + "/front.csv");
+    std::string   line;
+    std::getline(front, line);
+    EXPECT_EQ(line, "time_s,front_m");
+    unsigned int n_rows = 0;
+    while (std::getline(front, line))
+      {
+        double t = 0., x = 0.;
+        char   comma;
+        std::istringstream(line) >> t >> comma >> x;
+        if (exact.front_position(t) > 0.005)
+          EXPECT_NEAR(x, exact.front_position(t), 0.02 * exact.front_position(t)) << "t = " << t;
+        ++n_rows;
+      }
+    EXPECT_EQ(n_rows, 11u);
+    std::ifstream statistics(dir + "/statistics.csv");
+    std::getline(statistics, line);
+    EXPECT_EQ(line.rfind("time_s,last_step_s,steps,", 0), 0u);
+  }
+
+  TEST(CastCommand, ValidateAndPrintParameters)
+  {
+    const Result valid = hottear(scenes + "/casting.prm --validate");
+    EXPECT_EQ(valid.exit_code, 0) << valid.output;
+    EXPECT_NE(valid.output.find("is valid"), std::string::npos) << valid.output;
+    const Result printed = hottear("--print-parameters");
+    EXPECT_EQ(printed.exit_code, 0);
+    EXPECT_NE(printed.output.find("Solidification path"), std::string::npos);
+  }
+
+  void
+  expect_failure(const std::string &overrides, const std::string &expected)
+  {
+    const std::string dir = "cast-bad";
+    std::filesystem::remove_all(dir);
+    const Result r = hottear(scenes + "/neumann_slab.prm --output " + dir + " " + overrides);
+    EXPECT_NE(r.exit_code, 0) << r.output;
+    EXPECT_NE(r.output.find(expected), std::string::npos) << r.output;
+    EXPECT_FALSE(std::filesystem::exists(dir + "/front.csv"));
+    EXPECT_FALSE(std::filesystem::exists(dir + "/front.csv.partial"));
+  }
+
+  TEST(CastCommand, BadDensity)
+  {
+    expect_failure("--set 'Material/Density=-1'", "Material/Density = -1: it must be positive");
+  }
+
+  TEST(CastCommand, SolidusAboveLiquidus)
+  {
+    expect_failure("--set 'Material/Solidus temperature=901'",
+                   "Material/Solidus temperature = 901 is not below Material/Liquidus temperature");
+  }
+
+  TEST(CastCommand, MissingMeshFile)
+  {
+    expect_failure("--set 'Geometry/Type=gmsh' --set 'Geometry/Mesh file=missing.msh' --set "
+                   "'Boundary conditions/Left type=insulated'",
+                   "cannot open the file");
+  }
+
+  TEST(CastCommand, ProbeOutsideTheDomain)
+  {
+    expect_failure("--set 'Output/Probe points=0.2,0.0005'", "Output/Probe points: the point");
+  }
+
+  TEST(CastCommand, SolverFailureLeavesNoResults)
+  {
+    expect_failure("--set 'Time/Maximum steps=5'", "time integration stopped at t = ");
+  }
+} // namespace
