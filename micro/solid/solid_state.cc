@@ -38,7 +38,7 @@ namespace hottear::micro
   {
     double solid = 0;
     for (const auto &t : topology.triangles)
-      solid += t.area() * (t.is_boundary ? state.face_solid_fraction[t.edge] :
+      solid += triangle_area(topology, t) * (t.is_boundary ? state.face_solid_fraction[t.edge] :
                                            state.channel_solid_fraction[t.edge]);
     return solid / topology.box.area();
   }

@@ -131,6 +131,9 @@ namespace hottear::micro::internal
       // What lies across the edge that ends at this point: a nucleus (>= 0),
       // an image or far point (vertex info < 0), or a side (boundary_label).
       long long incoming = 0;
+      // Delaunay edge the arriving edge is dual to (3 face + index, the
+      // smaller of its two faces); invalid for edges made by clipping.
+      unsigned incoming_edge = invalid_index;
     };
 
     constexpr long long boundary_label_base = static_cast<long long>(1) << 40;
@@ -169,8 +172,9 @@ namespace hottear::micro::internal
             out.push_back(b);
           else if (ina && !inb)
             {
-              RingPoint c = crossing();
-              c.incoming  = b.incoming;
+              RingPoint c     = crossing();
+              c.incoming      = b.incoming;
+              c.incoming_edge = b.incoming_edge;
               out.push_back(c);
             }
           else if (!ina && inb)
@@ -184,12 +188,6 @@ namespace hottear::micro::internal
       return out;
     }
 
-    /** Where a cell corner on a side goes before vertices are numbered. */
-    struct SidePoint
-    {
-      double      coordinate; // along the side
-      std::size_t corner;     // index into the ring points
-    };
   } // namespace
 
   Topology
@@ -304,34 +302,87 @@ namespace hottear::micro::internal
         const auto g = f->neighbor(e->second);
         if (triangulation.is_infinite(f) || triangulation.is_infinite(g))
           continue;
-        if ((centres[f->info()] - centres[g->info()]).norm() <= tol ||
-            triangulation.side_of_oriented_circle(f, g->vertex(g->index(f))->point(), true) ==
-              CGAL::ON_ORIENTED_BOUNDARY)
+        // Exactly co-circular nuclei give circumcentres equal up to rounding:
+        // ask the exact predicate only for those close enough to be.
+        const double gap = (centres[f->info()] - centres[g->info()]).norm();
+        if (gap <= tol ||
+            (gap <= 1e-6 * spacing &&
+             triangulation.side_of_oriented_circle(f, g->vertex(g->index(f))->point(), false) ==
+               CGAL::ON_ORIENTED_BOUNDARY))
           classes.unite(f->info(), g->info());
       }
-    std::vector<Point>    class_position(n_faces);
-    std::vector<unsigned> class_sides(n_faces, 0);
+    // A class is represented by its root face; its centre is snapped onto
+    // the sides it lies on (in place: the other centres are not used again).
+    std::vector<unsigned char> class_sides(n_faces, 0);
     for (int f = 0; f < n_faces; ++f)
       if (classes.find(f) == static_cast<unsigned>(f))
-        {
-          class_position[f] = centres[f];
-          class_sides[f]    = snap_to_sides(class_position[f], box, side_tol);
-        }
+        class_sides[f] = static_cast<unsigned char>(snap_to_sides(centres[f], box, side_tol));
 
-    // Cells: rings of circumcentre classes, clipped where needed, stored one
-    // after the other (ring k is ring_points[ring_begin[k] .. ring_begin[k+1]),
-    // in the Hilbert order) -- millions of small vectors would cost more in
-    // malloc and free than the geometry.
-    std::vector<RingPoint>               ring_points;
-    std::vector<std::size_t>             ring_begin(n + 1, 0), ring_end(n, 0);
+    // One pass over the cells in Hilbert order: ring of circumcentre
+    // classes, clipped where needed, vertices numbered on first sight,
+    // channels created by the first of their two grains and found by the
+    // second through the Delaunay edge they are dual to.
     std::vector<Delaunay::Vertex_handle> handles(n);
-    ring_points.reserve(7 * static_cast<std::size_t>(n));
     for (auto v = triangulation.finite_vertices_begin(); v != triangulation.finite_vertices_end();
          ++v)
       if (v->info() >= 0)
         handles[v->info()] = v;
 
+    Topology topology;
+    topology.box      = box;
+    topology.boundary = BoundaryKind::box;
+    topology.grains.resize(n);
+    topology.channels.reserve(3 * static_cast<std::size_t>(n) + 4);
+    topology.vertices.reserve(2 * static_cast<std::size_t>(n) + 16);
+
+    std::vector<unsigned> class_vertex(n_faces, invalid_index);
+    std::vector<unsigned> edge_channel(3 * static_cast<std::size_t>(n_faces), invalid_index);
+    std::vector<unsigned char>                   channel_sightings;
+    channel_sightings.reserve(topology.channels.capacity());
+    // Vertices on each side, by coordinate along it (merged within tol).
+    std::array<std::map<double, unsigned>, 4> side_vertices;
+    std::array<unsigned, 4> corner_vertex = {invalid_index, invalid_index, invalid_index,
+                                             invalid_index};
+    const auto add_vertex = [&](const Point &p, const unsigned sides) {
+      Vertex vertex;
+      vertex.position = p;
+      vertex.sides    = sides;
+      topology.vertices.push_back(vertex);
+      return topology.n_vertices() - 1;
+    };
+    const auto vertex_of = [&](const RingPoint &p, const unsigned k) {
+      const unsigned n_bits = __builtin_popcount(p.sides);
+      if (n_bits >= 2)
+        {
+          const unsigned corner = ((p.sides & side_bit(Side::right)) ? 1u : 0u) +
+                                  ((p.sides & side_bit(Side::top)) ? 2u : 0u);
+          if (corner_vertex[corner] == invalid_index)
+            corner_vertex[corner] = add_vertex(p.position, p.sides);
+          return corner_vertex[corner];
+        }
+      if (n_bits == 1)
+        {
+          const Side   s = static_cast<Side>(__builtin_ctz(p.sides));
+          const double t = (s == Side::left || s == Side::right) ? p.position.y() : p.position.x();
+          auto        &on_side = side_vertices[static_cast<unsigned>(s)];
+          const auto   near    = on_side.lower_bound(t - tol);
+          if (near != on_side.end() && near->first <= t + tol)
+            return near->second;
+          const unsigned created = add_vertex(p.position, p.sides);
+          on_side.emplace(t, created);
+          return created;
+        }
+      if (!box.contains(p.position))
+        throw TessellationError("box tessellation: cell of nucleus " + std::to_string(k) +
+                                " has a corner outside the box");
+      auto &vertex = class_vertex[p.face_class];
+      if (vertex == invalid_index)
+        vertex = add_vertex(p.position, 0);
+      return vertex;
+    };
+
     std::vector<RingPoint> ring, shifted;
+    std::vector<unsigned>  ids, keep;
     for (const unsigned k : order)
       {
         const auto v = handles[k];
@@ -345,28 +396,37 @@ namespace hottear::micro::internal
             const int  i   = f->index(v);
             const auto cls = static_cast<int>(classes.find(f->info()));
             // The edge leaving this corner (counter-clockwise) is dual to the
-            // Delaunay edge from v to the vertex cw(i) of this face.
-            const int across = f->vertex(Delaunay::cw(i))->info();
+            // Delaunay edge from v to the vertex cw(i) of this face, which is
+            // opposite vertex ccw(i); both its faces name it, take the smaller.
+            const int  e    = Delaunay::ccw(i);
+            const auto g    = f->neighbor(e);
+            unsigned   edge = 3 * static_cast<unsigned>(f->info()) + e;
+            if (!triangulation.is_infinite(g))
+              edge = std::min(edge, 3 * static_cast<unsigned>(g->info()) + g->index(f));
             if (ring.empty() || ring.back().face_class != cls)
               {
                 RingPoint p;
-                p.position   = class_position[cls];
+                p.position   = centres[cls];
                 p.face_class = cls;
                 p.sides      = class_sides[cls];
                 ring.push_back(p);
               }
-            ring.back().incoming = across; // temporarily: label of the outgoing edge
+            // Temporarily the label of the edge leaving the point.
+            ring.back().incoming      = f->vertex(Delaunay::cw(i))->info();
+            ring.back().incoming_edge = edge;
           }
         while (++f != done);
         // A run of one class may wrap around the start of the ring; its
         // leaving edge is the one of its last face, already on the front.
         while (ring.size() > 1 && ring.front().face_class == ring.back().face_class)
           ring.pop_back();
-        // Labels so far are of the edge leaving each point; shift them to the
-        // edge arriving at the next point.
+        // Shift the labels to the edge arriving at the next point.
         shifted = ring;
         for (std::size_t j = 0; j < ring.size(); ++j)
-          shifted[(j + 1) % ring.size()].incoming = ring[j].incoming;
+          {
+            shifted[(j + 1) % ring.size()].incoming      = ring[j].incoming;
+            shifted[(j + 1) % ring.size()].incoming_edge = ring[j].incoming_edge;
+          }
         ring.swap(shifted);
 
         const bool inside = std::all_of(ring.begin(), ring.end(), [&](const RingPoint &p) {
@@ -375,105 +435,12 @@ namespace hottear::micro::internal
         if (!inside)
           for (const Side s : all_sides)
             ring = clip(ring, box, s, side_tol);
-        ring_begin[k] = ring_points.size();
-        ring_points.insert(ring_points.end(), ring.begin(), ring.end());
-        ring_end[k] = ring_points.size();
-      }
 
-    // Number the vertices: interior circumcentre classes directly; points on
-    // the sides by their coordinate along the side (merged within the edge
-    // tolerance), corners by corner.
-    Topology topology;
-    topology.box      = box;
-    topology.boundary = BoundaryKind::box;
-    std::vector<unsigned>              class_vertex(n_faces, invalid_index);
-    std::vector<unsigned>              corner_vertex(ring_points.size(), invalid_index);
-    std::array<std::vector<SidePoint>, 4> side_points;
-    std::array<unsigned, 4>               box_corner_vertex = {invalid_index, invalid_index,
-                                                 invalid_index, invalid_index};
-    const auto corner_index = [](const unsigned bits) {
-      const bool right = bits & side_bit(Side::right), top = bits & side_bit(Side::top);
-      return (right ? 1u : 0u) + (top ? 2u : 0u);
-    };
-    const auto add_vertex = [&](const Point &p, const unsigned sides) {
-      Vertex vertex;
-      vertex.position = p;
-      vertex.sides    = sides;
-      topology.vertices.push_back(vertex);
-      return topology.n_vertices() - 1;
-    };
-    for (const unsigned k : order)
-      {
-        for (std::size_t j = ring_begin[k]; j < ring_end[k]; ++j)
-          {
-            const RingPoint &p      = ring_points[j];
-            const unsigned   n_bits = __builtin_popcount(p.sides);
-            if (n_bits >= 2)
-              {
-                auto &vertex = box_corner_vertex[corner_index(p.sides)];
-                if (vertex == invalid_index)
-                  vertex = add_vertex(p.position, p.sides);
-                corner_vertex[j] = vertex;
-              }
-            else if (n_bits == 1)
-              {
-                const Side s = static_cast<Side>(__builtin_ctz(p.sides));
-                const double t =
-                  (s == Side::left || s == Side::right) ? p.position.y() : p.position.x();
-                side_points[static_cast<unsigned>(s)].push_back({t, j});
-              }
-            else
-              {
-                if (!box.contains(p.position))
-                  throw TessellationError("box tessellation: cell of nucleus " +
-                                          std::to_string(k) + " has a corner outside the box");
-                auto &vertex = class_vertex[p.face_class];
-                if (vertex == invalid_index)
-                  vertex = add_vertex(p.position, 0);
-                corner_vertex[j] = vertex;
-              }
-          }
-      }
-    for (const Side s : all_sides)
-      {
-        auto &list = side_points[static_cast<unsigned>(s)];
-        std::sort(list.begin(), list.end(), [](const SidePoint &a, const SidePoint &b) {
-          return a.coordinate < b.coordinate;
-        });
-        unsigned current = invalid_index;
-        double   first   = 0;
-        for (const auto &sp : list)
-          {
-            if (current == invalid_index || sp.coordinate - first > tol)
-              {
-                current = add_vertex(ring_points[sp.corner].position, side_bit(s));
-                first   = sp.coordinate;
-              }
-            corner_vertex[sp.corner] = current;
-          }
-      }
+        const auto size = static_cast<unsigned>(ring.size());
+        ids.resize(size);
+        for (unsigned j = 0; j < size; ++j)
+          ids[j] = vertex_of(ring[j], k);
 
-    // Grains, channels and boundary faces from the numbered rings.
-    topology.grains.resize(n);
-    topology.channels.reserve(3 * n + 4);
-    topology.boundary_faces.reserve(4 * static_cast<std::size_t>(std::sqrt(n)) + 16);
-    // Channels created for a grain by a neighbour that came first, as
-    // (neighbour, channel); grain q's slots are slots[ring_begin[q] ...], at
-    // most one per corner of its ring.
-    std::vector<std::pair<unsigned, unsigned>> slots(ring_points.size());
-    std::vector<unsigned>                      n_slots(n, 0);
-    std::vector<char>                          done(n, 0);
-    std::vector<unsigned>                      keep;
-    for (const unsigned k : order)
-      {
-        done[k] = 1;
-        Grain &grain      = topology.grains[k];
-        grain.nucleus     = nuclei.positions[k];
-        grain.position    = nuclei.positions[k];
-        grain.orientation = nuclei.orientations[k];
-        const RingPoint *ring = ring_points.data() + ring_begin[k];
-        const unsigned  *ids  = corner_vertex.data() + ring_begin[k];
-        const auto       size = static_cast<unsigned>(ring_end[k] - ring_begin[k]);
         // Drop corners merged with their predecessor (edges shorter than the
         // tolerance), starting where a run of equal vertices begins so that
         // no run wraps around the end of the ring.
@@ -491,6 +458,11 @@ namespace hottear::micro::internal
           throw TessellationError("box tessellation: cell of nucleus " + std::to_string(k) +
                                   " collapsed to " + std::to_string(keep.size()) +
                                   " corners (edge tolerance too large?)");
+
+        Grain &grain      = topology.grains[k];
+        grain.nucleus     = nuclei.positions[k];
+        grain.position    = nuclei.positions[k];
+        grain.orientation = nuclei.orientations[k];
         grain.vertices.reserve(keep.size());
         grain.corners.reserve(keep.size());
         grain.edges.reserve(keep.size());
@@ -499,23 +471,28 @@ namespace hottear::micro::internal
             grain.vertices.push_back(ids[j]);
             grain.corners.push_back(topology.vertices[ids[j]].position);
           }
-        const unsigned m = static_cast<unsigned>(keep.size());
+        const auto m = static_cast<unsigned>(keep.size());
         for (unsigned e = 0; e < m; ++e)
           {
-            const unsigned ju = keep[e], jv = keep[(e + 1) % m];
-            const unsigned u = ids[ju], w = ids[jv];
-            // The label of the edge arriving at jv; corners merged away in
-            // between carry the edges of zero length, whose labels are dropped.
-            const long long label = ring[jv].incoming;
-            Grain::Edge     edge;
-            Side            side = Side::left;
-            const Point    &pu = topology.vertices[u].position, &pw = topology.vertices[w].position;
-            const unsigned  common_sides = topology.vertices[u].sides & topology.vertices[w].sides;
-            if (label >= boundary_label_base || (label < 0 && label != far_point &&
-                                                 is_mirror_of(static_cast<int>(label), k, side)))
+            const unsigned u = grain.vertices[e], w = grain.vertices[(e + 1) % m];
+            // The label of the edge arriving at the next kept corner; corners
+            // merged away in between carry edges of zero length.
+            const RingPoint &next  = ring[keep[(e + 1) % m]];
+            const long long  label = next.incoming;
+            const Point     &pu = topology.vertices[u].position, &pw = topology.vertices[w].position;
+            const unsigned   common_sides = topology.vertices[u].sides & topology.vertices[w].sides;
+            Grain::Edge      edge;
+            Side             side = Side::left;
+            const bool own_mirror = label < 0 && label != far_point &&
+                                    is_mirror_of(static_cast<int>(label), k, side);
+            if (label >= boundary_label_base || own_mirror || (label < 0 && common_sides != 0))
               {
+                // Along a side: a clipped edge, the bisector with the own mirror,
+                // or (nucleus on the side) an edge facing a foreign image.
                 if (label >= boundary_label_base)
                   side = static_cast<Side>(label - boundary_label_base);
+                else if (!own_mirror)
+                  side = static_cast<Side>(__builtin_ctz(common_sides));
                 if (!(common_sides & side_bit(side)))
                   throw TessellationError("box tessellation: boundary face of nucleus " +
                                           std::to_string(k) + " on the " + side_name(side) +
@@ -533,60 +510,43 @@ namespace hottear::micro::internal
             else if (label >= 0)
               {
                 const unsigned q = static_cast<unsigned>(label);
-                if (!done[q])
+                auto          &c = edge_channel[next.incoming_edge];
+                if (c == invalid_index)
                   {
-                    // First of the two grains in the order: create the
-                    // channel, oriented from the lower to the higher index.
+                    // First of the two grains: create the channel, oriented
+                    // from the lower to the higher grain index; grain a walks
+                    // it from i to j counter-clockwise.
                     const bool     forward = k < q;
                     const unsigned a = forward ? k : q, b = forward ? q : k;
                     Channel        channel;
-                    channel.grains    = {a, b};
-                    const Point d     = nuclei.positions[b] - nuclei.positions[a];
-                    channel.normal    = d.normalized();
-                    channel.tangent   = Point(-channel.normal.y(), channel.normal.x());
-                    channel.height    = 0.5 * d.norm();
-                    // Grain a walks the channel from i to j counter-clockwise.
+                    channel.grains     = {a, b};
+                    const Point d      = nuclei.positions[b] - nuclei.positions[a];
+                    channel.normal     = d.normalized();
+                    channel.tangent    = Point(-channel.normal.y(), channel.normal.x());
+                    channel.height     = 0.5 * d.norm();
                     channel.vertices   = forward ? std::array<unsigned, 2>{u, w} :
                                                    std::array<unsigned, 2>{w, u};
                     channel.end_points = forward ? std::array<Point, 2>{pu, pw} :
                                                    std::array<Point, 2>{pw, pu};
                     channel.length     = (pw - pu).norm();
                     topology.channels.push_back(channel);
-                    slots[ring_begin[q] + n_slots[q]++] = {k, topology.n_channels() - 1};
-                    edge.index = topology.n_channels() - 1;
+                    channel_sightings.push_back(1);
+                    c = topology.n_channels() - 1;
                   }
                 else
                   {
-                    for (unsigned t = 0; t < n_slots[k]; ++t)
-                      if (slots[ring_begin[k] + t].first == q)
-                        edge.index = slots[ring_begin[k] + t].second;
-                    if (edge.index == invalid_index)
-                      throw TessellationError("box tessellation: grain " + std::to_string(k) +
-                                              " sees a channel to grain " + std::to_string(q) +
-                                              " that grain " + std::to_string(q) + " does not");
-                    const auto &channel = topology.channels[edge.index];
+                    const auto &channel = topology.channels[c];
                     const bool  forward = channel.grains[0] == k;
-                    if (channel.vertices[forward ? 0 : 1] != u ||
+                    if (channel.grains[forward ? 1 : 0] != q ||
+                        channel.vertices[forward ? 0 : 1] != u ||
                         channel.vertices[forward ? 1 : 0] != w)
                       throw TessellationError(
                         "box tessellation: grains " + std::to_string(q) + " and " +
-                        std::to_string(k) + " disagree on the end vertices of their channel");
+                        std::to_string(k) + " disagree on their channel (vertices " +
+                        std::to_string(u) + ", " + std::to_string(w) + ")");
+                    ++channel_sightings[c];
                   }
-              }
-            else if (common_sides != 0)
-              {
-                // Along a side, but across a foreign image: only possible for a
-                // nucleus on that side, whose own mirror is itself.
-                side = static_cast<Side>(__builtin_ctz(common_sides));
-                BoundaryFace face;
-                face.grain    = k;
-                face.side     = side;
-                face.vertices = {u, w};
-                face.length   = (pw - pu).norm();
-                face.height   = box.distance_inside(grain.nucleus, side);
-                topology.boundary_faces.push_back(face);
-                edge.is_boundary = true;
-                edge.index       = topology.n_boundary_faces() - 1;
+                edge.index = c;
               }
             else
               throw TessellationError("box tessellation: cell of nucleus " + std::to_string(k) +
@@ -596,13 +556,8 @@ namespace hottear::micro::internal
           }
       }
     // Every channel must have been seen from both grains.
-    std::vector<unsigned> seen(topology.n_channels(), 0);
-    for (const auto &grain : topology.grains)
-      for (const auto &edge : grain.edges)
-        if (!edge.is_boundary)
-          ++seen[edge.index];
     for (unsigned c = 0; c < topology.n_channels(); ++c)
-      if (seen[c] != 2)
+      if (channel_sightings[c] != 2)
         throw TessellationError("box tessellation: channel between grains " +
                                 std::to_string(topology.channels[c].grains[0]) + " and " +
                                 std::to_string(topology.channels[c].grains[1]) +

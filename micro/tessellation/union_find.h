@@ -5,13 +5,18 @@
 
 namespace hottear::micro
 {
-  /** Disjoint sets over 0..n-1 with path halving and union by size. */
+  /**
+   * Disjoint sets over 0..n-1 whose representative is always the smallest
+   * element of its set. The representative then does not depend on the
+   * order of the unions (CGAL's edge iterators visit edges in an order that
+   * depends on memory addresses), which keeps results bit-reproducible.
+   * Path halving keeps finds short.
+   */
   class UnionFind
   {
   public:
     explicit UnionFind(const unsigned n = 0)
       : parent(n)
-      , size(n, 1)
     {
       std::iota(parent.begin(), parent.end(), 0u);
     }
@@ -35,10 +40,9 @@ namespace hottear::micro
       b = find(b);
       if (a == b)
         return false;
-      if (size[a] < size[b])
+      if (b < a)
         std::swap(a, b);
       parent[b] = a;
-      size[a] += size[b];
       return true;
     }
 
@@ -50,6 +54,5 @@ namespace hottear::micro
 
   private:
     std::vector<unsigned> parent;
-    std::vector<unsigned> size;
   };
 } // namespace hottear::micro

@@ -20,6 +20,20 @@ namespace hottear::micro
     return 0.5 * twice;
   }
 
+  double
+  triangle_height(const Topology &topology, const ElementaryTriangle &t)
+  {
+    return t.is_boundary ? topology.boundary_faces[t.edge].height : topology.channels[t.edge].height;
+  }
+
+  double
+  triangle_area(const Topology &topology, const ElementaryTriangle &t)
+  {
+    const double base =
+      t.is_boundary ? topology.boundary_faces[t.edge].length : topology.channels[t.edge].length;
+    return 0.5 * base * triangle_height(topology, t);
+  }
+
   int
   euler_characteristic(const Topology &topology)
   {
@@ -37,23 +51,7 @@ namespace hottear::micro
     for (unsigned g = 0; g < topology.n_grains(); ++g)
       for (const auto &edge : topology.grains[g].edges)
         {
-          ElementaryTriangle t;
-          t.grain       = g;
-          t.edge        = edge.index;
-          t.is_boundary = edge.is_boundary;
-          if (edge.is_boundary)
-            {
-              const auto &face = topology.boundary_faces[edge.index];
-              t.height         = face.height;
-              t.base           = face.length;
-            }
-          else
-            {
-              const auto &channel = topology.channels[edge.index];
-              t.height            = channel.height;
-              t.base              = channel.length;
-            }
-          topology.triangles.push_back(t);
+          topology.triangles.push_back({g, edge.index, edge.is_boundary});
         }
   }
 

@@ -97,16 +97,6 @@ namespace hottear::micro
     /** Channel or boundary face index, per is_boundary. */
     unsigned edge        = invalid_index;
     bool     is_boundary = false;
-    /** Distance from the nucleus to the edge (H), metres. */
-    double height = 0;
-    /** Edge length, metres. */
-    double base = 0;
-
-    double
-    area() const
-    {
-      return 0.5 * base * height;
-    }
   };
 
   /**
@@ -145,6 +135,14 @@ namespace hottear::micro
       return static_cast<unsigned>(boundary_faces.size());
     }
   };
+
+  /** Height H of triangle @p t: distance from its nucleus to its edge, metres. */
+  double
+  triangle_height(const Topology &topology, const ElementaryTriangle &t);
+
+  /** Area H L_tot / 2 of triangle @p t, m^2. */
+  double
+  triangle_area(const Topology &topology, const ElementaryTriangle &t);
 
   /** Area of grain @p g's cell (shoelace on its corners), m^2. */
   double

@@ -45,7 +45,7 @@ namespace hottear::micro::testing
 
     double triangles = 0;
     for (const auto &t : topology.triangles)
-      triangles += t.area();
+      triangles += triangle_area(topology, t);
     EXPECT_NEAR(triangles / topology.box.area(), 1., relative);
 
     for (unsigned c = 0; c < topology.n_channels(); ++c)

@@ -51,18 +51,24 @@ TEST(BoxTessellation, PoissonNucleiWithoutHardCore)
 
 TEST(BoxTessellation, SameSeedGivesIdenticalTopology)
 {
+  // Bit for bit, even when the heap looks different between the two runs:
+  // CGAL visits edges in an order that depends on memory addresses, and the
+  // network must not (co-circular mirror pairs along the sides made it so).
   const auto a = tessellate(random_nuclei(300, 5), BoundaryKind::box);
+  std::vector<std::vector<double>> clutter;
+  for (unsigned k = 0; k < 200; ++k)
+    clutter.emplace_back(17 + 13 * k, 1.);
   const auto b = tessellate(random_nuclei(300, 5), BoundaryKind::box);
   ASSERT_EQ(a.n_vertices(), b.n_vertices());
   ASSERT_EQ(a.n_channels(), b.n_channels());
+  for (unsigned v = 0; v < a.n_vertices(); ++v)
+    ASSERT_EQ(a.vertices[v].position, b.vertices[v].position) << "vertex " << v;
   for (unsigned c = 0; c < a.n_channels(); ++c)
     {
-      EXPECT_EQ(a.channels[c].grains, b.channels[c].grains);
-      EXPECT_EQ(a.channels[c].vertices, b.channels[c].vertices);
-      EXPECT_EQ(a.channels[c].length, b.channels[c].length);
+      ASSERT_EQ(a.channels[c].grains, b.channels[c].grains);
+      ASSERT_EQ(a.channels[c].vertices, b.channels[c].vertices);
+      ASSERT_EQ(a.channels[c].length, b.channels[c].length);
     }
-  for (unsigned v = 0; v < a.n_vertices(); ++v)
-    EXPECT_EQ(a.vertices[v].position, b.vertices[v].position);
 }
 
 TEST(BoxTessellation, HexagonalLatticeGivesRegularHexagons)
