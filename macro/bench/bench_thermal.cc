@@ -98,12 +98,12 @@ namespace
     model.add_observer([&](const ThermalModel<2> &m) {
       const auto values = m.probe_values();
       for (unsigned int i = 0; i < values.size(); ++i)
-        if (crossing[i] < 0. && !previous.empty() && values[i].first <= solidus)
-          crossing[i] = previous_time + (previous[i] - solidus) / (previous[i] - values[i].first) *
+        if (crossing[i] < 0. && !previous.empty() && values[i].temperature <= solidus)
+          crossing[i] = previous_time + (previous[i] - solidus) / (previous[i] - values[i].temperature) *
                                           (m.time() - previous_time);
       previous.clear();
       for (const auto &v : values)
-        previous.push_back(v.first);
+        previous.push_back(v.temperature);
       previous_time = m.time();
     });
     model.run();

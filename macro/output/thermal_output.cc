@@ -25,7 +25,11 @@ namespace hottear::macro
     const auto       &parameters  = model.get_parameters();
     std::string       header      = "time_s";
     for (unsigned int p = 0; p < parameters.output.probe_points.size(); ++p)
-      header += ",probe" + std::to_string(p) + "_T_K,probe" + std::to_string(p) + "_gs";
+      {
+        const std::string probe = ",probe" + std::to_string(p);
+        header += probe + "_T_K" + probe + "_gs" + probe + "_cooling_rate_K_per_s" + probe +
+                  "_gradient_K_per_m" + probe + "_isotherm_velocity_m_per_s";
+      }
     if (!parameters.output.probe_points.empty())
       {
         open_csv("probes.csv", header);
@@ -95,8 +99,10 @@ namespace hottear::macro
         if (probes != nullptr)
           {
             probes->stream << t;
-            for (const auto &[temperature, gs] : probe_values)
-              probes->stream << ',' << temperature << ',' << gs;
+            for (const auto &v : probe_values)
+              probes->stream << ',' << v.temperature << ',' << v.solid_fraction << ','
+                             << v.cooling_rate << ',' << v.thermal_gradient << ','
+                             << v.isotherm_velocity;
             probes->stream << '\n' << std::flush;
           }
         if (front != nullptr)

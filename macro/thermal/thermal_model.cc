@@ -876,27 +876,40 @@ namespace hottear::macro
   }
 
   template <int dim>
-  std::vector<std::pair<double, double>>
+  std::vector<ProbeValue>
   ThermalModel<dim>::probe_values() const
   {
-    std::vector<double> values(2 * probes.size(), 0.);
-    dealii::Vector<double> cell_values(fe.n_dofs_per_cell());
+    constexpr unsigned int n_fields = 5;
+    std::vector<double>    values(n_fields * probes.size(), 0.);
+    const MappingQ1<dim>   mapping;
     for (unsigned int p = 0; p < probes.size(); ++p)
       if (probes[p].found_here)
         {
-          probes[p].cell->get_dof_values(temperature_ghosted, cell_values);
-          double temperature = 0.;
-          for (unsigned int i = 0; i < fe.n_dofs_per_cell(); ++i)
-            temperature += cell_values(i) * fe.shape_value(i, probes[p].reference_point);
-          values[2 * p]     = temperature;
-          values[2 * p + 1] = probes[p].cell->material_id() == material_id::metal ?
-                                path->solid_fraction(temperature) :
-                                0.;
+          const Quadrature<dim> at_point(probes[p].reference_point);
+          FEValues<dim> fe_values(mapping, fe, at_point, update_values | update_gradients);
+          fe_values.reinit(probes[p].cell);
+          std::vector<double>         temperature(1), rate(1);
+          std::vector<Tensor<1, dim>> gradient(1);
+          fe_values.get_function_values(temperature_ghosted, temperature);
+          fe_values.get_function_values(temperature_rate_ghosted, rate);
+          fe_values.get_function_gradients(temperature_ghosted, gradient);
+          const double g        = gradient[0].norm();
+          values[n_fields * p]     = temperature[0];
+          values[n_fields * p + 1] = probes[p].cell->material_id() == material_id::metal ?
+                                       path->solid_fraction(temperature[0]) :
+                                       0.;
+          values[n_fields * p + 2] = -rate[0];
+          values[n_fields * p + 3] = g;
+          values[n_fields * p + 4] = g > 1e-12 ? std::abs(rate[0]) / g : 0.;
         }
     Utilities::MPI::sum(values, communicator, values);
-    std::vector<std::pair<double, double>> result;
+    std::vector<ProbeValue> result(probes.size());
     for (unsigned int p = 0; p < probes.size(); ++p)
-      result.emplace_back(values[2 * p], values[2 * p + 1]);
+      result[p] = {values[n_fields * p],
+                   values[n_fields * p + 1],
+                   values[n_fields * p + 2],
+                   values[n_fields * p + 3],
+                   values[n_fields * p + 4]};
     return result;
   }
 

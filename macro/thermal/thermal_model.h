@@ -38,6 +38,20 @@ namespace hottear::macro
    * setup(), add observers, run(). Observers see the state at t = 0 and at
    * each output time.
    */
+  /** What the model reports at one probe point. */
+  struct ProbeValue
+  {
+    /** K */
+    double temperature = 0.;
+    double solid_fraction = 0.;
+    /** -dT/dt, K/s */
+    double cooling_rate = 0.;
+    /** |grad T|, K/m */
+    double thermal_gradient = 0.;
+    /** |dT/dt| / |grad T|, m/s: speed of the isotherm through the point */
+    double isotherm_velocity = 0.;
+  };
+
   template <int dim>
   class ThermalModel
   {
@@ -136,8 +150,8 @@ namespace hottear::macro
      */
     double
     front_position() const;
-    /** T (K) and g_s at each Output/Probe points entry (same on all ranks). */
-    std::vector<std::pair<double, double>>
+    /** The values at each Output/Probe points entry (same on all ranks; collective). */
+    std::vector<ProbeValue>
     probe_values() const;
     const SolverStatistics &
     statistics() const

@@ -31,7 +31,7 @@ namespace
       h.enthalpy.push_back(m.total_enthalpy());
       h.solid.push_back(m.solid_volume());
       for (const auto &value : m.probe_values())
-        h.probes.push_back(value);
+        h.probes.emplace_back(value.temperature, value.solid_fraction);
     });
     model.run();
     return h;

@@ -293,3 +293,30 @@ namespace
     expect_input_error(p, "both contain id 0");
   }
 } // namespace
+
+namespace
+{
+  /** The Krylov path (CG + AMG) gives the front of the direct solver. */
+  TEST(LinearSolver, CgAmgMatchesDirect)
+  {
+    double front[2];
+    for (unsigned int i = 0; i < 2; ++i)
+      {
+        ThermalParameters p       = hottear::macro::test_scenes::neumann_slab(100, 5.);
+        p.linear_solver.type      = i == 0 ? "direct" : "cg-amg";
+        p.linear_solver.reduction = 1e-10;
+        ThermalModel<2> model(p, MPI_COMM_SELF);
+        model.setup();
+        EXPECT_EQ(model.linear_solver_name(), p.linear_solver.type);
+        model.run();
+        front[i] = model.front_position();
+        if (i == 1)
+          {
+            EXPECT_GT(model.statistics().n_linear_iterations, 0);
+            std::cout << "cg-amg: " << model.statistics().summary() << std::endl;
+          }
+      }
+    // Same to within the time tolerance (the inexact CG solves change the adaptive steps).
+    EXPECT_NEAR(front[1], front[0], 1e-4 * front[0]);
+  }
+} // namespace
