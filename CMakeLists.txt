@@ -37,10 +37,7 @@ add_subdirectory(micro)
 
 if(HOTTEAR_WITH_DEALII)
   find_package(deal.II 9.4 REQUIRED HINTS ${DEAL_II_DIR} $ENV{DEAL_II_DIR})
-  # INTEGRATION-ONLY guard while macro/ is being written in parallel.
-  if(EXISTS ${PROJECT_SOURCE_DIR}/macro/CMakeLists.txt)
-    add_subdirectory(macro)
-  endif()
+  add_subdirectory(macro)
   add_subdirectory(coupling)
 endif()
 

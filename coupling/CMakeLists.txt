@@ -9,14 +9,6 @@ add_library(hottear_coupling
 target_link_libraries(hottear_coupling hottear_micro)
 deal_ii_setup_target(hottear_coupling)
 
-set(HOTTEAR_DRIVER_SOURCES driver/main.cc driver/rve_command.cc)
-# INTEGRATION-ONLY: cast_command.cc is being written in parallel; remove this guard once it lands.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/driver/cast_command.cc)
-  list(APPEND HOTTEAR_DRIVER_SOURCES driver/cast_command.cc)
-endif()
-add_executable(hottear ${HOTTEAR_DRIVER_SOURCES})
-target_link_libraries(hottear hottear_coupling)
-if(TARGET hottear_macro)
-  target_link_libraries(hottear hottear_macro)
-endif()
+add_executable(hottear driver/main.cc driver/rve_command.cc driver/cast_command.cc)
+target_link_libraries(hottear hottear_coupling hottear_macro)
 deal_ii_setup_target(hottear)

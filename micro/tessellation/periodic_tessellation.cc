@@ -32,7 +32,15 @@ namespace hottear::micro::internal
     using FaceBase0   = CGAL::Periodic_2_triangulation_face_base_2<Traits>;
     using FaceBase    = CGAL::Triangulation_face_base_with_info_2<int, Traits, FaceBase0>;
     using Tds         = CGAL::Triangulation_data_structure_2<VertexBase, FaceBase>;
-    using Periodic    = CGAL::Periodic_2_Delaunay_triangulation_2<Traits, Tds>;
+    using PeriodicBase = CGAL::Periodic_2_Delaunay_triangulation_2<Traits, Tds>;
+
+    /** Exposes CGAL's dummy points, which keep the triangulation in one sheet while it grows. */
+    class Periodic : public PeriodicBase
+    {
+    public:
+      using PeriodicBase::PeriodicBase;
+      using PeriodicBase::insert_dummy_points;
+    };
     using CgalPoint   = Periodic::Point;
 
     std::string
@@ -84,18 +92,36 @@ namespace hottear::micro::internal
       points.reserve(n);
       for (unsigned k = 0; k < n; ++k)
         points.emplace_back(CgalPoint(wrapped[k].x(), wrapped[k].y()), k);
-      // Fixed Hilbert order, one by one (see box_tessellation.cc: CGAL's
-      // range insertion shuffles with a global random generator).
+      // As CGAL's range insertion does, start from its dummy points so that
+      // the triangulation stays in one sheet while it grows (inserting into
+      // the 9-sheeted covering is 20x slower), but insert in a fixed Hilbert
+      // order and remove the dummies in a fixed order: CGAL shuffles with a
+      // global random generator and removes them in address order.
       using SortTraits = CGAL::Spatial_sort_traits_adapter_2<
         Kernel, CGAL::First_of_pair_property_map<std::pair<CgalPoint, unsigned>>>;
       CGAL::hilbert_sort(points.begin(), points.end(), SortTraits());
-      Periodic::Vertex_handle hint;
+      std::vector<Periodic::Vertex_handle> dummies = triangulation.insert_dummy_points();
+      Periodic::Vertex_handle hint = dummies.front();
       for (const auto &[point, info] : points)
         {
-          hint = hint == Periodic::Vertex_handle() ? triangulation.insert(point) :
-                                                     triangulation.insert(point, hint->face());
+          const auto n_before = triangulation.number_of_vertices();
+          hint                = triangulation.insert(point, hint->face());
+          if (triangulation.number_of_vertices() == n_before)
+            {
+              // The point was there: a dummy (the nucleus takes its vertex and
+              // the vertex stays), or an earlier nucleus (check_distinct
+              // rules that out; guard anyway).
+              const auto dummy = std::find(dummies.begin(), dummies.end(), hint);
+              if (dummy == dummies.end())
+                throw TessellationError("periodic tessellation: nuclei " +
+                                        std::to_string(hint->info()) + " and " +
+                                        std::to_string(info) + " fall on the same periodic point");
+              dummies.erase(dummy);
+            }
           hint->info() = info;
         }
+      for (const auto &d : dummies)
+        triangulation.remove(d);
     }
     if (triangulation.number_of_vertices() != n)
       throw TessellationError("periodic tessellation: CGAL holds " +

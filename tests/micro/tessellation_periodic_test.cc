@@ -114,3 +114,35 @@ TEST(PeriodicTessellation, NonSquareBoxIsAnError)
             "Periodic_2_Delaunay_triangulation_2): Box width = 0.000939985603 m, Box "
             "height = 0.0006266570687 m.");
 }
+
+TEST(PeriodicTessellation, SameSeedGivesIdenticalTopology)
+{
+  const auto a = tessellate(random_nuclei(300, 5), BoundaryKind::periodic);
+  std::vector<std::vector<double>> clutter;
+  for (unsigned k = 0; k < 200; ++k)
+    clutter.emplace_back(17 + 13 * k, 1.);
+  const auto b = tessellate(random_nuclei(300, 5), BoundaryKind::periodic);
+  ASSERT_EQ(a.n_vertices(), b.n_vertices());
+  for (unsigned v = 0; v < a.n_vertices(); ++v)
+    ASSERT_EQ(a.vertices[v].position, b.vertices[v].position) << "vertex " << v;
+  for (unsigned c = 0; c < a.n_channels(); ++c)
+    {
+      ASSERT_EQ(a.channels[c].grains, b.channels[c].grains);
+      ASSERT_EQ(a.channels[c].vertices, b.channels[c].vertices);
+      ASSERT_EQ(a.channels[c].offset, b.channels[c].offset);
+    }
+}
+
+TEST(PeriodicTessellation, LatticeNucleiOnCgalDummyPoints)
+{
+  // CGAL seeds the periodic triangulation with 12 dummy points at
+  // ((j/3 + i/6) L, i L/4); nuclei of a 12 x 12 lattice through the origin
+  // land exactly on 11 of them and must take over their vertices.
+  Nuclei nuclei = square_lattice(12, 1e-4, false);
+  for (auto &p : nuclei.positions)
+    p -= Point(0.5e-4, 0.5e-4); // nuclei at i a: on the dummy grid (i a = k L / 6 for even i)
+  const auto topology = tessellate(nuclei, BoundaryKind::periodic);
+  expect_valid_geometry(topology);
+  EXPECT_EQ(topology.n_grains(), 144u);
+  EXPECT_EQ(euler_characteristic(topology), 0);
+}

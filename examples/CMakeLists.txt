@@ -1,0 +1,20 @@
+# Every example is run by a test that checks its summary.json (the RVE
+# scenes need the hottear driver, hence deal.II).
+if(HOTTEAR_WITH_DEALII AND HOTTEAR_BUILD_TESTS)
+  set(CHECK ${PROJECT_SOURCE_DIR}/tests/coupling/check_summary.cmake)
+  set(FILES "grains.csv;vertices.csv;channels.csv;boundary_faces.csv;rve.svg;rve.vtu;summary.json;parameters_used.prm")
+  function(hottear_example name expect)
+    add_test(NAME example.${name}
+      COMMAND ${CMAKE_COMMAND} -DHOTTEAR=$<TARGET_FILE:hottear>
+              "-DARGS=rve;${CMAKE_CURRENT_SOURCE_DIR}/${name}.prm" "-DEXPECT=${expect}" "-DFILES=${FILES}"
+              -DOUTDIR=${CMAKE_CURRENT_BINARY_DIR}/${name} -P ${CHECK})
+    set_tests_properties(example.${name} PROPERTIES LABELS coupling)
+  endfunction()
+  hottear_example(rve_box_200
+    "n_grains=200;boundary=box;euler_characteristic=2;n_vertices_of_4plus_grains=0;solid_fraction=0.92=1e-12")
+  hottear_example(rve_periodic_200
+    "n_grains=200;boundary=periodic;euler_characteristic=0;n_boundary_faces=0;n_vertices=400;n_channels=600;solid_fraction=0.92=1e-12")
+  # 137 nuclei: 11 + 10 per row pair...; 6 x 11 + 6 x 10 + 11 = 137.
+  hottear_example(rve_hexagonal
+    "n_grains=137;boundary=box;euler_characteristic=2;solid_fraction=0.95=1e-12")
+endif()
