@@ -44,28 +44,27 @@ namespace hottear::coupling
                 << p.material.liquidus_temperature << " K, solidus "
                 << p.material.solidus_temperature << " K\n"
                 << "*** Time: ARKode DIRK order " << p.time.method_order << ", rtol "
-                << p.time.relative_tolerance << ", atol " << p.time.absolute_tolerance
-                << " K, end " << p.time.end_time << " s, linear solver "
-                << model.linear_solver_name() << "\n";
+                << p.time.relative_tolerance << ", atol " << p.time.absolute_tolerance << " K, end "
+                << p.time.end_time << " s, linear solver " << model.linear_solver_name() << "\n";
     }
 
     template <int dim>
     int
     run_model(const macro::ThermalParameters &parameters,
-              dealii::ParameterHandler       &prm,
-              const CommandLine              &command_line)
+              dealii::ParameterHandler &prm,
+              const CommandLine &command_line)
     {
-      const bool                root = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
+      const bool root = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
       macro::ThermalModel<dim> model(parameters, MPI_COMM_WORLD);
       model.setup();
       if (command_line.validate)
-        {
-          if (root)
-            std::cout << "hottear cast: scene '" << command_line.scene_file << "' is valid ("
-                      << model.get_triangulation().n_global_active_cells() << " cells, "
-                      << model.get_dof_handler().n_dofs() << " unknowns).\n";
-          return 0;
-        }
+      {
+        if (root)
+          std::cout << "hottear cast: scene '" << command_line.scene_file << "' is valid ("
+                    << model.get_triangulation().n_global_active_cells() << " cells, "
+                    << model.get_dof_handler().n_dofs() << " unknowns).\n";
+        return 0;
+      }
       OutputDirectory output(prm.get("Output directory"));
       if (root)
         describe(model, command_line.scene_file);
@@ -73,45 +72,49 @@ namespace hottear::coupling
       macro::ThermalOutput<dim> writer(model,
                                        [&](const std::string &name) { return output.file(name); });
       unsigned int step = 0;
-      model.add_observer([&](const macro::ThermalModel<dim> &m) {
-        writer.write_step(m);
-        const double solid = m.solid_volume();
-        const double front = m.get_parameters().geometry.type == "slab" ? m.front_position() : -1.;
-        const double t_min = m.temperature().min(), t_max = m.temperature().max();
-        if (root)
+      model.add_observer(
+          [&](const macro::ThermalModel<dim> &m)
           {
-            std::cout << std::setprecision(6) << "*** Output step " << step << ": t = " << m.time()
-                      << " s, T in [" << t_min << ", " << t_max << "] K, solid volume " << solid;
-            if (front >= 0.)
-              std::cout << ", front " << front << " m";
-            std::cout << "\n";
-            if (command_line.verbose)
-              std::cout << "    ARKode: " << m.statistics().summary() << "\n";
-          }
-        ++step;
-      });
+            writer.write_step(m);
+            const double solid = m.solid_volume();
+            const double front =
+                m.get_parameters().geometry.type == "slab" ? m.front_position() : -1.;
+            const double t_min = m.temperature().min(), t_max = m.temperature().max();
+            if (root)
+            {
+              std::cout << std::setprecision(6) << "*** Output step " << step
+                        << ": t = " << m.time() << " s, T in [" << t_min << ", " << t_max
+                        << "] K, solid volume " << solid;
+              if (front >= 0.)
+                std::cout << ", front " << front << " m";
+              std::cout << "\n";
+              if (command_line.verbose)
+                std::cout << "    ARKode: " << m.statistics().summary() << "\n";
+            }
+            ++step;
+          });
       model.run();
       writer.finish(model);
       if (root)
-        {
-          micro::AtomicFile used(output.file("parameters_used.prm"));
-          used.stream() << "# Parameters used by hottear cast (scene " << command_line.scene_file
-                        << ")\n"
-                        << parameters_as_prm(prm);
-          used.commit();
-        }
+      {
+        micro::AtomicFile used(output.file("parameters_used.prm"));
+        used.stream() << "# Parameters used by hottear cast (scene " << command_line.scene_file
+                      << ")\n"
+                      << parameters_as_prm(prm);
+        used.commit();
+      }
       output.commit();
       if (root)
-        {
-          std::cout << "*** Done: t = " << model.time() << " s, wall time "
-                    << model.statistics().wall_time << " s\n"
-                    << "    ARKode: " << model.statistics().summary() << "\n"
-                    << "*** Output in " << output.path() << ": " << output.files().size()
-                    << " files (fields.pvd, statistics.csv, energy.csv"
-                    << (parameters.output.probe_points.empty() ? "" : ", probes.csv")
-                    << (parameters.geometry.type == "slab" ? ", front.csv" : "")
-                    << ", parameters_used.prm)\n";
-        }
+      {
+        std::cout << "*** Done: t = " << model.time() << " s, wall time "
+                  << model.statistics().wall_time << " s\n"
+                  << "    ARKode: " << model.statistics().summary() << "\n"
+                  << "*** Output in " << output.path() << ": " << output.files().size()
+                  << " files (fields.pvd, statistics.csv, energy.csv"
+                  << (parameters.output.probe_points.empty() ? "" : ", probes.csv")
+                  << (parameters.geometry.type == "slab" ? ", front.csv" : "")
+                  << ", parameters_used.prm)\n";
+      }
       return 0;
     }
   } // namespace
@@ -119,19 +122,19 @@ namespace hottear::coupling
   int
   run_cast(const std::vector<std::string> &arguments)
   {
-    const CommandLine        command_line = parse_command_line("cast", arguments);
+    const CommandLine command_line = parse_command_line("cast", arguments);
     dealii::ParameterHandler prm;
     declare_cast_parameters(prm);
     if (command_line.print_parameters)
-      {
-        print_parameters(prm, std::cout, command_line.markdown);
-        return 0;
-      }
+    {
+      print_parameters(prm, std::cout, command_line.markdown);
+      return 0;
+    }
     // deal.II's distributed meshes need MPI (also when run without mpirun).
-    int                                      argc    = 1;
-    char                                     name[]  = "hottear";
-    char                                    *args[]  = {name, nullptr};
-    char                                   **argv    = args;
+    int argc     = 1;
+    char name[]  = "hottear";
+    char *args[] = { name, nullptr };
+    char **argv  = args;
     dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
 
     read_scene(prm, command_line);
@@ -141,8 +144,8 @@ namespace hottear::coupling
     auto &mesh_file = parameters.geometry.mesh_file;
     if (!mesh_file.empty() && std::filesystem::path(mesh_file).is_relative())
       mesh_file = (std::filesystem::path(command_line.scene_file).parent_path() / mesh_file)
-                    .lexically_normal()
-                    .string();
+                      .lexically_normal()
+                      .string();
     if (parameters.geometry.dimension == 3)
       return run_model<3>(parameters, prm, command_line);
     return run_model<2>(parameters, prm, command_line);

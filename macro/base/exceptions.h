@@ -13,9 +13,7 @@ namespace hottear::macro
   class InputError : public std::runtime_error
   {
   public:
-    explicit InputError(const std::string &message)
-      : std::runtime_error(message)
-    {}
+    explicit InputError(const std::string &message) : std::runtime_error(message) {}
   };
 
   /**
@@ -26,8 +24,6 @@ namespace hottear::macro
   class SolverError : public std::runtime_error
   {
   public:
-    explicit SolverError(const std::string &message)
-      : std::runtime_error(message)
-    {}
+    explicit SolverError(const std::string &message) : std::runtime_error(message) {}
   };
 } // namespace hottear::macro

@@ -25,5 +25,5 @@ namespace hottear::macro
   template <int dim>
   void
   make_casting_mesh(const ThermalParameters::Geometry &geometry,
-                    dealii::Triangulation<dim>        &triangulation);
+                    dealii::Triangulation<dim> &triangulation);
 } // namespace hottear::macro

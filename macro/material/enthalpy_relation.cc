@@ -5,13 +5,12 @@
 
 namespace hottear::macro
 {
-  EnthalpyRelation::EnthalpyRelation(const double              sensible_capacity,
-                                     const double              latent_capacity,
+  EnthalpyRelation::EnthalpyRelation(const double sensible_capacity,
+                                     const double latent_capacity,
                                      const SolidificationPath *path)
-    : sensible_capacity(sensible_capacity)
-    , latent_capacity(latent_capacity)
-    , path(path)
-  {}
+      : sensible_capacity(sensible_capacity), latent_capacity(latent_capacity), path(path)
+  {
+  }
 
   double
   EnthalpyRelation::solid_fraction(const double temperature) const
@@ -22,8 +21,7 @@ namespace hottear::macro
   double
   EnthalpyRelation::enthalpy(const double temperature) const
   {
-    return sensible_capacity * temperature +
-           latent_capacity * (1. - solid_fraction(temperature));
+    return sensible_capacity * temperature + latent_capacity * (1. - solid_fraction(temperature));
   }
 
   double
@@ -53,26 +51,26 @@ namespace hottear::macro
     double high = std::min(solid_guess, path->liquidus());
     double t    = 0.5 * (low + high);
     for (unsigned int iteration = 0; iteration < 200; ++iteration)
+    {
+      const double residual = enthalpy(t) - enthalpy_value;
+      if (residual > 0.)
+        high = t;
+      else
+        low = t;
+      const double tolerance = 1e-12 * (std::abs(t) + 1.);
+      if (high - low < tolerance)
+        break;
+      double next = t - residual / apparent_capacity(t);
+      // Bisect whenever Newton leaves the bracket or stalls on a kink.
+      if (!(next > low && next < high))
+        next = 0.5 * (low + high);
+      if (std::abs(next - t) < tolerance)
       {
-        const double residual = enthalpy(t) - enthalpy_value;
-        if (residual > 0.)
-          high = t;
-        else
-          low = t;
-        const double tolerance = 1e-12 * (std::abs(t) + 1.);
-        if (high - low < tolerance)
-          break;
-        double next = t - residual / apparent_capacity(t);
-        // Bisect whenever Newton leaves the bracket or stalls on a kink.
-        if (!(next > low && next < high))
-          next = 0.5 * (low + high);
-        if (std::abs(next - t) < tolerance)
-          {
-            t = next;
-            break;
-          }
         t = next;
+        break;
       }
+      t = next;
+    }
     return t;
   }
 } // namespace hottear::macro

@@ -18,8 +18,8 @@ namespace hottear::macro
   {
   public:
     EnthalpyRelation() = default;
-    EnthalpyRelation(const double              sensible_capacity,
-                     const double              latent_capacity,
+    EnthalpyRelation(const double sensible_capacity,
+                     const double latent_capacity,
                      const SolidificationPath *path);
 
     /** e(T), J/m^3. */
@@ -42,8 +42,8 @@ namespace hottear::macro
     solid_fraction(const double temperature) const;
 
   private:
-    double                    sensible_capacity = 1.;
-    double                    latent_capacity   = 0.;
-    const SolidificationPath *path              = nullptr;
+    double sensible_capacity       = 1.;
+    double latent_capacity         = 0.;
+    const SolidificationPath *path = nullptr;
   };
 } // namespace hottear::macro

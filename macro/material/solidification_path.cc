@@ -8,8 +8,9 @@
 namespace hottear::macro
 {
   LinearPath::LinearPath(const double liquidus, const double solidus)
-    : SolidificationPath(liquidus, solidus)
-  {}
+      : SolidificationPath(liquidus, solidus)
+  {
+  }
 
   double
   LinearPath::solid_fraction(const double temperature) const
@@ -29,45 +30,41 @@ namespace hottear::macro
     return -1. / (liquidus_temperature - solidus_temperature);
   }
 
-  BinaryAlloyPath::BinaryAlloyPath(const Rule   rule,
+  BinaryAlloyPath::BinaryAlloyPath(const Rule rule,
                                    const double liquidus,
                                    const double solidus,
                                    const double melting_temperature,
                                    const double partition_coefficient,
                                    const double eutectic_interval)
-    : SolidificationPath(liquidus, solidus)
-    , rule(rule)
-    , melting_temperature(melting_temperature)
-    , partition_coefficient(partition_coefficient)
-    , eutectic_interval(eutectic_interval)
+      : SolidificationPath(liquidus, solidus), rule(rule), melting_temperature(melting_temperature),
+        partition_coefficient(partition_coefficient), eutectic_interval(eutectic_interval)
   {
     const std::string name = (rule == Rule::scheil ? "scheil" : "lever");
     if (!(melting_temperature > liquidus))
-      {
-        std::ostringstream message;
-        message << "Material/Melting temperature = " << melting_temperature
-                << ": the " << name
-                << " path needs the melting temperature of the pure solvent above "
-                   "Material/Liquidus temperature = "
-                << liquidus;
-        throw InputError(message.str());
-      }
+    {
+      std::ostringstream message;
+      message << "Material/Melting temperature = " << melting_temperature << ": the " << name
+              << " path needs the melting temperature of the pure solvent above "
+                 "Material/Liquidus temperature = "
+              << liquidus;
+      throw InputError(message.str());
+    }
     if (!(partition_coefficient > 0. && partition_coefficient < 1.))
-      {
-        std::ostringstream message;
-        message << "Material/Partition coefficient = " << partition_coefficient
-                << ": it must lie in (0, 1) for the " << name << " path";
-        throw InputError(message.str());
-      }
+    {
+      std::ostringstream message;
+      message << "Material/Partition coefficient = " << partition_coefficient
+              << ": it must lie in (0, 1) for the " << name << " path";
+      throw InputError(message.str());
+    }
     if (!(eutectic_interval > 0. && eutectic_interval < liquidus - solidus))
-      {
-        std::ostringstream message;
-        message << "Material/Eutectic interval = " << eutectic_interval
-                << ": it must be positive and below the freezing range "
-                   "Material/Liquidus temperature - Material/Solidus temperature = "
-                << liquidus - solidus << " K";
-        throw InputError(message.str());
-      }
+    {
+      std::ostringstream message;
+      message << "Material/Eutectic interval = " << eutectic_interval
+              << ": it must be positive and below the freezing range "
+                 "Material/Liquidus temperature - Material/Solidus temperature = "
+              << liquidus - solidus << " K";
+      throw InputError(message.str());
+    }
     fraction_at_eutectic_start = rule_fraction(solidus + eutectic_interval);
   }
 
@@ -78,13 +75,13 @@ namespace hottear::macro
       return 0.;
     const double k = partition_coefficient;
     if (rule == Rule::scheil)
-      {
-        const double ratio = (melting_temperature - temperature) /
-                             (melting_temperature - liquidus_temperature);
-        return std::clamp(1. - std::pow(ratio, 1. / (k - 1.)), 0., 1.);
-      }
-    const double fraction = (liquidus_temperature - temperature) /
-                            ((1. - k) * (melting_temperature - temperature));
+    {
+      const double ratio =
+          (melting_temperature - temperature) / (melting_temperature - liquidus_temperature);
+      return std::clamp(1. - std::pow(ratio, 1. / (k - 1.)), 0., 1.);
+    }
+    const double fraction =
+        (liquidus_temperature - temperature) / ((1. - k) * (melting_temperature - temperature));
     return std::clamp(fraction, 0., 1.);
   }
 
@@ -95,11 +92,11 @@ namespace hottear::macro
       return 0.;
     const double k = partition_coefficient;
     if (rule == Rule::scheil)
-      {
-        const double range = melting_temperature - liquidus_temperature;
-        const double ratio = (melting_temperature - temperature) / range;
-        return std::pow(ratio, 1. / (k - 1.) - 1.) / ((k - 1.) * range);
-      }
+    {
+      const double range = melting_temperature - liquidus_temperature;
+      const double ratio = (melting_temperature - temperature) / range;
+      return std::pow(ratio, 1. / (k - 1.) - 1.) / ((k - 1.) * range);
+    }
     const double distance = melting_temperature - temperature;
     return (liquidus_temperature - melting_temperature) / ((1. - k) * distance * distance);
   }
@@ -112,8 +109,8 @@ namespace hottear::macro
       return rule_fraction(temperature);
     if (temperature <= solidus_temperature)
       return 1.;
-    return fraction_at_eutectic_start + (1. - fraction_at_eutectic_start) *
-                                          (eutectic_start - temperature) / eutectic_interval;
+    return fraction_at_eutectic_start +
+           (1. - fraction_at_eutectic_start) * (eutectic_start - temperature) / eutectic_interval;
   }
 
   double
@@ -129,22 +126,22 @@ namespace hottear::macro
 
   std::unique_ptr<SolidificationPath>
   make_solidification_path(const std::string &name,
-                           const double       liquidus,
-                           const double       solidus,
-                           const double       melting_temperature,
-                           const double       partition_coefficient,
-                           const double       eutectic_interval)
+                           const double liquidus,
+                           const double solidus,
+                           const double melting_temperature,
+                           const double partition_coefficient,
+                           const double eutectic_interval)
   {
     if (name == "linear")
       return std::make_unique<LinearPath>(liquidus, solidus);
     if (name == "scheil" || name == "lever")
-      return std::make_unique<BinaryAlloyPath>(
-        name == "scheil" ? BinaryAlloyPath::Rule::scheil : BinaryAlloyPath::Rule::lever,
-        liquidus,
-        solidus,
-        melting_temperature,
-        partition_coefficient,
-        eutectic_interval);
+      return std::make_unique<BinaryAlloyPath>(name == "scheil" ? BinaryAlloyPath::Rule::scheil
+                                                                : BinaryAlloyPath::Rule::lever,
+                                               liquidus,
+                                               solidus,
+                                               melting_temperature,
+                                               partition_coefficient,
+                                               eutectic_interval);
     if (name == "micro")
       throw InputError("Material/Solidification path = micro: not available yet (issue 4: "
                        "micro's solidification model does not exist yet); use linear, "

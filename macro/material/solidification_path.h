@@ -43,9 +43,9 @@ namespace hottear::macro
 
   protected:
     SolidificationPath(const double liquidus, const double solidus)
-      : liquidus_temperature(liquidus)
-      , solidus_temperature(solidus)
-    {}
+        : liquidus_temperature(liquidus), solidus_temperature(solidus)
+    {
+    }
 
     const double liquidus_temperature;
     const double solidus_temperature;
@@ -80,7 +80,7 @@ namespace hottear::macro
     };
 
     /** Throws InputError if the data are inconsistent (see the .cc). */
-    BinaryAlloyPath(const Rule   rule,
+    BinaryAlloyPath(const Rule rule,
                     const double liquidus,
                     const double solidus,
                     const double melting_temperature,
@@ -98,7 +98,7 @@ namespace hottear::macro
     double
     rule_derivative(const double temperature) const;
 
-    const Rule   rule;
+    const Rule rule;
     const double melting_temperature;
     const double partition_coefficient;
     const double eutectic_interval;
@@ -112,9 +112,9 @@ namespace hottear::macro
    */
   std::unique_ptr<SolidificationPath>
   make_solidification_path(const std::string &name,
-                           const double       liquidus,
-                           const double       solidus,
-                           const double       melting_temperature,
-                           const double       partition_coefficient,
-                           const double       eutectic_interval);
+                           const double liquidus,
+                           const double solidus,
+                           const double melting_temperature,
+                           const double partition_coefficient,
+                           const double eutectic_interval);
 } // namespace hottear::macro

@@ -16,48 +16,47 @@ namespace hottear::macro
 
   template <int dim>
   ThermalOutput<dim>::ThermalOutput(const ThermalModel<dim> &model, const FilePath &file_path)
-    : file_path(file_path)
-    , is_root(Utilities::MPI::this_mpi_process(model.get_triangulation().get_communicator()) == 0)
+      : file_path(file_path),
+        is_root(Utilities::MPI::this_mpi_process(model.get_triangulation().get_communicator()) == 0)
   {
     if (!is_root)
       return;
     const std::string energy_unit = dim == 2 ? "J_per_m" : "J";
-    const auto       &parameters  = model.get_parameters();
-    std::string       header      = "time_s";
+    const auto &parameters        = model.get_parameters();
+    std::string header            = "time_s";
     for (unsigned int p = 0; p < parameters.output.probe_points.size(); ++p)
-      {
-        const std::string probe = ",probe" + std::to_string(p);
-        header += probe + "_T_K" + probe + "_gs" + probe + "_cooling_rate_K_per_s" + probe +
-                  "_gradient_K_per_m" + probe + "_isotherm_velocity_m_per_s";
-      }
+    {
+      const std::string probe = ",probe" + std::to_string(p);
+      header += probe + "_T_K" + probe + "_gs" + probe + "_cooling_rate_K_per_s" + probe +
+                "_gradient_K_per_m" + probe + "_isotherm_velocity_m_per_s";
+    }
     if (!parameters.output.probe_points.empty())
-      {
-        open_csv("probes.csv", header);
-        probes = csv_files.back().get();
-      }
+    {
+      open_csv("probes.csv", header);
+      probes = csv_files.back().get();
+    }
     if (parameters.geometry.type == "slab")
-      {
-        open_csv("front.csv", "time_s,front_m");
-        front = csv_files.back().get();
-      }
+    {
+      open_csv("front.csv", "time_s,front_m");
+      front = csv_files.back().get();
+    }
     open_csv("statistics.csv", SolverStatistics::csv_header());
     statistics = csv_files.back().get();
     open_csv("energy.csv",
              "time_s,enthalpy_change_" + energy_unit + ",heat_received_" + energy_unit +
-               ",imbalance_" + energy_unit + ",solid_volume_" + (dim == 2 ? "m2" : "m3"));
+                 ",imbalance_" + energy_unit + ",solid_volume_" + (dim == 2 ? "m2" : "m3"));
     energy = csv_files.back().get();
   }
 
-  template <int dim>
-  ThermalOutput<dim>::~ThermalOutput()
+  template <int dim> ThermalOutput<dim>::~ThermalOutput()
   {
     if (finished)
       return;
     for (auto &file : csv_files)
-      {
-        file->stream.close();
-        std::remove((file->path + ".partial").c_str());
-      }
+    {
+      file->stream.close();
+      std::remove((file->path + ".partial").c_str());
+    }
   }
 
   template <int dim>
@@ -86,67 +85,66 @@ namespace hottear::macro
     const double heat            = model.heat_received();
     const double solid           = model.solid_volume();
     const double front_position  = model.front_position();
-    const auto   probe_values    = model.probe_values();
+    const auto probe_values      = model.probe_values();
     if (model.get_parameters().output.write_fields)
-      {
-        std::ostringstream base;
-        base << "fields-" << std::setw(5) << std::setfill('0') << step;
-        write_fields(model, base.str(), false);
-        pvd_records.emplace_back(t, base.str() + ".pvtu");
-      }
+    {
+      std::ostringstream base;
+      base << "fields-" << std::setw(5) << std::setfill('0') << step;
+      write_fields(model, base.str(), false);
+      pvd_records.emplace_back(t, base.str() + ".pvtu");
+    }
     if (is_root)
+    {
+      if (probes != nullptr)
       {
-        if (probes != nullptr)
-          {
-            probes->stream << t;
-            for (const auto &v : probe_values)
-              probes->stream << ',' << v.temperature << ',' << v.solid_fraction << ','
-                             << v.cooling_rate << ',' << v.thermal_gradient << ','
-                             << v.isotherm_velocity;
-            probes->stream << '\n' << std::flush;
-          }
-        if (front != nullptr)
-          front->stream << t << ',' << front_position << '\n' << std::flush;
-        statistics->stream << model.statistics().csv_row() << '\n' << std::flush;
-        energy->stream << t << ',' << enthalpy_change << ',' << heat << ','
-                       << enthalpy_change - heat << ',' << solid << '\n'
-                       << std::flush;
+        probes->stream << t;
+        for (const auto &v : probe_values)
+          probes->stream << ',' << v.temperature << ',' << v.solid_fraction << ',' << v.cooling_rate
+                         << ',' << v.thermal_gradient << ',' << v.isotherm_velocity;
+        probes->stream << '\n' << std::flush;
       }
+      if (front != nullptr)
+        front->stream << t << ',' << front_position << '\n' << std::flush;
+      statistics->stream << model.statistics().csv_row() << '\n' << std::flush;
+      energy->stream << t << ',' << enthalpy_change << ',' << heat << ',' << enthalpy_change - heat
+                     << ',' << solid << '\n'
+                     << std::flush;
+    }
     ++step;
   }
 
   template <int dim>
   void
   ThermalOutput<dim>::write_fields(const ThermalModel<dim> &model,
-                                   const std::string       &base,
-                                   const bool               final_map)
+                                   const std::string &base,
+                                   const bool final_map)
   {
-    const auto        &dof_handler  = model.get_dof_handler();
-    const auto        &tria         = model.get_triangulation();
-    const MPI_Comm     communicator = tria.get_communicator();
-    const unsigned int rank         = Utilities::MPI::this_mpi_process(communicator);
-    const unsigned int n_ranks      = Utilities::MPI::n_mpi_processes(communicator);
+    const auto &dof_handler     = model.get_dof_handler();
+    const auto &tria            = model.get_triangulation();
+    const MPI_Comm communicator = tria.get_communicator();
+    const unsigned int rank     = Utilities::MPI::this_mpi_process(communicator);
+    const unsigned int n_ranks  = Utilities::MPI::n_mpi_processes(communicator);
 
     // Cell data: thermal gradient and isotherm velocity |dT/dt| / |grad T| at
     // the cell centre; the local solidification time t_solidus - t_liquidus.
     dealii::Vector<float> gradient(tria.n_active_cells()), velocity(tria.n_active_cells()),
-      material(tria.n_active_cells()), subdomain(tria.n_active_cells());
-    const QGauss<dim>         centre(1);
-    FEValues<dim>             fe_values(dof_handler.get_fe(), centre, update_values | update_gradients);
+        material(tria.n_active_cells()), subdomain(tria.n_active_cells());
+    const QGauss<dim> centre(1);
+    FEValues<dim> fe_values(dof_handler.get_fe(), centre, update_values | update_gradients);
     std::vector<Tensor<1, dim>> grad(1);
-    std::vector<double>         rate(1);
+    std::vector<double> rate(1);
     for (const auto &cell : dof_handler.active_cell_iterators())
       if (cell->is_locally_owned())
-        {
-          fe_values.reinit(cell);
-          fe_values.get_function_gradients(model.temperature(), grad);
-          fe_values.get_function_values(model.temperature_rate(), rate);
-          const unsigned int index = cell->active_cell_index();
-          gradient(index)          = grad[0].norm();
-          velocity(index)          = grad[0].norm() > 1e-12 ? std::abs(rate[0]) / grad[0].norm() : 0.;
-          material(index)          = cell->material_id();
-          subdomain(index)         = cell->subdomain_id();
-        }
+      {
+        fe_values.reinit(cell);
+        fe_values.get_function_gradients(model.temperature(), grad);
+        fe_values.get_function_values(model.temperature_rate(), rate);
+        const unsigned int index = cell->active_cell_index();
+        gradient(index)          = grad[0].norm();
+        velocity(index)          = grad[0].norm() > 1e-12 ? std::abs(rate[0]) / grad[0].norm() : 0.;
+        material(index)          = cell->material_id();
+        subdomain(index)         = cell->subdomain_id();
+      }
 
     TrilinosWrappers::MPI::Vector cooling(model.temperature_rate());
     cooling *= -1.;
@@ -155,11 +153,11 @@ namespace hottear::macro
       // Owned entries only, then re-ghost.
       TrilinosWrappers::MPI::Vector owned(dof_handler.locally_owned_dofs(), communicator);
       for (const auto i : dof_handler.locally_owned_dofs())
-        {
-          const double t_l = model.solidification_time(true)(i);
-          const double t_s = model.solidification_time(false)(i);
-          owned(i)         = (t_l >= 0. && t_s >= 0.) ? t_s - t_l : -1.;
-        }
+      {
+        const double t_l = model.solidification_time(true)(i);
+        const double t_s = model.solidification_time(false)(i);
+        owned(i)         = (t_l >= 0. && t_s >= 0.) ? t_s - t_l : -1.;
+      }
       owned.compress(VectorOperation::insert);
       local_time = owned;
     }
@@ -167,13 +165,13 @@ namespace hottear::macro
     DataOut<dim> data_out;
     data_out.attach_dof_handler(dof_handler);
     if (!final_map)
-      {
-        data_out.add_data_vector(model.temperature(), "temperature_K");
-        data_out.add_data_vector(model.solid_fraction(), "solid_fraction");
-        data_out.add_data_vector(cooling, "cooling_rate_K_per_s");
-        data_out.add_data_vector(gradient, "thermal_gradient_K_per_m", DataOut<dim>::type_cell_data);
-        data_out.add_data_vector(velocity, "isotherm_velocity_m_per_s", DataOut<dim>::type_cell_data);
-      }
+    {
+      data_out.add_data_vector(model.temperature(), "temperature_K");
+      data_out.add_data_vector(model.solid_fraction(), "solid_fraction");
+      data_out.add_data_vector(cooling, "cooling_rate_K_per_s");
+      data_out.add_data_vector(gradient, "thermal_gradient_K_per_m", DataOut<dim>::type_cell_data);
+      data_out.add_data_vector(velocity, "isotherm_velocity_m_per_s", DataOut<dim>::type_cell_data);
+    }
     data_out.add_data_vector(model.solidification_time(true), "liquidus_time_s");
     data_out.add_data_vector(model.solidification_time(false), "solidus_time_s");
     data_out.add_data_vector(local_time, "local_solidification_time_s");
@@ -187,19 +185,19 @@ namespace hottear::macro
     const std::string piece = base + "." + std::to_string(rank) + ".vtu";
     {
       const std::string path = file_path(piece);
-      std::ofstream     out(path);
+      std::ofstream out(path);
       if (!out)
         throw InputError("cannot write " + path + " (check the output directory)");
       data_out.write_vtu(out);
     }
     if (rank == 0)
-      {
-        std::vector<std::string> pieces;
-        for (unsigned int r = 0; r < n_ranks; ++r)
-          pieces.push_back(base + "." + std::to_string(r) + ".vtu");
-        std::ofstream out(file_path(base + ".pvtu"));
-        data_out.write_pvtu_record(out, pieces);
-      }
+    {
+      std::vector<std::string> pieces;
+      for (unsigned int r = 0; r < n_ranks; ++r)
+        pieces.push_back(base + "." + std::to_string(r) + ".vtu");
+      std::ofstream out(file_path(base + ".pvtu"));
+      data_out.write_pvtu_record(out, pieces);
+    }
   }
 
   template <int dim>
@@ -208,19 +206,20 @@ namespace hottear::macro
   {
     write_fields(model, "solidification_time", true);
     if (is_root)
+    {
+      if (!pvd_records.empty())
       {
-        if (!pvd_records.empty())
-          {
-            std::ofstream out(file_path("fields.pvd"));
-            DataOutBase::write_pvd_record(out, pvd_records);
-          }
-        for (auto &file : csv_files)
-          {
-            file->stream.close();
-            if (!file->stream || std::rename((file->path + ".partial").c_str(), file->path.c_str()) != 0)
-              throw InputError("cannot write " + file->path + " (check the output directory)");
-          }
+        std::ofstream out(file_path("fields.pvd"));
+        DataOutBase::write_pvd_record(out, pvd_records);
       }
+      for (auto &file : csv_files)
+      {
+        file->stream.close();
+        if (!file->stream ||
+            std::rename((file->path + ".partial").c_str(), file->path.c_str()) != 0)
+          throw InputError("cannot write " + file->path + " (check the output directory)");
+      }
+    }
     finished = true;
   }
 

@@ -27,8 +27,7 @@ namespace hottear::macro
    * the file with its output directory there); it is called on every rank for
    * the files that rank writes.
    */
-  template <int dim>
-  class ThermalOutput
+  template <int dim> class ThermalOutput
   {
   public:
     using FilePath = std::function<std::string(const std::string &file_name)>;
@@ -49,19 +48,19 @@ namespace hottear::macro
 
     struct CsvFile
     {
-      std::string   path;
+      std::string path;
       std::ofstream stream;
     };
     void
     open_csv(const std::string &name, const std::string &header);
 
-    FilePath                                   file_path;
-    bool                                       is_root;
-    bool                                       finished = false;
-    unsigned int                               step     = 0;
-    double                                     initial_enthalpy = 0.;
+    FilePath file_path;
+    bool is_root;
+    bool finished           = false;
+    unsigned int step       = 0;
+    double initial_enthalpy = 0.;
     std::vector<std::pair<double, std::string>> pvd_records;
-    std::vector<std::unique_ptr<CsvFile>>       csv_files;
+    std::vector<std::unique_ptr<CsvFile>> csv_files;
     CsvFile *probes = nullptr, *front = nullptr, *statistics = nullptr, *energy = nullptr;
   };
 } // namespace hottear::macro

@@ -32,9 +32,9 @@ namespace hottear::macro
     out.precision(10);
     out << time << ',' << last_step << ',' << n_steps << ',' << n_step_attempts << ','
         << n_error_test_failures << ',' << n_nonlinear_iterations << ','
-        << n_nonlinear_convergence_failures << ',' << n_rhs_evaluations << ','
-        << n_jacobian_setups << ',' << n_linear_solves << ',' << n_linear_iterations << ','
-        << n_recoverable_failures << ',' << wall_time;
+        << n_nonlinear_convergence_failures << ',' << n_rhs_evaluations << ',' << n_jacobian_setups
+        << ',' << n_linear_solves << ',' << n_linear_iterations << ',' << n_recoverable_failures
+        << ',' << wall_time;
     return out.str();
   }
 } // namespace hottear::macro

@@ -42,7 +42,7 @@ namespace hottear::macro
   struct ProbeValue
   {
     /** K */
-    double temperature = 0.;
+    double temperature    = 0.;
     double solid_fraction = 0.;
     /** -dT/dt, K/s */
     double cooling_rate = 0.;
@@ -52,8 +52,7 @@ namespace hottear::macro
     double isotherm_velocity = 0.;
   };
 
-  template <int dim>
-  class ThermalModel
+  template <int dim> class ThermalModel
   {
   public:
     /** Called on every rank at t = 0 and at each output step. */
@@ -200,18 +199,18 @@ namespace hottear::macro
     failure_report(const std::string &reason) const;
 
     ThermalParameters parameters;
-    MPI_Comm          communicator;
+    MPI_Comm communicator;
 
     dealii::parallel::distributed::Triangulation<dim> triangulation;
-    dealii::FE_Q<dim>                                 fe;
-    dealii::DoFHandler<dim>                           dof_handler;
-    dealii::IndexSet                                  owned_dofs;
-    dealii::IndexSet                                  relevant_dofs;
+    dealii::FE_Q<dim> fe;
+    dealii::DoFHandler<dim> dof_handler;
+    dealii::IndexSet owned_dofs;
+    dealii::IndexSet relevant_dofs;
     /** Owned dofs plus, on the last rank, the heat-received entry n_dofs. */
     dealii::IndexSet owned_state;
-    bool             owns_heat_entry = false;
+    bool owns_heat_entry = false;
 
-    std::unique_ptr<SolidificationPath>    path;
+    std::unique_ptr<SolidificationPath> path;
     std::shared_ptr<dealii::Function<dim>> heat_source;
     std::shared_ptr<dealii::Function<dim>> initial_temperature;
 
@@ -228,42 +227,42 @@ namespace hottear::macro
     Vector robin_load, source_load, heat_flow_derivative;
 
     /** Per owned dof (local index): lumped volume, enthalpy relation, fixed temperature. */
-    std::vector<double>           lumped_volume;
-    std::vector<double>           metal_volume;
-    std::vector<double>           robin_diagonal_local;
+    std::vector<double> lumped_volume;
+    std::vector<double> metal_volume;
+    std::vector<double> robin_diagonal_local;
     std::vector<EnthalpyRelation> enthalpy_relation;
-    std::vector<char>             is_fixed;
-    std::vector<double>           fixed_state;
+    std::vector<char> is_fixed;
+    std::vector<double> fixed_state;
     std::map<dealii::types::boundary_id, double> fixed_temperatures;
-    std::vector<dealii::types::boundary_id>      heat_transfer_ids;
+    std::vector<dealii::types::boundary_id> heat_transfer_ids;
 
     /** Newton data: gamma and dT/dy at the last set-up. */
-    double              newton_gamma = 0.;
+    double newton_gamma = 0.;
     std::vector<double> temperature_slope;
-    std::string         linear_solver_type;
-    dealii::SolverControl                                       direct_control{1, 0.};
-    std::unique_ptr<dealii::TrilinosWrappers::SolverDirect>     direct_solver;
+    std::string linear_solver_type;
+    dealii::SolverControl direct_control{ 1, 0. };
+    std::unique_ptr<dealii::TrilinosWrappers::SolverDirect> direct_solver;
     std::unique_ptr<dealii::TrilinosWrappers::PreconditionAMG> amg;
 
     /** Work vectors on the dof map. */
     mutable Vector work_temperature, work_product, work_rhs, work_solution;
 
     /** Current output state. */
-    double           current_time = 0.;
-    Vector           state_now;
-    Vector           temperature_ghosted, solid_fraction_ghosted, temperature_rate_ghosted;
-    Vector           liquidus_time, solidus_time, liquidus_time_ghosted, solidus_time_ghosted;
-    Vector           previous_solid_fraction;
-    double           previous_time = 0.;
+    double current_time = 0.;
+    Vector state_now;
+    Vector temperature_ghosted, solid_fraction_ghosted, temperature_rate_ghosted;
+    Vector liquidus_time, solidus_time, liquidus_time_ghosted, solidus_time_ghosted;
+    Vector previous_solid_fraction;
+    double previous_time = 0.;
     SolverStatistics solver_statistics;
-    double           wall_start = 0.;
+    double wall_start = 0.;
 
     /** Probes: per point, the owning rank's cell and reference point. */
     struct Probe
     {
-      bool                                                    found_here = false;
+      bool found_here = false;
       typename dealii::DoFHandler<dim>::active_cell_iterator cell;
-      dealii::Point<dim>                                      reference_point;
+      dealii::Point<dim> reference_point;
     };
     std::vector<Probe> probes;
 

@@ -40,7 +40,8 @@ namespace hottear::macro
     parse_ids(const std::string &text)
     {
       std::vector<unsigned int> ids;
-      for (const int id : dealii::Utilities::string_to_int(dealii::Utilities::split_string_list(text)))
+      for (const int id :
+           dealii::Utilities::string_to_int(dealii::Utilities::split_string_list(text)))
         ids.push_back(static_cast<unsigned int>(id));
       return ids;
     }
@@ -51,25 +52,25 @@ namespace hottear::macro
     {
       std::vector<std::vector<double>> points;
       for (const std::string &point : dealii::Utilities::split_string_list(text, ';'))
+      {
+        if (point.empty())
+          continue;
+        std::vector<double> coordinates;
+        for (const std::string &value : dealii::Utilities::split_string_list(point, ','))
         {
-          if (point.empty())
-            continue;
-          std::vector<double> coordinates;
-          for (const std::string &value : dealii::Utilities::split_string_list(point, ','))
-            {
-              try
-                {
-                  coordinates.push_back(dealii::Utilities::string_to_double(value));
-                }
-              catch (...)
-                {
-                  throw InputError("Output/Probe points: \"" + point +
-                                   "\" is not a point; write x,y (or x,y,z) and separate "
-                                   "points by ';'");
-                }
-            }
-          points.push_back(coordinates);
+          try
+          {
+            coordinates.push_back(dealii::Utilities::string_to_double(value));
+          }
+          catch (...)
+          {
+            throw InputError("Output/Probe points: \"" + point +
+                             "\" is not a point; write x,y (or x,y,z) and separate "
+                             "points by ';'");
+          }
         }
+        points.push_back(coordinates);
+      }
       return points;
     }
 
@@ -84,8 +85,7 @@ namespace hottear::macro
     require_non_negative(const std::string &entry, const double value, const std::string &unit)
     {
       if (!(value >= 0.) || !std::isfinite(value))
-        throw InputError(entry + " = " + str(value) + ": it must be non-negative (" + unit +
-                         ")");
+        throw InputError(entry + " = " + str(value) + ": it must be non-negative (" + unit + ")");
     }
   } // namespace
 
@@ -104,8 +104,14 @@ namespace hottear::macro
                         "mould (material id 1) of thickness Mould thickness (boundary id 0 "
                         "the outer mould surface, 1 the feeder top); gmsh: read Mesh file");
       prm.declare_entry("Dimension", "2", Integer(2, 3), "Space dimension");
-      prm.declare_entry("Length", str(d.geometry.length), Double(), "slab: extent along x; casting: bar length (m)");
-      prm.declare_entry("Width", str(d.geometry.width), Double(), "slab: extent along y; casting: bar thickness (m)");
+      prm.declare_entry("Length",
+                        str(d.geometry.length),
+                        Double(),
+                        "slab: extent along x; casting: bar length (m)");
+      prm.declare_entry("Width",
+                        str(d.geometry.width),
+                        Double(),
+                        "slab: extent along y; casting: bar thickness (m)");
       prm.declare_entry("Depth", str(d.geometry.depth), Double(), "3-D only: extent along z (m)");
       prm.declare_entry("Cells along length",
                         std::to_string(d.geometry.cells_along_length),
@@ -121,9 +127,16 @@ namespace hottear::macro
                         std::to_string(d.geometry.global_refinement),
                         Integer(0, 12),
                         "Number of uniform refinements of the generated or imported mesh");
-      prm.declare_entry("Feeder width", str(d.geometry.feeder_width), Double(), "casting: feeder width (m)");
-      prm.declare_entry("Feeder height", str(d.geometry.feeder_height), Double(), "casting: feeder height above the bar (m)");
-      prm.declare_entry("Mould thickness", str(d.geometry.mould_thickness), Double(), "casting: mould wall thickness around the metal (m)");
+      prm.declare_entry(
+          "Feeder width", str(d.geometry.feeder_width), Double(), "casting: feeder width (m)");
+      prm.declare_entry("Feeder height",
+                        str(d.geometry.feeder_height),
+                        Double(),
+                        "casting: feeder height above the bar (m)");
+      prm.declare_entry("Mould thickness",
+                        str(d.geometry.mould_thickness),
+                        Double(),
+                        "casting: mould wall thickness around the metal (m)");
       prm.declare_entry("Mesh file",
                         "",
                         Anything(),
@@ -135,19 +148,36 @@ namespace hottear::macro
     prm.enter_subsection("Material");
     {
       prm.declare_entry("Density", str(d.material.density), Double(), "Alloy density (kg/m^3)");
-      prm.declare_entry("Specific heat", str(d.material.specific_heat), Double(), "Alloy specific heat (J/kg/K)");
-      prm.declare_entry("Thermal conductivity", str(d.material.thermal_conductivity), Double(), "Alloy thermal conductivity (W/m/K)");
-      prm.declare_entry("Latent heat", str(d.material.latent_heat), Double(), "Latent heat of fusion (J/kg); 0 = no phase change");
-      prm.declare_entry("Liquidus temperature", str(d.material.liquidus_temperature), Double(), "Liquidus (K)");
-      prm.declare_entry("Solidus temperature", str(d.material.solidus_temperature), Double(), "Solidus, or eutectic temperature for scheil/lever (K)");
+      prm.declare_entry(
+          "Specific heat", str(d.material.specific_heat), Double(), "Alloy specific heat (J/kg/K)");
+      prm.declare_entry("Thermal conductivity",
+                        str(d.material.thermal_conductivity),
+                        Double(),
+                        "Alloy thermal conductivity (W/m/K)");
+      prm.declare_entry("Latent heat",
+                        str(d.material.latent_heat),
+                        Double(),
+                        "Latent heat of fusion (J/kg); 0 = no phase change");
+      prm.declare_entry(
+          "Liquidus temperature", str(d.material.liquidus_temperature), Double(), "Liquidus (K)");
+      prm.declare_entry("Solidus temperature",
+                        str(d.material.solidus_temperature),
+                        Double(),
+                        "Solidus, or eutectic temperature for scheil/lever (K)");
       prm.declare_entry("Solidification path",
                         d.material.solidification_path,
                         Selection("linear|scheil|lever|micro"),
                         "g_s(T): linear between liquidus and solidus, scheil or lever for a "
                         "binary alloy; micro = micro's solidification model (not available "
                         "yet, issue 4)");
-      prm.declare_entry("Melting temperature", str(d.material.melting_temperature), Double(), "scheil/lever: melting temperature of the pure solvent (K)");
-      prm.declare_entry("Partition coefficient", str(d.material.partition_coefficient), Double(), "scheil/lever: solute partition coefficient k, in (0,1)");
+      prm.declare_entry("Melting temperature",
+                        str(d.material.melting_temperature),
+                        Double(),
+                        "scheil/lever: melting temperature of the pure solvent (K)");
+      prm.declare_entry("Partition coefficient",
+                        str(d.material.partition_coefficient),
+                        Double(),
+                        "scheil/lever: solute partition coefficient k, in (0,1)");
       prm.declare_entry("Eutectic interval",
                         str(d.material.eutectic_interval),
                         Double(),
@@ -159,15 +189,23 @@ namespace hottear::macro
     prm.enter_subsection("Mould");
     {
       prm.declare_entry("Density", str(d.mould.density), Double(), "Mould density (kg/m^3)");
-      prm.declare_entry("Specific heat", str(d.mould.specific_heat), Double(), "Mould specific heat (J/kg/K)");
-      prm.declare_entry("Thermal conductivity", str(d.mould.thermal_conductivity), Double(), "Mould thermal conductivity (W/m/K)");
+      prm.declare_entry(
+          "Specific heat", str(d.mould.specific_heat), Double(), "Mould specific heat (J/kg/K)");
+      prm.declare_entry("Thermal conductivity",
+                        str(d.mould.thermal_conductivity),
+                        Double(),
+                        "Mould thermal conductivity (W/m/K)");
     }
     prm.leave_subsection();
 
     prm.enter_subsection("Initial conditions");
     {
-      prm.declare_entry("Temperature", str(d.initial.temperature), Double(), "Initial metal temperature (K)");
-      prm.declare_entry("Mould temperature", str(d.initial.mould_temperature), Double(), "Initial mould temperature (K)");
+      prm.declare_entry(
+          "Temperature", str(d.initial.temperature), Double(), "Initial metal temperature (K)");
+      prm.declare_entry("Mould temperature",
+                        str(d.initial.mould_temperature),
+                        Double(),
+                        "Initial mould temperature (K)");
     }
     prm.leave_subsection();
 
@@ -178,34 +216,66 @@ namespace hottear::macro
                         Selection("temperature|heat transfer|insulated"),
                         "slab: condition on the left side x = 0 (boundary id 0); heat transfer "
                         "uses Heat transfer coefficient and Ambient temperature");
-      prm.declare_entry("Left temperature", str(d.boundary.left_temperature), Double(), "slab: fixed temperature of the left side (K)");
+      prm.declare_entry("Left temperature",
+                        str(d.boundary.left_temperature),
+                        Double(),
+                        "slab: fixed temperature of the left side (K)");
       prm.declare_entry("Fixed temperature boundary ids",
                         "",
                         List(Integer(0, 255)),
                         "Boundary ids held at Fixed temperature (in addition to the slab's "
                         "left side)");
-      prm.declare_entry("Fixed temperature", str(d.boundary.fixed_temperature), Double(), "Temperature of the fixed-temperature boundary ids (K)");
+      prm.declare_entry("Fixed temperature",
+                        str(d.boundary.fixed_temperature),
+                        Double(),
+                        "Temperature of the fixed-temperature boundary ids (K)");
       prm.declare_entry("Heat transfer boundary ids",
                         "",
                         List(Integer(0, 255)),
                         "Boundary ids losing heat as h (T - T_ambient); default for casting: 0 "
                         "(set it explicitly to override); all other boundaries are insulated");
-      prm.declare_entry("Heat transfer coefficient", str(d.boundary.heat_transfer_coefficient), Double(), "h (W/m^2/K)");
-      prm.declare_entry("Ambient temperature", str(d.boundary.ambient_temperature), Double(), "T_ambient (K)");
+      prm.declare_entry("Heat transfer coefficient",
+                        str(d.boundary.heat_transfer_coefficient),
+                        Double(),
+                        "h (W/m^2/K)");
+      prm.declare_entry(
+          "Ambient temperature", str(d.boundary.ambient_temperature), Double(), "T_ambient (K)");
     }
     prm.leave_subsection();
 
     prm.enter_subsection("Time");
     {
       prm.declare_entry("End time", str(d.time.end_time), Double(), "Simulated time (s)");
-      prm.declare_entry("Output interval", str(d.time.output_interval), Double(), "Time between output steps (s)");
-      prm.declare_entry("Relative tolerance", str(d.time.relative_tolerance), Double(), "ARKode relative tolerance");
-      prm.declare_entry("Absolute tolerance", str(d.time.absolute_tolerance), Double(), "ARKode absolute tolerance on the enthalpy temperature (K)");
-      prm.declare_entry("Method order", std::to_string(d.time.method_order), Integer(2, 5), "Order of ARKode's DIRK method");
-      prm.declare_entry("Initial step", str(d.time.initial_step), Double(), "First time step tried (s)");
-      prm.declare_entry("Fixed step", "0", Double(), "0: adaptive steps; > 0: fixed step size (s), no error control");
-      prm.declare_entry("Maximum steps", std::to_string(d.time.maximum_steps), Integer(1), "Maximum number of time steps per output interval");
-      prm.declare_entry("Maximum nonlinear iterations", std::to_string(d.time.maximum_nonlinear_iterations), Integer(1, 100), "Newton iterations per stage before the step is retried");
+      prm.declare_entry("Output interval",
+                        str(d.time.output_interval),
+                        Double(),
+                        "Time between output steps (s)");
+      prm.declare_entry("Relative tolerance",
+                        str(d.time.relative_tolerance),
+                        Double(),
+                        "ARKode relative tolerance");
+      prm.declare_entry("Absolute tolerance",
+                        str(d.time.absolute_tolerance),
+                        Double(),
+                        "ARKode absolute tolerance on the enthalpy temperature (K)");
+      prm.declare_entry("Method order",
+                        std::to_string(d.time.method_order),
+                        Integer(2, 5),
+                        "Order of ARKode's DIRK method");
+      prm.declare_entry(
+          "Initial step", str(d.time.initial_step), Double(), "First time step tried (s)");
+      prm.declare_entry("Fixed step",
+                        "0",
+                        Double(),
+                        "0: adaptive steps; > 0: fixed step size (s), no error control");
+      prm.declare_entry("Maximum steps",
+                        std::to_string(d.time.maximum_steps),
+                        Integer(1),
+                        "Maximum number of time steps per output interval");
+      prm.declare_entry("Maximum nonlinear iterations",
+                        std::to_string(d.time.maximum_nonlinear_iterations),
+                        Integer(1, 100),
+                        "Newton iterations per stage before the step is retried");
     }
     prm.leave_subsection();
 
@@ -216,8 +286,14 @@ namespace hottear::macro
                         Selection("auto|direct|cg-amg"),
                         "Newton systems: direct (Amesos KLU), cg-amg (CG preconditioned by "
                         "Trilinos ML), auto = direct below Auto threshold unknowns");
-      prm.declare_entry("Auto threshold", std::to_string(d.linear_solver.auto_threshold), Integer(1), "auto: unknowns from which cg-amg is used");
-      prm.declare_entry("Reduction", str(d.linear_solver.reduction), Double(), "cg-amg: relative residual reduction");
+      prm.declare_entry("Auto threshold",
+                        std::to_string(d.linear_solver.auto_threshold),
+                        Integer(1),
+                        "auto: unknowns from which cg-amg is used");
+      prm.declare_entry("Reduction",
+                        str(d.linear_solver.reduction),
+                        Double(),
+                        "cg-amg: relative residual reduction");
     }
     prm.leave_subsection();
 
@@ -285,7 +361,7 @@ namespace hottear::macro
     boundary.ambient_temperature       = prm.get_double("Ambient temperature");
     if (geometry.type == "casting" && boundary.heat_transfer_ids.empty() &&
         boundary.fixed_temperature_ids.empty())
-      boundary.heat_transfer_ids = {0};
+      boundary.heat_transfer_ids = { 0 };
     prm.leave_subsection();
 
     prm.enter_subsection("Time");
@@ -322,15 +398,15 @@ namespace hottear::macro
     if (geometry.dimension == 3)
       require_positive("Geometry/Depth", geometry.depth, "m");
     if (geometry.type == "casting")
-      {
-        require_positive("Geometry/Feeder width", geometry.feeder_width, "m");
-        require_non_negative("Geometry/Feeder height", geometry.feeder_height, "m");
-        require_positive("Geometry/Mould thickness", geometry.mould_thickness, "m");
-        if (geometry.feeder_width > geometry.length)
-          throw InputError("Geometry/Feeder width = " + str(geometry.feeder_width) +
-                           " exceeds Geometry/Length = " + str(geometry.length) +
-                           ": the feeder must sit on the bar");
-      }
+    {
+      require_positive("Geometry/Feeder width", geometry.feeder_width, "m");
+      require_non_negative("Geometry/Feeder height", geometry.feeder_height, "m");
+      require_positive("Geometry/Mould thickness", geometry.mould_thickness, "m");
+      if (geometry.feeder_width > geometry.length)
+        throw InputError("Geometry/Feeder width = " + str(geometry.feeder_width) +
+                         " exceeds Geometry/Length = " + str(geometry.length) +
+                         ": the feeder must sit on the bar");
+    }
     if (geometry.type == "gmsh" && geometry.mesh_file.empty())
       throw InputError("Geometry/Mesh file is empty: Geometry/Type = gmsh needs a .msh file");
 
@@ -339,11 +415,11 @@ namespace hottear::macro
     require_positive("Material/Thermal conductivity", material.thermal_conductivity, "W/m/K");
     require_non_negative("Material/Latent heat", material.latent_heat, "J/kg");
     if (!(material.solidus_temperature < material.liquidus_temperature))
-      throw InputError("Material/Solidus temperature = " + str(material.solidus_temperature) +
-                       " is not below Material/Liquidus temperature = " +
-                       str(material.liquidus_temperature) +
-                       ": the freezing range must be positive (use a small range, e.g. 0.1 K, "
-                       "for a pure metal)");
+      throw InputError(
+          "Material/Solidus temperature = " + str(material.solidus_temperature) +
+          " is not below Material/Liquidus temperature = " + str(material.liquidus_temperature) +
+          ": the freezing range must be positive (use a small range, e.g. 0.1 K, "
+          "for a pure metal)");
     require_positive("Mould/Density", mould.density, "kg/m^3");
     require_positive("Mould/Specific heat", mould.specific_heat, "J/kg/K");
     require_positive("Mould/Thermal conductivity", mould.thermal_conductivity, "W/m/K");
@@ -357,7 +433,7 @@ namespace hottear::macro
                          str(boundary.heat_transfer_ids) + " both contain id " +
                          std::to_string(id) + ": give each boundary one condition");
     if (geometry.type == "slab" && boundary.left_type != "insulated")
-      for (const auto *list : {&boundary.fixed_temperature_ids, &boundary.heat_transfer_ids})
+      for (const auto *list : { &boundary.fixed_temperature_ids, &boundary.heat_transfer_ids })
         if (std::find(list->begin(), list->end(), 0u) != list->end())
           throw InputError("Boundary conditions/Left type = " + boundary.left_type +
                            " already sets the slab's left side (boundary id 0): remove 0 from "
@@ -380,8 +456,8 @@ namespace hottear::macro
 
     for (const auto &point : output.probe_points)
       if (point.size() != geometry.dimension)
-        throw InputError("Output/Probe points: a point has " + std::to_string(point.size()) +
-                         " coordinates but Geometry/Dimension = " +
-                         std::to_string(geometry.dimension));
+        throw InputError(
+            "Output/Probe points: a point has " + std::to_string(point.size()) +
+            " coordinates but Geometry/Dimension = " + std::to_string(geometry.dimension));
   }
 } // namespace hottear::macro

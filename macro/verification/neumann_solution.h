@@ -10,8 +10,8 @@ namespace hottear::macro::verification
    * slab x > 0 of liquid at T_i, whose face x = 0 is held at T_w below the
    * melting temperature T_m from t = 0; solid and liquid share rho, c, k.
    * The front is at X(t) = 2 lambda sqrt(alpha t), where lambda solves
-   *   lambda sqrt(pi) L / c = exp(-lambda^2) [ (T_m - T_w)/erf(lambda) - (T_i - T_m)/erfc(lambda) ].
-   * deal.II-free, header-only.
+   *   lambda sqrt(pi) L / c = exp(-lambda^2) [ (T_m - T_w)/erf(lambda) - (T_i - T_m)/erfc(lambda)
+   * ]. deal.II-free, header-only.
    */
   class NeumannSolution
   {
@@ -23,14 +23,14 @@ namespace hottear::macro::verification
                     const double melting_temperature,
                     const double wall_temperature,
                     const double initial_temperature)
-      : diffusivity(conductivity / (density * specific_heat))
-      , melting(melting_temperature)
-      , wall(wall_temperature)
-      , initial(initial_temperature)
+        : diffusivity(conductivity / (density * specific_heat)), melting(melting_temperature),
+          wall(wall_temperature), initial(initial_temperature)
     {
       const double stefan_ratio = latent_heat / specific_heat;
-      const auto   residual     = [&](const double l) {
-        return std::exp(-l * l) * ((melting - wall) / std::erf(l) - (initial - melting) / std::erfc(l)) -
+      const auto residual       = [&](const double l)
+      {
+        return std::exp(-l * l) *
+                   ((melting - wall) / std::erf(l) - (initial - melting) / std::erfc(l)) -
                l * std::sqrt(M_PI) * stefan_ratio;
       };
       // residual > 0 near 0 and < 0 for large lambda: bisection.
@@ -38,10 +38,10 @@ namespace hottear::macro::verification
       if (!(residual(low) > 0. && residual(high) < 0.))
         throw std::invalid_argument("NeumannSolution: no root (need T_w < T_m < T_i)");
       for (unsigned int i = 0; i < 200; ++i)
-        {
-          const double mid = 0.5 * (low + high);
-          (residual(mid) > 0. ? low : high) = mid;
-        }
+      {
+        const double mid                  = 0.5 * (low + high);
+        (residual(mid) > 0. ? low : high) = mid;
+      }
       lambda = 0.5 * (low + high);
     }
 

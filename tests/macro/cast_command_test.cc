@@ -18,7 +18,7 @@ namespace
 
   struct Result
   {
-    int         exit_code;
+    int exit_code;
     std::string output;
   };
 
@@ -26,13 +26,13 @@ namespace
   hottear(const std::string &arguments)
   {
     const std::string command = std::string(HOTTEAR_EXECUTABLE) + " cast " + arguments + " 2>&1";
-    FILE             *pipe    = popen(command.c_str(), "r");
-    std::string       output;
+    FILE *pipe                = popen(command.c_str(), "r");
+    std::string output;
     std::array<char, 4096> buffer;
     while (fgets(buffer.data(), buffer.size(), pipe) != nullptr)
       output += buffer.data();
     const int status = pclose(pipe);
-    return {WEXITSTATUS(status), output};
+    return { WEXITSTATUS(status), output };
   }
 
   TEST(CastCommand, NeumannSceneFrontMatchesTheClosedForm)
@@ -42,28 +42,36 @@ namespace
     const Result r = hottear(scenes + "/neumann_slab.prm --output " + dir);
     ASSERT_EQ(r.exit_code, 0) << r.output;
     EXPECT_NE(r.output.find("*** Output step 10: t = 10 s"), std::string::npos) << r.output;
-    for (const char *file : {"front.csv", "probes.csv", "statistics.csv", "energy.csv",
-                             "fields.pvd", "fields-00010.pvtu", "solidification_time.pvtu",
-                             "parameters_used.prm"})
+    for (const char *file : { "front.csv",
+                              "probes.csv",
+                              "statistics.csv",
+                              "energy.csv",
+                              "fields.pvd",
+                              "fields-00010.pvtu",
+                              "solidification_time.pvtu",
+                              "parameters_used.prm" })
       EXPECT_TRUE(std::filesystem::exists(dir + "/" + file)) << file;
     for (const auto &entry : std::filesystem::directory_iterator(dir))
       EXPECT_NE(entry.path().extension(), ".partial") << entry.path();
 
-    const hottear::macro::verification::NeumannSolution exact(2700., 1000., 100., 4e5, 900., 300., 950.);
+    const hottear::macro::verification::NeumannSolution exact(
+        2700., 1000., 100., 4e5, 900., 300., 950.);
     std::ifstream front(dir + "/front.csv");
-    std::string   line;
+    std::string line;
     std::getline(front, line);
     EXPECT_EQ(line, "time_s,front_m");
     unsigned int n_rows = 0;
     while (std::getline(front, line))
+    {
+      double t = 0., x = 0.;
+      char comma;
+      std::istringstream(line) >> t >> comma >> x;
+      if (exact.front_position(t) > 0.005)
       {
-        double t = 0., x = 0.;
-        char   comma;
-        std::istringstream(line) >> t >> comma >> x;
-        if (exact.front_position(t) > 0.005)
-          EXPECT_NEAR(x, exact.front_position(t), 0.02 * exact.front_position(t)) << "t = " << t;
-        ++n_rows;
+        EXPECT_NEAR(x, exact.front_position(t), 0.02 * exact.front_position(t)) << "t = " << t;
       }
+      ++n_rows;
+    }
     EXPECT_EQ(n_rows, 11u);
     std::ifstream statistics(dir + "/statistics.csv");
     std::getline(statistics, line);

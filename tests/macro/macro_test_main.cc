@@ -10,9 +10,9 @@ main(int argc, char **argv)
   ::testing::InitGoogleTest(&argc, argv);
   // Only rank 0 reports, so a 2-rank run prints one result.
   if (dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) != 0)
-    {
-      auto &listeners = ::testing::UnitTest::GetInstance()->listeners();
-      delete listeners.Release(listeners.default_result_printer());
-    }
+  {
+    auto &listeners = ::testing::UnitTest::GetInstance()->listeners();
+    delete listeners.Release(listeners.default_result_printer());
+  }
   return RUN_ALL_TESTS();
 }

@@ -18,11 +18,11 @@ namespace
   using namespace hottear::macro;
   using namespace dealii;
 
-  constexpr double side      = 0.1;    // m
-  constexpr double rho_c     = 2.7e6;  // J/m^3/K
-  constexpr double k         = 100.;   // W/m/K
-  constexpr double base      = 600.;   // K
-  constexpr double amplitude = 50.;    // K
+  constexpr double side      = 0.1;             // m
+  constexpr double rho_c     = 2.7e6;           // J/m^3/K
+  constexpr double k         = 100.;            // W/m/K
+  constexpr double base      = 600.;            // K
+  constexpr double amplitude = 50.;             // K
   constexpr double omega     = 2. * M_PI / 10.; // 1/s
 
   /** T = T0 + dT cos(pi x/L) cos(pi y/L) sin(omega t): insulated sides, uniform T at t = 0. */
@@ -101,15 +101,17 @@ namespace
     model.run();
     ExactTemperature exact;
     exact.set_time(model.time());
-    Vector<double>   cellwise(model.get_triangulation().n_active_cells());
-    Vector<double>   solution(model.temperature());
+    Vector<double> cellwise(model.get_triangulation().n_active_cells());
+    Vector<double> solution(model.temperature());
     VectorTools::integrate_difference(
-      model.get_dof_handler(), solution, exact, cellwise, QGauss<2>(3), VectorTools::L2_norm);
-    const double l2 = VectorTools::compute_global_error(model.get_triangulation(), cellwise, VectorTools::L2_norm);
+        model.get_dof_handler(), solution, exact, cellwise, QGauss<2>(3), VectorTools::L2_norm);
+    const double l2 = VectorTools::compute_global_error(
+        model.get_triangulation(), cellwise, VectorTools::L2_norm);
     VectorTools::integrate_difference(
-      model.get_dof_handler(), solution, exact, cellwise, QGauss<2>(3), VectorTools::H1_seminorm);
-    const double h1 = VectorTools::compute_global_error(model.get_triangulation(), cellwise, VectorTools::H1_seminorm);
-    return {l2, h1, solution};
+        model.get_dof_handler(), solution, exact, cellwise, QGauss<2>(3), VectorTools::H1_seminorm);
+    const double h1 = VectorTools::compute_global_error(
+        model.get_triangulation(), cellwise, VectorTools::H1_seminorm);
+    return { l2, h1, solution };
   }
 
   TEST(ManufacturedSolution, SpatialOrdersAreTwoInL2AndOneInH1)
@@ -118,14 +120,14 @@ namespace
     for (unsigned int r = 1; r <= 4; ++r)
       errors.push_back(run(mms_parameters(r, 1e-9)));
     for (unsigned int i = 1; i < errors.size(); ++i)
-      {
-        const double l2_order = std::log2(errors[i - 1].l2 / errors[i].l2);
-        const double h1_order = std::log2(errors[i - 1].h1 / errors[i].h1);
-        std::cout << "cells " << (8 << i) << "^2: L2 " << errors[i].l2 << " (order " << l2_order
-                  << "), H1 " << errors[i].h1 << " (order " << h1_order << ")" << std::endl;
-        EXPECT_NEAR(l2_order, 2., 0.15);
-        EXPECT_NEAR(h1_order, 1., 0.15);
-      }
+    {
+      const double l2_order = std::log2(errors[i - 1].l2 / errors[i].l2);
+      const double h1_order = std::log2(errors[i - 1].h1 / errors[i].h1);
+      std::cout << "cells " << (8 << i) << "^2: L2 " << errors[i].l2 << " (order " << l2_order
+                << "), H1 " << errors[i].h1 << " (order " << h1_order << ")" << std::endl;
+      EXPECT_NEAR(l2_order, 2., 0.15);
+      EXPECT_NEAR(h1_order, 1., 0.15);
+    }
   }
 
   void
@@ -133,22 +135,22 @@ namespace
   {
     const Errors reference = run(mms_parameters(1, 1e-12));
     std::vector<double> errors;
-    for (const double dt : {0.4, 0.2, 0.1, 0.05})
-      {
-        ThermalParameters p = mms_parameters(1, 1e-6);
-        p.time.fixed_step   = dt;
-        p.time.method_order = method_order;
-        Errors e            = run(p);
-        e.nodal -= reference.nodal;
-        errors.push_back(e.nodal.linfty_norm());
-      }
+    for (const double dt : { 0.4, 0.2, 0.1, 0.05 })
+    {
+      ThermalParameters p = mms_parameters(1, 1e-6);
+      p.time.fixed_step   = dt;
+      p.time.method_order = method_order;
+      Errors e            = run(p);
+      e.nodal -= reference.nodal;
+      errors.push_back(e.nodal.linfty_norm());
+    }
     for (unsigned int i = 1; i < errors.size(); ++i)
-      {
-        const double order = std::log2(errors[i - 1] / errors[i]);
-        std::cout << "method order " << method_order << ", dt " << 0.4 / (1 << i) << ": max error "
-                  << errors[i] << " K (order " << order << ")" << std::endl;
-        EXPECT_NEAR(order, double(method_order), 0.3);
-      }
+    {
+      const double order = std::log2(errors[i - 1] / errors[i]);
+      std::cout << "method order " << method_order << ", dt " << 0.4 / (1 << i) << ": max error "
+                << errors[i] << " K (order " << order << ")" << std::endl;
+      EXPECT_NEAR(order, double(method_order), 0.3);
+    }
   }
 
   TEST(ManufacturedSolution, TemporalOrderOfSecondOrderDirkIsTwo)

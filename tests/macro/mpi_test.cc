@@ -14,9 +14,9 @@ namespace
 
   struct History
   {
-    std::vector<double>                    times, enthalpy, solid;
+    std::vector<double> times, enthalpy, solid;
     std::vector<std::pair<double, double>> probes;
-    unsigned int                           n_owned_cells = 0;
+    unsigned int n_owned_cells = 0;
   };
 
   History
@@ -26,13 +26,15 @@ namespace
     model.setup();
     History h;
     h.n_owned_cells = model.get_triangulation().n_locally_owned_active_cells();
-    model.add_observer([&](const ThermalModel<2> &m) {
-      h.times.push_back(m.time());
-      h.enthalpy.push_back(m.total_enthalpy());
-      h.solid.push_back(m.solid_volume());
-      for (const auto &value : m.probe_values())
-        h.probes.emplace_back(value.temperature, value.solid_fraction);
-    });
+    model.add_observer(
+        [&](const ThermalModel<2> &m)
+        {
+          h.times.push_back(m.time());
+          h.enthalpy.push_back(m.total_enthalpy());
+          h.solid.push_back(m.solid_volume());
+          for (const auto &value : m.probe_values())
+            h.probes.emplace_back(value.temperature, value.solid_fraction);
+        });
     model.run();
     return h;
   }
@@ -40,25 +42,27 @@ namespace
   TEST(Parallel, TwoRanksMatchOneRank)
   {
     const unsigned int n_ranks = dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD);
-    ThermalParameters  p       = test_scenes::casting(2, 100.);
+    ThermalParameters p        = test_scenes::casting(2, 100.);
     p.time.relative_tolerance  = 1e-7;
     p.time.absolute_tolerance  = 1e-5;
     const History serial       = run(p, MPI_COMM_SELF);
     const History parallel     = run(p, MPI_COMM_WORLD);
     if (n_ranks > 1)
+    {
       EXPECT_LT(parallel.n_owned_cells, serial.n_owned_cells) << "the mesh is not distributed";
+    }
     ASSERT_EQ(serial.times.size(), parallel.times.size());
     ASSERT_EQ(serial.probes.size(), parallel.probes.size());
     double worst_temperature = 0., worst_solid = 0.;
     for (unsigned int i = 0; i < serial.times.size(); ++i)
-      {
-        EXPECT_DOUBLE_EQ(serial.times[i], parallel.times[i]);
-        EXPECT_NEAR(serial.enthalpy[i], parallel.enthalpy[i], 1e-7 * std::abs(serial.enthalpy[i]));
-        worst_solid = std::max(worst_solid, std::abs(serial.solid[i] - parallel.solid[i]));
-      }
+    {
+      EXPECT_DOUBLE_EQ(serial.times[i], parallel.times[i]);
+      EXPECT_NEAR(serial.enthalpy[i], parallel.enthalpy[i], 1e-7 * std::abs(serial.enthalpy[i]));
+      worst_solid = std::max(worst_solid, std::abs(serial.solid[i] - parallel.solid[i]));
+    }
     for (unsigned int i = 0; i < serial.probes.size(); ++i)
       worst_temperature =
-        std::max(worst_temperature, std::abs(serial.probes[i].first - parallel.probes[i].first));
+          std::max(worst_temperature, std::abs(serial.probes[i].first - parallel.probes[i].first));
     if (dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
       std::cout << n_ranks << " ranks: worst probe temperature difference " << worst_temperature
                 << " K, worst solid volume difference " << worst_solid << " m^2" << std::endl;

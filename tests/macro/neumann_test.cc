@@ -16,33 +16,35 @@ namespace
   exact_for(const ThermalParameters &p)
   {
     const auto &m = p.material;
-    return {m.density,
-            m.specific_heat,
-            m.thermal_conductivity,
-            m.latent_heat,
-            0.5 * (m.liquidus_temperature + m.solidus_temperature),
-            p.boundary.left_temperature,
-            p.initial.temperature};
+    return { m.density,
+             m.specific_heat,
+             m.thermal_conductivity,
+             m.latent_heat,
+             0.5 * (m.liquidus_temperature + m.solidus_temperature),
+             p.boundary.left_temperature,
+             p.initial.temperature };
   }
 
   TEST(Neumann, FrontWithinTwoPercentOnceItHasMovedFiveCells)
   {
     const ThermalParameters p = test_scenes::neumann_slab(100, 10.);
-    const auto              exact = exact_for(p);
-    const double            cell  = p.geometry.length / p.geometry.cells_along_length;
-    ThermalModel<2>         model(p, MPI_COMM_SELF);
+    const auto exact          = exact_for(p);
+    const double cell         = p.geometry.length / p.geometry.cells_along_length;
+    ThermalModel<2> model(p, MPI_COMM_SELF);
     model.setup();
     unsigned int n_checked = 0;
-    double       worst     = 0.;
-    model.add_observer([&](const ThermalModel<2> &m) {
-      const double front = m.front_position();
-      const double x     = exact.front_position(m.time());
-      if (x > 5. * cell)
+    double worst           = 0.;
+    model.add_observer(
+        [&](const ThermalModel<2> &m)
         {
-          worst = std::max(worst, std::abs(front - x) / x);
-          ++n_checked;
-        }
-    });
+          const double front = m.front_position();
+          const double x     = exact.front_position(m.time());
+          if (x > 5. * cell)
+          {
+            worst = std::max(worst, std::abs(front - x) / x);
+            ++n_checked;
+          }
+        });
     model.run();
     std::cout << "lambda = " << exact.front_constant() << ", worst relative front error = " << worst
               << ", " << model.statistics().summary() << std::endl;
@@ -64,14 +66,16 @@ namespace
     model.setup();
     double initial = 0., worst = 0., largest_flow = 0.;
     unsigned int n_steps = 0;
-    model.add_observer([&](const ThermalModel<2> &m) {
-      if (m.time() == 0.)
-        initial = m.total_enthalpy();
-      const double change = m.total_enthalpy() - initial;
-      largest_flow        = std::max(largest_flow, std::abs(m.heat_received()));
-      worst               = std::max(worst, std::abs(change - m.heat_received()));
-      ++n_steps;
-    });
+    model.add_observer(
+        [&](const ThermalModel<2> &m)
+        {
+          if (m.time() == 0.)
+            initial = m.total_enthalpy();
+          const double change = m.total_enthalpy() - initial;
+          largest_flow        = std::max(largest_flow, std::abs(m.heat_received()));
+          worst               = std::max(worst, std::abs(change - m.heat_received()));
+          ++n_steps;
+        });
     model.run();
     std::cout << "largest |heat received| = " << largest_flow << " J/m, worst imbalance = " << worst
               << " J/m (relative " << worst / largest_flow << ")" << std::endl;
@@ -102,33 +106,39 @@ namespace
   TEST(Neumann, ProbeCoolingRateGradientAndIsothermVelocityBehindTheFront)
   {
     ThermalParameters p   = test_scenes::neumann_slab(200, 10.);
-    p.output.probe_points = {{0.005, 0.00025}, {0.01, 0.00025}};
-    const auto   exact    = exact_for(p);
+    p.output.probe_points = { { 0.005, 0.00025 }, { 0.01, 0.00025 } };
+    const auto exact      = exact_for(p);
     const double alpha    = 100. / 2.7e6;
     const double lambda   = exact.front_constant();
     ThermalModel<2> model(p, MPI_COMM_SELF);
     model.setup();
     double worst_t = 0., worst_rate = 0., worst_gradient = 0., worst_velocity = 0.;
     unsigned int n_checked = 0;
-    model.add_observer([&](const ThermalModel<2> &m) {
-      const double t = m.time();
-      if (t < 4.)
-        return;
-      const auto values = m.probe_values();
-      for (unsigned int i = 0; i < values.size(); ++i)
+    model.add_observer(
+        [&](const ThermalModel<2> &m)
         {
-          const double x     = p.output.probe_points[i][0];
-          const double eta   = x / (2. * std::sqrt(alpha * t));
-          const double slope = (900. - 300.) / std::erf(lambda) * 2. / std::sqrt(M_PI) * std::exp(-eta * eta);
-          const double gradient = slope / (2. * std::sqrt(alpha * t));
-          const double rate     = slope * eta / (2. * t);
-          worst_t        = std::max(worst_t, std::abs(values[i].temperature - exact.temperature(x, t)));
-          worst_rate     = std::max(worst_rate, std::abs(values[i].cooling_rate - rate) / rate);
-          worst_gradient = std::max(worst_gradient, std::abs(values[i].thermal_gradient - gradient) / gradient);
-          worst_velocity = std::max(worst_velocity, std::abs(values[i].isotherm_velocity - x / (2. * t)) / (x / (2. * t)));
-          ++n_checked;
-        }
-    });
+          const double t = m.time();
+          if (t < 4.)
+            return;
+          const auto values = m.probe_values();
+          for (unsigned int i = 0; i < values.size(); ++i)
+          {
+            const double x   = p.output.probe_points[i][0];
+            const double eta = x / (2. * std::sqrt(alpha * t));
+            const double slope =
+                (900. - 300.) / std::erf(lambda) * 2. / std::sqrt(M_PI) * std::exp(-eta * eta);
+            const double gradient = slope / (2. * std::sqrt(alpha * t));
+            const double rate     = slope * eta / (2. * t);
+            worst_t = std::max(worst_t, std::abs(values[i].temperature - exact.temperature(x, t)));
+            worst_rate     = std::max(worst_rate, std::abs(values[i].cooling_rate - rate) / rate);
+            worst_gradient = std::max(worst_gradient,
+                                      std::abs(values[i].thermal_gradient - gradient) / gradient);
+            worst_velocity =
+                std::max(worst_velocity,
+                         std::abs(values[i].isotherm_velocity - x / (2. * t)) / (x / (2. * t)));
+            ++n_checked;
+          }
+        });
     model.run();
     std::cout << "worst |T - T_exact| = " << worst_t << " K, relative errors: cooling rate "
               << worst_rate << ", gradient " << worst_gradient << ", isotherm velocity "
@@ -146,15 +156,17 @@ namespace
     ThermalParameters p  = test_scenes::neumann_slab(50, 10.);
     p.geometry.dimension = 3;
     p.geometry.depth     = p.geometry.width;
-    const auto   exact   = exact_for(p);
+    const auto exact     = exact_for(p);
     ThermalModel<3> model(p, MPI_COMM_SELF);
     model.setup();
     double worst = 0.;
-    model.add_observer([&](const ThermalModel<3> &m) {
-      const double x = exact.front_position(m.time());
-      if (x > 5. * p.geometry.length / p.geometry.cells_along_length)
-        worst = std::max(worst, std::abs(m.front_position() - x) / x);
-    });
+    model.add_observer(
+        [&](const ThermalModel<3> &m)
+        {
+          const double x = exact.front_position(m.time());
+          if (x > 5. * p.geometry.length / p.geometry.cells_along_length)
+            worst = std::max(worst, std::abs(m.front_position() - x) / x);
+        });
     model.run();
     std::cout << "3-D: worst relative front error " << worst << std::endl;
     EXPECT_EQ(model.get_triangulation().n_global_active_cells(), 50u);

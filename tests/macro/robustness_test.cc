@@ -22,11 +22,11 @@ namespace
 
   struct Outcome
   {
-    double       worst_front_error = 0.;
-    double       min_temperature = 1e300, max_temperature = -1e300;
-    double       min_solid = 1e300, max_solid = -1e300;
-    double       final_solid_volume = 0.;
-    double       worst_imbalance = 0., largest_heat = 0.;
+    double worst_front_error = 0.;
+    double min_temperature = 1e300, max_temperature = -1e300;
+    double min_solid = 1e300, max_solid = -1e300;
+    double final_solid_volume = 0.;
+    double worst_imbalance = 0., largest_heat = 0.;
     unsigned int n_outputs = 0;
     SolverStatistics statistics;
   };
@@ -39,31 +39,34 @@ namespace
                                               m.specific_heat,
                                               m.thermal_conductivity,
                                               m.latent_heat,
-                                              0.5 * (m.liquidus_temperature + m.solidus_temperature),
+                                              0.5 *
+                                                  (m.liquidus_temperature + m.solidus_temperature),
                                               p.boundary.left_temperature,
                                               p.initial.temperature);
     const double cell = p.geometry.length / p.geometry.cells_along_length;
     ThermalModel<2> model(p, MPI_COMM_SELF);
     model.setup();
     Outcome o;
-    double  initial = 0.;
-    model.add_observer([&](const ThermalModel<2> &mm) {
-      if (mm.time() == 0.)
-        initial = mm.total_enthalpy();
-      o.min_temperature = std::min(o.min_temperature, mm.temperature().min());
-      o.max_temperature = std::max(o.max_temperature, mm.temperature().max());
-      o.min_solid       = std::min(o.min_solid, mm.solid_fraction().min());
-      o.max_solid       = std::max(o.max_solid, mm.solid_fraction().max());
-      o.final_solid_volume = mm.solid_volume();
-      o.largest_heat    = std::max(o.largest_heat, std::abs(mm.heat_received()));
-      o.worst_imbalance = std::max(o.worst_imbalance,
-                                   std::abs(mm.total_enthalpy() - initial - mm.heat_received()));
-      const double x = exact.front_position(mm.time());
-      if (neumann && x > 5. * cell)
-        o.worst_front_error =
-          std::max(o.worst_front_error, std::abs(mm.front_position() - x) / x);
-      ++o.n_outputs;
-    });
+    double initial = 0.;
+    model.add_observer(
+        [&](const ThermalModel<2> &mm)
+        {
+          if (mm.time() == 0.)
+            initial = mm.total_enthalpy();
+          o.min_temperature    = std::min(o.min_temperature, mm.temperature().min());
+          o.max_temperature    = std::max(o.max_temperature, mm.temperature().max());
+          o.min_solid          = std::min(o.min_solid, mm.solid_fraction().min());
+          o.max_solid          = std::max(o.max_solid, mm.solid_fraction().max());
+          o.final_solid_volume = mm.solid_volume();
+          o.largest_heat       = std::max(o.largest_heat, std::abs(mm.heat_received()));
+          o.worst_imbalance    = std::max(
+              o.worst_imbalance, std::abs(mm.total_enthalpy() - initial - mm.heat_received()));
+          const double x = exact.front_position(mm.time());
+          if (neumann && x > 5. * cell)
+            o.worst_front_error =
+                std::max(o.worst_front_error, std::abs(mm.front_position() - x) / x);
+          ++o.n_outputs;
+        });
     model.run();
     o.statistics = model.statistics();
     std::cout << "front error " << o.worst_front_error << ", T in [" << o.min_temperature << ", "
@@ -85,7 +88,7 @@ namespace
 
   TEST(Stiff, FreezingRangeOfHundredthKelvin)
   {
-    ThermalParameters p              = test_scenes::neumann_slab(100, 10.);
+    ThermalParameters p             = test_scenes::neumann_slab(100, 10.);
     p.material.liquidus_temperature = 900.005;
     p.material.solidus_temperature  = 899.995;
     const Outcome o                 = run(p, true);
@@ -96,9 +99,9 @@ namespace
 
   TEST(Stiff, TenTimesTheLatentHeat)
   {
-    ThermalParameters p     = test_scenes::neumann_slab(100, 10.);
+    ThermalParameters p = test_scenes::neumann_slab(100, 10.);
     p.material.latent_heat *= 10.;
-    const Outcome o         = run(p, true);
+    const Outcome o = run(p, true);
     expect_bounded(o, 300., 950.);
     EXPECT_LT(o.worst_front_error, 0.02);
   }
@@ -118,7 +121,7 @@ namespace
   TEST(Stiff, VeryLongEndTimeSolidifiesTheWholeCasting)
   {
     ThermalParameters p = test_scenes::casting(2, 2e5);
-    const Outcome     o = run(p, false);
+    const Outcome o     = run(p, false);
     expect_bounded(o, 300., 950.);
     // Everything solid and close to ambient after 2e5 s (about 55 h).
     EXPECT_DOUBLE_EQ(o.min_solid, 0.);
@@ -129,22 +132,22 @@ namespace
 
   TEST(Stiff, TooFewStepsFailsWithTimeStepAndCounters)
   {
-    ThermalParameters p   = test_scenes::neumann_slab(100, 10.);
-    p.time.maximum_steps  = 5;
+    ThermalParameters p  = test_scenes::neumann_slab(100, 10.);
+    p.time.maximum_steps = 5;
     try
-      {
-        run(p, false);
-        FAIL() << "expected a SolverError";
-      }
+    {
+      run(p, false);
+      FAIL() << "expected a SolverError";
+    }
     catch (const SolverError &error)
-      {
-        const std::string message = error.what();
-        std::cout << message << std::endl;
-        EXPECT_NE(message.find("time integration stopped at t = "), std::string::npos);
-        EXPECT_NE(message.find("last step dt = "), std::string::npos);
-        EXPECT_NE(message.find("steps="), std::string::npos);
-        EXPECT_NE(message.find("mxstep"), std::string::npos);
-      }
+    {
+      const std::string message = error.what();
+      std::cout << message << std::endl;
+      EXPECT_NE(message.find("time integration stopped at t = "), std::string::npos);
+      EXPECT_NE(message.find("last step dt = "), std::string::npos);
+      EXPECT_NE(message.find("steps="), std::string::npos);
+      EXPECT_NE(message.find("mxstep"), std::string::npos);
+    }
   }
 
   // ---------------------------------------------------------------- Gmsh
@@ -154,13 +157,16 @@ namespace
   write_slab_msh(const ThermalParameters &p)
   {
     dealii::Triangulation<2> tria;
-    dealii::GridGenerator::subdivided_hyper_rectangle(
-      tria, {p.geometry.cells_along_length, 1}, {0., 0.}, {p.geometry.length, p.geometry.width}, true);
+    dealii::GridGenerator::subdivided_hyper_rectangle(tria,
+                                                      { p.geometry.cells_along_length, 1 },
+                                                      { 0., 0. },
+                                                      { p.geometry.length, p.geometry.width },
+                                                      true);
     for (const auto &cell : tria.active_cell_iterators())
       cell->set_material_id(1); // Gmsh tag 1 = metal
     const std::string name = "slab_test.msh";
-    std::ofstream     out(name);
-    dealii::GridOut   grid_out;
+    std::ofstream out(name);
+    dealii::GridOut grid_out;
     grid_out.set_flags(dealii::GridOutFlags::Msh(true, false));
     grid_out.write_msh(tria, out);
     return name;
@@ -169,21 +175,21 @@ namespace
   TEST(Gmsh, ImportedSlabGivesTheSameFrontAsTheBuiltInSlab)
   {
     const ThermalParameters slab = test_scenes::neumann_slab(50, 5.);
-    ThermalParameters       gmsh = slab;
+    ThermalParameters gmsh       = slab;
     gmsh.geometry.type           = "gmsh";
     gmsh.geometry.mesh_file      = write_slab_msh(slab);
     // Boundary id 0 is the left side in both meshes; for gmsh it is a fixed-T id.
     gmsh.boundary.left_type             = "insulated";
-    gmsh.boundary.fixed_temperature_ids = {0};
+    gmsh.boundary.fixed_temperature_ids = { 0 };
     gmsh.boundary.fixed_temperature     = slab.boundary.left_temperature;
-    double front[2] = {0., 0.};
+    double front[2]                     = { 0., 0. };
     for (unsigned int i = 0; i < 2; ++i)
-      {
-        ThermalModel<2> model(i == 0 ? slab : gmsh, MPI_COMM_SELF);
-        model.setup();
-        model.run();
-        front[i] = model.front_position();
-      }
+    {
+      ThermalModel<2> model(i == 0 ? slab : gmsh, MPI_COMM_SELF);
+      model.setup();
+      model.run();
+      front[i] = model.front_position();
+    }
     EXPECT_GT(front[0], 0.01);
     EXPECT_NEAR(front[0], front[1], 1e-9);
   }
@@ -194,16 +200,16 @@ namespace
   expect_input_error(const ThermalParameters &p, const std::string &expected)
   {
     try
-      {
-        ThermalModel<2> model(p, MPI_COMM_SELF);
-        model.setup();
-        FAIL() << "expected an InputError containing \"" << expected << "\"";
-      }
+    {
+      ThermalModel<2> model(p, MPI_COMM_SELF);
+      model.setup();
+      FAIL() << "expected an InputError containing \"" << expected << "\"";
+    }
     catch (const InputError &error)
-      {
-        EXPECT_NE(std::string(error.what()).find(expected), std::string::npos)
+    {
+      EXPECT_NE(std::string(error.what()).find(expected), std::string::npos)
           << "message: " << error.what();
-      }
+    }
   }
 
   TEST(BadInput, NonPositiveDensity)
@@ -239,7 +245,8 @@ namespace
     ThermalParameters p             = test_scenes::neumann_slab();
     p.material.solidus_temperature  = 910.;
     p.material.liquidus_temperature = 900.;
-    expect_input_error(p, "Material/Solidus temperature = 910 is not below Material/Liquidus temperature = 900");
+    expect_input_error(
+        p, "Material/Solidus temperature = 910 is not below Material/Liquidus temperature = 900");
   }
 
   TEST(BadInput, MicroPathIsNotAvailableYet)
@@ -268,11 +275,11 @@ namespace
 
   TEST(BadInput, GmshFileWithoutTheNamedBoundaryId)
   {
-    ThermalParameters p            = test_scenes::neumann_slab(50);
-    p.geometry.type                = "gmsh";
-    p.geometry.mesh_file           = write_slab_msh(p);
-    p.boundary.left_type           = "insulated";
-    p.boundary.heat_transfer_ids   = {7};
+    ThermalParameters p          = test_scenes::neumann_slab(50);
+    p.geometry.type              = "gmsh";
+    p.geometry.mesh_file         = write_slab_msh(p);
+    p.boundary.left_type         = "insulated";
+    p.boundary.heat_transfer_ids = { 7 };
     expect_input_error(p,
                        "Boundary conditions/Heat transfer boundary ids contains 7: the mesh in "
                        "Geometry/Mesh file = slab_test.msh has no boundary with id 7");
@@ -281,15 +288,15 @@ namespace
   TEST(BadInput, ProbePointOutsideTheDomain)
   {
     ThermalParameters p   = test_scenes::neumann_slab();
-    p.output.probe_points = {{0.5, 0.0005}};
+    p.output.probe_points = { { 0.5, 0.0005 } };
     expect_input_error(p, "Output/Probe points: the point (0.5 0.0005) is outside the domain");
   }
 
   TEST(BadInput, SameBoundaryInTwoConditions)
   {
     ThermalParameters p              = test_scenes::casting();
-    p.boundary.fixed_temperature_ids = {0};
-    p.boundary.heat_transfer_ids     = {0};
+    p.boundary.fixed_temperature_ids = { 0 };
+    p.boundary.heat_transfer_ids     = { 0 };
     expect_input_error(p, "both contain id 0");
   }
 } // namespace
@@ -301,21 +308,21 @@ namespace
   {
     double front[2];
     for (unsigned int i = 0; i < 2; ++i)
+    {
+      ThermalParameters p       = hottear::macro::test_scenes::neumann_slab(100, 5.);
+      p.linear_solver.type      = i == 0 ? "direct" : "cg-amg";
+      p.linear_solver.reduction = 1e-10;
+      ThermalModel<2> model(p, MPI_COMM_SELF);
+      model.setup();
+      EXPECT_EQ(model.linear_solver_name(), p.linear_solver.type);
+      model.run();
+      front[i] = model.front_position();
+      if (i == 1)
       {
-        ThermalParameters p       = hottear::macro::test_scenes::neumann_slab(100, 5.);
-        p.linear_solver.type      = i == 0 ? "direct" : "cg-amg";
-        p.linear_solver.reduction = 1e-10;
-        ThermalModel<2> model(p, MPI_COMM_SELF);
-        model.setup();
-        EXPECT_EQ(model.linear_solver_name(), p.linear_solver.type);
-        model.run();
-        front[i] = model.front_position();
-        if (i == 1)
-          {
-            EXPECT_GT(model.statistics().n_linear_iterations, 0);
-            std::cout << "cg-amg: " << model.statistics().summary() << std::endl;
-          }
+        EXPECT_GT(model.statistics().n_linear_iterations, 0);
+        std::cout << "cg-amg: " << model.statistics().summary() << std::endl;
       }
+    }
     // Same to within the time tolerance (the inexact CG solves change the adaptive steps).
     EXPECT_NEAR(front[1], front[0], 1e-4 * front[0]);
   }

@@ -12,12 +12,12 @@ namespace hottear::macro::test_scenes
   neumann_slab(const unsigned int cells = 100, const double end_time = 10.)
   {
     ThermalParameters p;
-    p.geometry.type               = "slab";
-    p.geometry.length             = 0.1;
-    p.geometry.width              = 0.1 / cells;
-    p.geometry.cells_along_length = cells;
-    p.material.density            = 2700.;
-    p.material.specific_heat      = 1000.;
+    p.geometry.type                 = "slab";
+    p.geometry.length               = 0.1;
+    p.geometry.width                = 0.1 / cells;
+    p.geometry.cells_along_length   = cells;
+    p.material.density              = 2700.;
+    p.material.specific_heat        = 1000.;
     p.material.thermal_conductivity = 100.;
     p.material.latent_heat          = 4.0e5;
     p.material.liquidus_temperature = 900.05;
@@ -45,20 +45,20 @@ namespace hottear::macro::test_scenes
   casting(const unsigned int cells_across = 2, const double end_time = 20.)
   {
     ThermalParameters p;
-    p.geometry.type               = "casting";
-    p.geometry.cells_across_width = cells_across;
-    p.mould.density               = 1500.;
-    p.mould.specific_heat         = 1000.;
-    p.mould.thermal_conductivity  = 1.;
-    p.initial.temperature         = 950.;
-    p.initial.mould_temperature   = 300.;
-    p.boundary.heat_transfer_ids  = {0};
+    p.geometry.type                      = "casting";
+    p.geometry.cells_across_width        = cells_across;
+    p.mould.density                      = 1500.;
+    p.mould.specific_heat                = 1000.;
+    p.mould.thermal_conductivity         = 1.;
+    p.initial.temperature                = 950.;
+    p.initial.mould_temperature          = 300.;
+    p.boundary.heat_transfer_ids         = { 0 };
     p.boundary.heat_transfer_coefficient = 50.;
     p.boundary.ambient_temperature       = 300.;
     p.time.end_time                      = end_time;
     p.time.output_interval               = end_time / 10.;
     p.output.write_fields                = false;
-    p.output.probe_points                = {{0.05, 0.005}, {0.01, 0.005}, {0.05, 0.025}};
+    p.output.probe_points                = { { 0.05, 0.005 }, { 0.01, 0.005 }, { 0.05, 0.025 } };
     return p;
   }
 } // namespace hottear::macro::test_scenes
