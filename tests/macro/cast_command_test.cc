@@ -128,3 +128,59 @@ namespace
     expect_failure("--set 'Time/Maximum steps=5'", "time integration stopped at t = ");
   }
 } // namespace
+
+namespace
+{
+  std::vector<std::vector<double>>
+  read_csv(const std::string &file, std::string &header)
+  {
+    std::ifstream                    in(file);
+    std::vector<std::vector<double>> rows;
+    std::getline(in, header);
+    std::string line;
+    while (std::getline(in, line))
+      {
+        std::vector<double> row;
+        std::stringstream   fields(line);
+        std::string         field;
+        while (std::getline(fields, field, ','))
+          row.push_back(std::stod(field));
+        rows.push_back(row);
+      }
+    return rows;
+  }
+
+  /**
+   * Regression: the casting scene (Scheil path, mould, heat transfer) against
+   * its stored probes.csv (tests/macro/scenes/casting.reference): temperatures
+   * within 0.05 K and solid fractions within 1e-3, i.e. well above round-off
+   * differences between machines and well below any change of the model.
+   */
+  TEST(CastCommand, CastingSceneMatchesItsReferenceProbes)
+  {
+    const std::string dir = "cast-casting";
+    std::filesystem::remove_all(dir);
+    const Result r = hottear(scenes + "/casting.prm --output " + dir +
+                             " --set 'Time/End time=240' --set 'Time/Output interval=30' --set "
+                             "'Output/Write fields=false'");
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    std::string header, reference_header;
+    const auto  rows      = read_csv(dir + "/probes.csv", header);
+    const auto  reference = read_csv(scenes + "/casting.reference/probes.csv", reference_header);
+    ASSERT_EQ(header, reference_header);
+    ASSERT_EQ(rows.size(), reference.size());
+    for (unsigned int i = 0; i < rows.size(); ++i)
+      {
+        ASSERT_EQ(rows[i].size(), reference[i].size());
+        EXPECT_DOUBLE_EQ(rows[i][0], reference[i][0]);
+        // Columns per probe: T, g_s, cooling rate, gradient, isotherm velocity.
+        for (unsigned int probe = 0; 1 + 5 * probe < rows[i].size(); ++probe)
+          {
+            EXPECT_NEAR(rows[i][1 + 5 * probe], reference[i][1 + 5 * probe], 0.05)
+              << "t = " << rows[i][0] << ", probe " << probe;
+            EXPECT_NEAR(rows[i][2 + 5 * probe], reference[i][2 + 5 * probe], 1e-3)
+              << "t = " << rows[i][0] << ", probe " << probe;
+          }
+      }
+  }
+} // namespace
