@@ -106,8 +106,13 @@ end
       const micro::Nuclei nuclei = make_nuclei(scene);
       if (command_line.validate)
         {
+          // The tessellation is cheap and finds what the entries alone cannot
+          // (a periodic RVE too small for one sheet, nuclei too close).
+          const micro::Topology topology =
+            micro::tessellate(nuclei, scene.boundary, scene.tessellation);
+          micro::uniform_solid_state(topology, scene.solid_fraction);
           std::cout << "hottear " << command_line.command << ": scene '" << origin << "' is valid ("
-                    << nuclei.n_nuclei() << " nuclei).\n";
+                    << nuclei.n_nuclei() << " nuclei, " << topology.n_channels() << " channels).\n";
           return 0;
         }
       OutputDirectory output(scene.output_directory);

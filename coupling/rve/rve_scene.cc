@@ -1,9 +1,10 @@
 #include <deal.II/base/parameter_handler.h>
 
+#include <micro/base/format.h>
+
 #include <coupling/rve/rve_scene.h>
 #include <coupling/scene/scene_io.h>
 
-#include <sstream>
 
 namespace hottear::coupling
 {
@@ -15,13 +16,7 @@ namespace hottear::coupling
     using dealii::Patterns::Integer;
     using dealii::Patterns::Selection;
 
-    std::string
-    format(const double v)
-    {
-      std::ostringstream s;
-      s << v;
-      return s.str();
-    }
+    using micro::format_number;
   } // namespace
 
   void
@@ -108,17 +103,17 @@ namespace hottear::coupling
     // Checks that a pattern cannot express, each naming its entries.
     if (!(result.random_nuclei.mean_grain_diameter > 0))
       fail("Microstructure/Mean grain diameter = " +
-           format(result.random_nuclei.mean_grain_diameter) + ": it must be a positive length (m).");
+           format_number(result.random_nuclei.mean_grain_diameter) + ": it must be a positive length (m).");
     if (result.random_nuclei.minimum_separation >= 1)
       fail("Microstructure/Minimum separation = " +
-           format(result.random_nuclei.minimum_separation) + ": it must lie in [0, 1).");
+           format_number(result.random_nuclei.minimum_separation) + ": it must lie in [0, 1).");
     if (!(result.solid_fraction > 0 && result.solid_fraction < 1))
-      fail("Solidification/Solid fraction = " + format(result.solid_fraction) +
+      fail("Solidification/Solid fraction = " + format_number(result.solid_fraction) +
            ": it must lie in (0, 1).");
     if (!result.nuclei_file.empty() && !(result.box.width > 0 && result.box.height > 0))
       fail("Microstructure/Nuclei file = " + result.nuclei_file +
            " needs Microstructure/Box width and Microstructure/Box height (> 0, m); they are " +
-           format(result.box.width) + " and " + format(result.box.height) + ".");
+           format_number(result.box.width) + " and " + format_number(result.box.height) + ".");
     if (result.nuclei_file.empty() && (result.box.width > 0 || result.box.height > 0))
       fail("Microstructure/Box width and Box height are set but Microstructure/Nuclei file is "
            "not: random nuclei take their box from Number of grains and Mean grain diameter.");

@@ -217,6 +217,16 @@ namespace hottear::coupling
       return lowest;
     }
 
+    /** A '|' would end a Markdown table cell. */
+    std::string
+    escape_bars(const std::string &text)
+    {
+      std::string out;
+      for (const char c : text)
+        out += c == '|' ? std::string("\\|") : std::string(1, c);
+      return out;
+    }
+
     void
     print_tree(const Tree &node, const std::string &path, const bool markdown, std::ostream &out)
     {
@@ -234,8 +244,8 @@ namespace hottear::coupling
               const auto doc   = child->get<std::string>("documentation");
               const auto allowed = child->get<std::string>("pattern_description");
               if (markdown)
-                out << "| `" << name << "` | `" << (value.empty() ? " " : value) << "` | "
-                    << allowed << " | " << doc << " |\n";
+                out << "| `" << name << "` | `" << (value.empty() ? " " : escape_bars(value))
+                    << "` | " << escape_bars(allowed) << " | " << escape_bars(doc) << " |\n";
               else
                 out << path << name << " = " << value << "\n      " << doc
                     << "\n      allowed: " << allowed << "\n";

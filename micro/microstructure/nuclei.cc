@@ -1,4 +1,5 @@
 #include <micro/base/exceptions.h>
+#include <micro/base/format.h>
 #include <micro/base/random.h>
 #include <micro/microstructure/nuclei.h>
 
@@ -11,15 +12,6 @@ namespace hottear::micro
 {
   namespace
   {
-    std::string
-    format_double(const double v)
-    {
-      std::ostringstream s;
-      s.precision(10);
-      s << v;
-      return s.str();
-    }
-
     /** Uniform grid of buckets for the hard-core neighbour search. */
     class HardCoreGrid
     {
@@ -135,10 +127,14 @@ namespace hottear::micro
     if (parameters.n_grains < 1)
       throw InputError("Number of grains = 0: an RVE needs at least 1 grain.");
     if (!(parameters.mean_grain_diameter > 0) || !std::isfinite(parameters.mean_grain_diameter))
-      throw InputError("Mean grain diameter = " + format_double(parameters.mean_grain_diameter) +
+      throw InputError("Mean grain diameter = " + format_number(parameters.mean_grain_diameter) +
                        " m: it must be a positive length.");
+    if (parameters.mean_grain_diameter < 1e-9 || parameters.mean_grain_diameter > 1)
+      throw InputError("Mean grain diameter = " + format_number(parameters.mean_grain_diameter) +
+                       " m: outside [1e-9, 1] m, the lengths the tessellation resolves in double "
+                       "precision (did you give micrometres instead of metres?).");
     if (!(parameters.minimum_separation >= 0) || parameters.minimum_separation >= 1.)
-      throw InputError("Minimum separation = " + format_double(parameters.minimum_separation) +
+      throw InputError("Minimum separation = " + format_number(parameters.minimum_separation) +
                        ": it is a fraction of the mean grain diameter and must lie in [0, 1).");
 
     Nuclei     nuclei;
@@ -170,7 +166,7 @@ namespace hottear::micro
           }
         if (!placed)
           throw InputError("Minimum separation = " +
-                           format_double(parameters.minimum_separation) + ": could not place nucleus " +
+                           format_number(parameters.minimum_separation) + ": could not place nucleus " +
                            std::to_string(k) + " of " + std::to_string(parameters.n_grains) +
                            " after " + std::to_string(max_tries) +
                            " tries; lower the separation.");
@@ -186,9 +182,15 @@ namespace hottear::micro
     const Box &box = nuclei.box;
     if (!(box.width > 0) || !(box.height > 0) || !std::isfinite(box.width) ||
         !std::isfinite(box.height))
-      throw InputError(origin + ": Box width = " + format_double(box.width) +
-                       " m and Box height = " + format_double(box.height) +
+      throw InputError(origin + ": Box width = " + format_number(box.width) +
+                       " m and Box height = " + format_number(box.height) +
                        " m: both must be positive lengths.");
+    for (const double side : {box.width, box.height})
+      if (side < 1e-9 || side > 1e3)
+        throw InputError(origin + ": Box width = " + format_number(box.width) +
+                         " m and Box height = " + format_number(box.height) +
+                         " m: each must lie in [1e-9, 1e3] m, the lengths the tessellation "
+                         "resolves in double precision.");
     if (nuclei.positions.empty())
       throw InputError(origin + ": no nuclei; an RVE needs at least 1 grain.");
     for (unsigned k = 0; k < nuclei.n_nuclei(); ++k)
@@ -196,12 +198,12 @@ namespace hottear::micro
         const Point &p = nuclei.positions[k];
         if (!std::isfinite(p.x()) || !std::isfinite(p.y()))
           throw InputError(origin + ": nucleus " + std::to_string(k) + " has a non-finite position (" +
-                           format_double(p.x()) + ", " + format_double(p.y()) + ").");
+                           format_number(p.x()) + ", " + format_number(p.y()) + ").");
         if (!box.contains(p))
           throw InputError(origin + ": nucleus " + std::to_string(k) + " at (" +
-                           format_double(p.x()) + ", " + format_double(p.y()) +
-                           ") m lies outside the box [0, " + format_double(box.width) + "] x [0, " +
-                           format_double(box.height) + "] m.");
+                           format_number(p.x()) + ", " + format_number(p.y()) +
+                           ") m lies outside the box [0, " + format_number(box.width) + "] x [0, " +
+                           format_number(box.height) + "] m.");
       }
     if (nuclei.orientations.size() != nuclei.positions.size())
       throw InputError(origin + ": " + std::to_string(nuclei.orientations.size()) +

@@ -1,6 +1,7 @@
 #include <micro/base/exceptions.h>
 #include <micro/solid/solid_state.h>
 
+#include <cassert>
 #include <cmath>
 #include <sstream>
 
@@ -36,6 +37,8 @@ namespace hottear::micro
   double
   solid_fraction(const Topology &topology, const SolidState &state)
   {
+    assert(state.channel_solid_fraction.size() == topology.n_channels() &&
+           state.face_solid_fraction.size() == topology.n_boundary_faces());
     double solid = 0;
     for (const auto &t : topology.triangles)
       solid += triangle_area(topology, t) * (t.is_boundary ? state.face_solid_fraction[t.edge] :
@@ -44,9 +47,11 @@ namespace hottear::micro
   }
 
   std::vector<Point>
-  solid_polygon(const Topology &topology, const SolidState &state, const unsigned g)
+  solid_polygon(const Topology &topology, const SolidState &state, const unsigned grain_index)
   {
-    const Grain       &grain = topology.grains[g];
+    assert(state.channel_solid_fraction.size() == topology.n_channels() &&
+           state.face_solid_fraction.size() == topology.n_boundary_faces());
+    const Grain       &grain = topology.grains[grain_index];
     const std::size_t  m     = grain.corners.size();
     std::vector<Point> normals(m);
     std::vector<double> offsets(m);

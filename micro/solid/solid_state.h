@@ -43,5 +43,5 @@ namespace hottear::micro
    * grain's unwrapped frame). Its face lengths close the solid contour.
    */
   std::vector<Point>
-  solid_polygon(const Topology &topology, const SolidState &state, unsigned g);
+  solid_polygon(const Topology &topology, const SolidState &state, unsigned grain);
 } // namespace hottear::micro

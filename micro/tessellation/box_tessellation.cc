@@ -195,7 +195,6 @@ namespace hottear::micro::internal
   {
     const Box     &box = nuclei.box;
     const unsigned n   = nuclei.n_nuclei();
-    check_distinct(nuclei.positions, "nuclei");
 
     const double spacing = std::sqrt(box.area() / n);
     const double tol     = options.edge_tolerance * spacing;
@@ -203,6 +202,7 @@ namespace hottear::micro::internal
     // side up to rounding of the mirrored coordinate.
     const double side_tol = std::max(tol, 64 * std::numeric_limits<double>::epsilon() *
                                             std::max(box.width, box.height));
+    check_distinct(nuclei.positions, side_tol, "nuclei");
 
     Delaunay triangulation;
     // Nuclei in Hilbert order: cells are built in this order so that the
@@ -365,8 +365,10 @@ namespace hottear::micro::internal
           const Side   s = static_cast<Side>(__builtin_ctz(p.sides));
           const double t = (s == Side::left || s == Side::right) ? p.position.y() : p.position.x();
           auto        &on_side = side_vertices[static_cast<unsigned>(s)];
-          const auto   near    = on_side.lower_bound(t - tol);
-          if (near != on_side.end() && near->first <= t + tol)
+          // Within the side tolerance: mirrors across the right and top
+          // sides (2 L - x) are rounded, so one vertex can arrive twice.
+          const auto   near    = on_side.lower_bound(t - side_tol);
+          if (near != on_side.end() && near->first <= t + side_tol)
             return near->second;
           const unsigned created = add_vertex(p.position, p.sides);
           on_side.emplace(t, created);

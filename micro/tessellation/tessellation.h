@@ -40,8 +40,14 @@ namespace hottear::micro
     tessellate_box(const Nuclei &nuclei, const TessellationOptions &options);
     Topology
     tessellate_periodic(const Nuclei &nuclei, const TessellationOptions &options);
-    /** Throws InputError naming the first pair of coincident nuclei. */
+    /**
+     * Throws InputError naming the first pair of nuclei that coincide or lie
+     * within @p tolerance of each other in both coordinates (closer than the
+     * rounding of the mirror images or periodic images can resolve).
+     */
     void
-    check_distinct(const std::vector<Point> &positions, const std::string &origin);
+    check_distinct(const std::vector<Point> &positions,
+                   double                    tolerance,
+                   const std::string        &origin);
   } // namespace internal
 } // namespace hottear::micro

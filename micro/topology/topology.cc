@@ -1,6 +1,7 @@
 #include <micro/base/exceptions.h>
 #include <micro/topology/topology.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -78,6 +79,7 @@ namespace hottear::micro
           fail("channel " + std::to_string(c) + " has length " + std::to_string(channel.length) +
                " and height " + std::to_string(channel.height));
       }
+    std::vector<unsigned> sightings(topology.n_channels(), 0);
     for (unsigned g = 0; g < topology.n_grains(); ++g)
       {
         const auto &grain = topology.grains[g];
@@ -85,9 +87,21 @@ namespace hottear::micro
             grain.corners.size() != grain.vertices.size())
           fail("grain " + std::to_string(g) + " has " + std::to_string(grain.vertices.size()) +
                " corners and " + std::to_string(grain.edges.size()) + " edges");
-        for (std::size_t k = 0; k < grain.edges.size(); ++k)
+        const std::size_t m = grain.edges.size();
+        for (std::size_t k = 0; k < m; ++k)
           {
-            const auto &edge = grain.edges[k];
+            // A corner is its vertex, moved by whole periods for periodic RVEs.
+            const Point  d      = grain.corners[k] - topology.vertices[grain.vertices[k]].position;
+            const double scale  = std::max(topology.box.width, topology.box.height);
+            const Point  period = topology.boundary == BoundaryKind::periodic ?
+                                    Point(std::round(d.x() / topology.box.width) * topology.box.width,
+                                          std::round(d.y() / topology.box.height) * topology.box.height) :
+                                    Point(0, 0);
+            if ((d - period).norm() > 1e-12 * scale)
+              fail("grain " + std::to_string(g) + " has corner " + std::to_string(k) +
+                   " away from its vertex " + std::to_string(grain.vertices[k]));
+            const unsigned u = grain.vertices[k], w = grain.vertices[(k + 1) % m];
+            const auto    &edge = grain.edges[k];
             if (edge.is_boundary)
               {
                 if (edge.index >= topology.n_boundary_faces() ||
@@ -101,16 +115,27 @@ namespace hottear::micro
                   fail("grain " + std::to_string(g) + " lists channel " +
                        std::to_string(edge.index));
                 const auto &channel = topology.channels[edge.index];
-                if (channel.grains[0] != g && channel.grains[1] != g)
+                // Grain a walks its channel from i to j, grain b from j to i.
+                const bool as_a = channel.grains[0] == g && channel.vertices[0] == u &&
+                                  channel.vertices[1] == w;
+                const bool as_b = channel.grains[1] == g && channel.vertices[1] == u &&
+                                  channel.vertices[0] == w;
+                if (!as_a && !as_b)
                   fail("grain " + std::to_string(g) + " lists channel " +
                        std::to_string(edge.index) + " between grains " +
                        std::to_string(channel.grains[0]) + " and " +
-                       std::to_string(channel.grains[1]));
+                       std::to_string(channel.grains[1]) + " with vertices " + std::to_string(u) +
+                       ", " + std::to_string(w) + " that do not match it");
+                ++sightings[edge.index];
               }
           }
         if (!(cell_area(topology, g) > 0))
           fail("grain " + std::to_string(g) + " has a cell of area " +
                std::to_string(cell_area(topology, g)) + " m^2 (corners not counter-clockwise)");
       }
+    for (unsigned c = 0; c < topology.n_channels(); ++c)
+      if (sightings[c] != 2)
+        fail("channel " + std::to_string(c) + " is listed by " + std::to_string(sightings[c]) +
+             " grains instead of 2");
   }
 } // namespace hottear::micro

@@ -164,10 +164,12 @@ namespace hottear::micro
   build_elementary_triangles(Topology &topology);
 
   /**
-   * Checks the invariants of a topology (indices in range, every channel
-   * and face listed by its grains, consistent end points, positive lengths)
-   * and throws TessellationError naming the first grain, channel or vertex
-   * that breaks one.
+   * Checks the invariants of a topology and throws TessellationError naming
+   * the first grain, channel or vertex that breaks one: indices in range;
+   * every channel listed by exactly its two grains, walked i -> j by grain a
+   * and j -> i by grain b; every boundary face listed by its own grain;
+   * every cell corner at its vertex (up to whole periods); positive lengths
+   * and counter-clockwise cells of positive area.
    */
   void
   check_topology(const Topology &topology);

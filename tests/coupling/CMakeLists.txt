@@ -92,3 +92,8 @@ set_tests_properties(coupling.run.validate_only PROPERTIES LABELS coupling)
 add_test(NAME coupling.run.print_parameters COMMAND hottear rve --print-parameters)
 set_tests_properties(coupling.run.print_parameters PROPERTIES LABELS coupling
   PASS_REGULAR_EXPRESSION "Microstructure/Mean grain diameter = 100e-6\n *Mean grain diameter D_av in m")
+
+# docs/scenes.md is generated from the declared parameters and must match them.
+add_test(NAME docs.scenes_up_to_date
+  COMMAND bash -c "diff -u ${PROJECT_SOURCE_DIR}/docs/scenes.md <(${PROJECT_SOURCE_DIR}/docs/generate_scenes.sh $<TARGET_FILE:hottear>) && echo 'docs/scenes.md is up to date'")
+set_tests_properties(docs.scenes_up_to_date PROPERTIES LABELS coupling)

@@ -178,3 +178,101 @@ TEST(Degenerate, EmptyNucleiAndBadBox)
   EXPECT_EQ(message_of<InputError>([&] { tessellate(nuclei, BoundaryKind::box); }),
             "nuclei: Box width = 0 m and Box height = 0.001 m: both must be positive lengths.");
 }
+
+TEST(Degenerate, ZeroEdgeToleranceKeepsLatticesExact)
+{
+  // With no contraction, co-circularity comes from the exact predicate
+  // alone, and vertices on the sides (reached through rounded mirrors across
+  // the right and top sides) must still be shared.
+  TessellationOptions exact;
+  exact.edge_tolerance = 0;
+  {
+    const unsigned n        = 7;
+    const auto     topology = tessellate(square_lattice(n, 1. / 3, true), BoundaryKind::box, exact);
+    expect_valid_geometry(topology);
+    expect_sides_covered(topology);
+    EXPECT_EQ(euler_characteristic(topology), 2);
+    EXPECT_EQ(topology.n_channels(), 2 * (n + 1) * n);
+  }
+  {
+    const auto topology = tessellate(hexagonal_lattice(4, 4, 3.3e-5, false), BoundaryKind::box, exact);
+    expect_valid_geometry(topology);
+    expect_sides_covered(topology);
+    EXPECT_EQ(euler_characteristic(topology), 2);
+  }
+  {
+    const unsigned n        = 7;
+    const auto     topology = tessellate(square_lattice(n, 1e-4, false), BoundaryKind::periodic, exact);
+    expect_valid_geometry(topology);
+    EXPECT_EQ(euler_characteristic(topology), 0);
+    EXPECT_EQ(topology.n_vertices(), n * n);
+    EXPECT_EQ(topology.n_channels(), 2 * n * n);
+  }
+}
+
+TEST(Degenerate, PeriodicContractionKeepsOneVertexPosition)
+{
+  // A large edge tolerance merges many corners of a Poisson RVE; the cells
+  // must still tile the torus exactly, sharing each merged vertex.
+  RandomNucleiParameters p;
+  p.n_grains           = 2000;
+  p.seed               = 3;
+  p.minimum_separation = 0;
+  TessellationOptions coarse;
+  coarse.edge_tolerance = 0.009;
+  const auto topology = tessellate(generate_random_nuclei(p), BoundaryKind::periodic, coarse);
+  // Contracted edges are no longer exact bisectors, so H L / 2 no longer
+  // tiles exactly; the cells themselves must.
+  EXPECT_NEAR(total_cell_area(topology) / topology.box.area(), 1., 1e-12);
+  expect_corners_at_vertices(topology);
+  EXPECT_EQ(euler_characteristic(topology), 0);
+  EXPECT_LT(topology.n_vertices(), 2u * 2000); // some corners did merge
+}
+
+TEST(Degenerate, NearlyCoincidentNucleiAreAnInputError)
+{
+  Nuclei nuclei;
+  nuclei.box          = Box{1, 1};
+  nuclei.positions    = {Point(0.75, 0.5), Point(std::nextafter(0.75, 1.), 0.5), Point(0.2, 0.3)};
+  nuclei.orientations = {0, 0, 0};
+  EXPECT_NE(message_of<InputError>([&] { tessellate(nuclei, BoundaryKind::box); })
+              .find("nuclei 0 and 1 are 1.110223025e-16 m apart, within the rounding tolerance"),
+            std::string::npos);
+}
+
+TEST(Degenerate, CornerNucleusHasAQuarterCell)
+{
+  // Four nuclei on the corners of a square box: each owns the quarter of
+  // the box nearest to it.
+  Nuclei nuclei;
+  nuclei.box          = Box{2e-4, 2e-4};
+  nuclei.positions    = {Point(0, 0), Point(2e-4, 0), Point(0, 2e-4), Point(2e-4, 2e-4)};
+  nuclei.orientations = {0, 0, 0, 0};
+  const auto topology = tessellate(nuclei, BoundaryKind::box);
+  expect_valid_geometry(topology);
+  for (unsigned g = 0; g < 4; ++g)
+    EXPECT_NEAR(cell_area(topology, g), 1e-8, 1e-20);
+  // The centre of the box is a vertex of all four grains.
+  unsigned n_four = 0;
+  for (const auto &v : topology.vertices)
+    n_four += v.n_grains == 4;
+  EXPECT_EQ(n_four, 1u);
+}
+
+TEST(Degenerate, EdgeToleranceOutOfRange)
+{
+  TessellationOptions bad;
+  bad.edge_tolerance = 0.02;
+  EXPECT_EQ(message_of<InputError>(
+              [&] { tessellate(square_lattice(3, 1e-4, false), BoundaryKind::box, bad); }),
+            "Edge tolerance = 0.02: it must lie in [0, 0.01] (fraction of the nucleus spacing).");
+}
+
+TEST(Degenerate, LengthsOutsideDoublePrecisionRange)
+{
+  RandomNucleiParameters p;
+  p.mean_grain_diameter = 1e300;
+  EXPECT_NE(message_of<InputError>([&] { generate_random_nuclei(p); })
+              .find("outside [1e-9, 1] m, the lengths the tessellation resolves"),
+            std::string::npos);
+}

@@ -30,6 +30,30 @@ namespace hottear::micro::testing
   }
 
   /**
+   * Every corner is its vertex (moved by whole periods on a torus): grains
+   * sharing a vertex agree on where it is, so the cells tile the RVE.
+   */
+  inline void
+  expect_corners_at_vertices(const Topology &topology)
+  {
+    const double size = std::sqrt(topology.box.area());
+    for (unsigned g = 0; g < topology.n_grains(); ++g)
+      {
+        const auto &grain = topology.grains[g];
+        for (std::size_t k = 0; k < grain.corners.size(); ++k)
+          {
+            const Point d = grain.corners[k] - topology.vertices[grain.vertices[k]].position;
+            const Point whole(std::round(d.x() / topology.box.width) * topology.box.width,
+                              std::round(d.y() / topology.box.height) * topology.box.height);
+            if (topology.boundary == BoundaryKind::box)
+              ASSERT_EQ(d, Point(0, 0)) << "grain " << g << " corner " << k;
+            else
+              ASSERT_LT((d - whole).norm(), 1e-12 * size) << "grain " << g << " corner " << k;
+          }
+      }
+  }
+
+  /**
    * Cell areas sum to the box area; every channel is a perpendicular
    * bisector seen at the same distance H from both nuclei; the local
    * frame is right-handed; every interior vertex is equidistant from the
@@ -42,6 +66,7 @@ namespace hottear::micro::testing
   {
     const double size = std::sqrt(topology.box.area());
     EXPECT_NEAR(total_cell_area(topology) / topology.box.area(), 1., relative);
+    expect_corners_at_vertices(topology);
 
     double triangles = 0;
     for (const auto &t : topology.triangles)

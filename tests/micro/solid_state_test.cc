@@ -31,6 +31,20 @@ TEST(SolidState, UniformSolidFractionIsTheRveSolidFraction)
     }
 }
 
+TEST(SolidState, NonUniformSolidFractionByHand)
+{
+  // 2 x 2 square lattice of spacing a: 4 channels (8 triangles) and 8
+  // boundary faces (8 triangles), every triangle of area a^2 / 4. With g =
+  // 0.9 on the channels and 0.8 on the faces, g_s = (8 0.9 + 8 0.8) / 16.
+  const auto topology = tessellate(square_lattice(2, 1e-4, false), BoundaryKind::box);
+  ASSERT_EQ(topology.n_channels(), 4u);
+  ASSERT_EQ(topology.n_boundary_faces(), 8u);
+  SolidState state = uniform_solid_state(topology, 0.9);
+  for (auto &g : state.face_solid_fraction)
+    g = 0.8;
+  EXPECT_NEAR(solid_fraction(topology, state), 0.85, 1e-15);
+}
+
 TEST(SolidState, FilmHalfWidthAndInterfaceLength)
 {
   EXPECT_DOUBLE_EQ(half_width(50e-6, 0.81), 50e-6 * 0.1);

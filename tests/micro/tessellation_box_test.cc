@@ -63,6 +63,11 @@ TEST(BoxTessellation, SameSeedGivesIdenticalTopology)
   ASSERT_EQ(a.n_channels(), b.n_channels());
   for (unsigned v = 0; v < a.n_vertices(); ++v)
     ASSERT_EQ(a.vertices[v].position, b.vertices[v].position) << "vertex " << v;
+  for (unsigned g = 0; g < a.n_grains(); ++g)
+    {
+      ASSERT_EQ(a.grains[g].vertices, b.grains[g].vertices);
+      ASSERT_EQ(a.grains[g].corners, b.grains[g].corners);
+    }
   for (unsigned c = 0; c < a.n_channels(); ++c)
     {
       ASSERT_EQ(a.channels[c].grains, b.channels[c].grains);
