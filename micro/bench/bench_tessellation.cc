@@ -9,6 +9,9 @@
 #include <micro/microstructure/nuclei.h>
 #include <micro/tessellation/tessellation.h>
 
+#include <CGAL/Delaunay_triangulation_2.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -61,10 +64,11 @@ main(int argc, char **argv)
     sizes = {1000, 10000, 100000, 1000000};
 
   std::cout << "| N | boundary | nuclei (s) | tessellation + topology (s) | per grain (us) | "
-               "channels | peak RSS (MiB) |\n|---|---|---|---|---|---|---|\n";
+               "CGAL Delaunay alone (s) | ratio | channels | peak RSS (MiB) |\n"
+               "|---|---|---|---|---|---|---|---|---|\n";
   for (const unsigned n : sizes)
     {
-      std::vector<double> t_nuclei, t_tessellation;
+      std::vector<double> t_nuclei, t_tessellation, t_delaunay;
       unsigned            n_channels = 0;
       for (unsigned r = 0; r < repeat; ++r)
         {
@@ -78,13 +82,26 @@ main(int argc, char **argv)
             tessellate(nuclei, periodic ? BoundaryKind::periodic : BoundaryKind::box);
           const auto t2 = Clock::now();
           n_channels    = topology.n_channels();
+          // Reference in the same run: CGAL's own range insertion of the
+          // same points into a plain Delaunay triangulation.
+          {
+            using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+            std::vector<Kernel::Point_2> points;
+            points.reserve(n);
+            for (const auto &q : nuclei.positions)
+              points.emplace_back(q.x(), q.y());
+            const auto                              t3 = Clock::now();
+            CGAL::Delaunay_triangulation_2<Kernel> dt(points.begin(), points.end());
+            t_delaunay.push_back(std::chrono::duration<double>(Clock::now() - t3).count());
+          }
           t_nuclei.push_back(std::chrono::duration<double>(t1 - t0).count());
           t_tessellation.push_back(std::chrono::duration<double>(t2 - t1).count());
         }
       const double t = median(t_tessellation);
-      std::printf("| %u | %s | %.3f | %.3f | %.2f | %u | %.0f |\n", n,
-                  periodic ? "periodic" : "box", median(t_nuclei), t, 1e6 * t / n, n_channels,
-                  peak_memory_mib());
+      const double d = median(t_delaunay);
+      std::printf("| %u | %s | %.3f | %.3f | %.2f | %.3f | %.1f | %u | %.0f |\n", n,
+                  periodic ? "periodic" : "box", median(t_nuclei), t, 1e6 * t / n, d, t / d,
+                  n_channels, peak_memory_mib());
       std::fflush(stdout);
     }
   return 0;
