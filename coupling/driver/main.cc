@@ -25,34 +25,34 @@ main(int argc, char **argv)
 {
   using namespace hottear;
   if (argc < 2)
-    {
-      print_usage(std::cerr);
-      return 2;
-    }
-  const std::string              command = argv[1];
+  {
+    print_usage(std::cerr);
+    return 2;
+  }
+  const std::string command = argv[1];
   const std::vector<std::string> arguments(argv + 2, argv + argc);
   try
+  {
+    if (command == "rve")
+      return coupling::run_rve(arguments);
+    if (command == "cast")
+      return coupling::run_cast(arguments);
+    if (command == "demo")
+      return coupling::run_demo(arguments);
+    if (command == "help" || command == "--help" || command == "-h")
     {
-      if (command == "rve")
-        return coupling::run_rve(arguments);
-      if (command == "cast")
-        return coupling::run_cast(arguments);
-      if (command == "demo")
-        return coupling::run_demo(arguments);
-      if (command == "help" || command == "--help" || command == "-h")
-        {
-          print_usage(std::cout);
-          return 0;
-        }
-      std::cerr << "hottear: unknown command '" << command << "'.\n";
-      print_usage(std::cerr);
-      return 2;
+      print_usage(std::cout);
+      return 0;
     }
+    std::cerr << "hottear: unknown command '" << command << "'.\n";
+    print_usage(std::cerr);
+    return 2;
+  }
   catch (const std::exception &e)
-    {
-      // Scene, input and tessellation errors carry their own message;
-      // deal.II's are reduced to their "Additional information".
-      std::cerr << "hottear " << command << ": error: " << coupling::deal_ii_message(e) << "\n";
-    }
+  {
+    // Scene, input and tessellation errors carry their own message;
+    // deal.II's are reduced to their "Additional information".
+    std::cerr << "hottear " << command << ": error: " << coupling::deal_ii_message(e) << "\n";
+  }
   return 1;
 }

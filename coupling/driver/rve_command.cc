@@ -25,7 +25,8 @@ namespace hottear::coupling
   namespace
   {
     /** The embedded default of `hottear demo`: the source paper's 200-grain RVE at gs = 0.92. */
-    const char *const demo_scene = R"(# hottear demo: 200-grain RVE, D_av = 100 um, uniform gs = 0.92
+    const char *const demo_scene =
+        R"(# hottear demo: 200-grain RVE, D_av = 100 um, uniform gs = 0.92
 set Output directory = demo-output
 subsection Microstructure
   set Number of grains    = 200
@@ -59,18 +60,18 @@ end
     }
 
     void
-    write_summary(const micro::Topology   &topology,
+    write_summary(const micro::Topology &topology,
                   const micro::SolidState &state,
-                  const RveScene          &scene,
-                  const double             tessellation_s,
-                  const std::string       &file_name)
+                  const RveScene &scene,
+                  const double tessellation_s,
+                  const std::string &file_name)
     {
       unsigned n_multiple = 0;
       for (const auto &v : topology.vertices)
         if (v.sides == 0 && v.n_grains > 3)
           ++n_multiple;
       micro::AtomicFile file(file_name);
-      auto             &out = file.stream();
+      auto &out = file.stream();
       out.precision(15);
       out << "{\n"
           << "  \"n_grains\": " << topology.n_grains() << ",\n"
@@ -91,30 +92,32 @@ end
     }
 
     int
-    run_scene(dealii::ParameterHandler &prm, const CommandLine &command_line, const std::string &origin)
+    run_scene(dealii::ParameterHandler &prm,
+              const CommandLine &command_line,
+              const std::string &origin)
     {
       const auto start = Clock::now();
-      RveScene   scene = parse_rve_scene(prm, origin);
+      RveScene scene   = parse_rve_scene(prm, origin);
       // A relative nuclei file is relative to the scene file, as a user reads it.
       if (!scene.nuclei_file.empty() && !command_line.scene_file.empty() &&
           std::filesystem::path(scene.nuclei_file).is_relative())
         scene.nuclei_file =
-          (std::filesystem::path(command_line.scene_file).parent_path() / scene.nuclei_file)
-            .lexically_normal()
-            .string();
+            (std::filesystem::path(command_line.scene_file).parent_path() / scene.nuclei_file)
+                .lexically_normal()
+                .string();
       // Fail on bad nuclei before creating anything.
       const micro::Nuclei nuclei = make_nuclei(scene);
       if (command_line.validate)
-        {
-          // The tessellation is cheap and finds what the entries alone cannot
-          // (a periodic RVE too small for one sheet, nuclei too close).
-          const micro::Topology topology =
+      {
+        // The tessellation is cheap and finds what the entries alone cannot
+        // (a periodic RVE too small for one sheet, nuclei too close).
+        const micro::Topology topology =
             micro::tessellate(nuclei, scene.boundary, scene.tessellation);
-          micro::uniform_solid_state(topology, scene.solid_fraction);
-          std::cout << "hottear " << command_line.command << ": scene '" << origin << "' is valid ("
-                    << nuclei.n_nuclei() << " nuclei, " << topology.n_channels() << " channels).\n";
-          return 0;
-        }
+        micro::uniform_solid_state(topology, scene.solid_fraction);
+        std::cout << "hottear " << command_line.command << ": scene '" << origin << "' is valid ("
+                  << nuclei.n_nuclei() << " nuclei, " << topology.n_channels() << " channels).\n";
+        return 0;
+      }
       OutputDirectory output(scene.output_directory);
 
       std::cout << "hottear " << command_line.command << ": scene " << origin << "\n";
@@ -122,13 +125,13 @@ end
       std::cout << "*** Microstructure: " << nuclei.n_nuclei() << " nuclei, box "
                 << nuclei.box.width << " x " << nuclei.box.height << " m, boundary "
                 << (scene.boundary == micro::BoundaryKind::box ? "box" : "periodic") << "\n";
-      const auto            t_tessellation = Clock::now();
-      const micro::Topology topology = micro::tessellate(nuclei, scene.boundary, scene.tessellation);
-      const double          tessellation_s = seconds_since(t_tessellation);
+      const auto t_tessellation = Clock::now();
+      const micro::Topology topology =
+          micro::tessellate(nuclei, scene.boundary, scene.tessellation);
+      const double tessellation_s = seconds_since(t_tessellation);
       std::cout << "    tessellation: " << topology.n_vertices() << " vertices, "
                 << topology.n_channels() << " channels, " << topology.n_boundary_faces()
-                << " boundary faces, V - E + F = " << micro::euler_characteristic(topology)
-                << "\n";
+                << " boundary faces, V - E + F = " << micro::euler_characteristic(topology) << "\n";
 
       const micro::SolidState state = micro::uniform_solid_state(topology, scene.solid_fraction);
       std::cout << "*** Solid: " << scene.model << ", RVE solid fraction "
@@ -140,15 +143,15 @@ end
       micro::write_channels_csv(topology, state, output.file("channels.csv"));
       micro::write_boundary_faces_csv(topology, output.file("boundary_faces.csv"));
       if (scene.pictures)
-        {
-          micro::SvgOptions options;
-          options.label_grains = scene.label_grains;
-          const std::string svg = output.file("rve.svg");
-          micro::write_svg(topology, state, svg, options);
-          const std::string png = output.file("rve.png");
-          try_png(svg, png);
-          micro::write_vtu(topology, state, output.file("rve.vtu"));
-        }
+      {
+        micro::SvgOptions options;
+        options.label_grains  = scene.label_grains;
+        const std::string svg = output.file("rve.svg");
+        micro::write_svg(topology, state, svg, options);
+        const std::string png = output.file("rve.png");
+        try_png(svg, png);
+        micro::write_vtu(topology, state, output.file("rve.vtu"));
+      }
       write_summary(topology, state, scene, tessellation_s, output.file("summary.json"));
       {
         micro::AtomicFile used(output.file("parameters_used.prm"));
@@ -174,14 +177,14 @@ end
   int
   run_rve(const std::vector<std::string> &arguments)
   {
-    const CommandLine        command_line = parse_command_line("rve", arguments);
+    const CommandLine command_line = parse_command_line("rve", arguments);
     dealii::ParameterHandler prm;
     declare_rve_parameters(prm);
     if (command_line.print_parameters)
-      {
-        print_parameters(prm, std::cout, command_line.markdown);
-        return 0;
-      }
+    {
+      print_parameters(prm, std::cout, command_line.markdown);
+      return 0;
+    }
     read_scene(prm, command_line);
     return run_scene(prm, command_line, command_line.scene_file);
   }
@@ -189,17 +192,17 @@ end
   int
   run_demo(const std::vector<std::string> &arguments)
   {
-    const CommandLine        command_line = parse_command_line("demo", arguments, true);
+    const CommandLine command_line = parse_command_line("demo", arguments, true);
     dealii::ParameterHandler prm;
     declare_rve_parameters(prm);
     if (!command_line.scene_file.empty())
       throw SceneError("hottear demo runs its embedded scene; use 'hottear rve " +
                        command_line.scene_file + "' for a scene file.");
     if (command_line.print_parameters)
-      {
-        std::cout << demo_scene;
-        return 0;
-      }
+    {
+      std::cout << demo_scene;
+      return 0;
+    }
     read_scene_text(prm, demo_scene, "embedded demo scene", command_line);
     return run_scene(prm, command_line, "embedded demo scene");
   }

@@ -5,7 +5,6 @@
 #include <coupling/rve/rve_scene.h>
 #include <coupling/scene/scene_io.h>
 
-
 namespace hottear::coupling
 {
   namespace
@@ -22,46 +21,71 @@ namespace hottear::coupling
   void
   declare_rve_parameters(dealii::ParameterHandler &prm)
   {
-    prm.declare_entry("Output directory", "rve-output", dealii::Patterns::Anything(),
+    prm.declare_entry("Output directory",
+                      "rve-output",
+                      dealii::Patterns::Anything(),
                       "Directory for every file of the run (created if missing).");
 
     prm.enter_subsection("Microstructure");
-    prm.declare_entry("Number of grains", "200", Integer(1),
+    prm.declare_entry("Number of grains",
+                      "200",
+                      Integer(1),
                       "Number N of grains (random nuclei). Unused with a nuclei file.");
-    prm.declare_entry("Mean grain diameter", "100e-6", Double(0),
+    prm.declare_entry("Mean grain diameter",
+                      "100e-6",
+                      Double(0),
                       "Mean grain diameter D_av in m (> 0); the square box edge L_V follows "
                       "from L_V^2 = N pi D_av^2 / 4.");
-    prm.declare_entry("Minimum separation", "0.3", Double(0, 1),
+    prm.declare_entry("Minimum separation",
+                      "0.3",
+                      Double(0, 1),
                       "Hard-core minimum distance between random nuclei, as a fraction of "
                       "D_av, in [0, 1).");
-    prm.declare_entry("Seed", "1", Integer(0),
+    prm.declare_entry("Seed",
+                      "1",
+                      Integer(0),
                       "Seed of the random nuclei and grain orientations; the same seed gives the "
                       "same RVE bit for bit.");
-    prm.declare_entry("Nuclei file", "", dealii::Patterns::Anything(),
+    prm.declare_entry("Nuclei file",
+                      "",
+                      dealii::Patterns::Anything(),
                       "CSV file of nucleus positions x,y in m (one per line, optional header), "
                       "relative to the scene file. "
                       "When set, Box width and Box height are required.");
-    prm.declare_entry("Box width", "0", Double(0),
+    prm.declare_entry("Box width",
+                      "0",
+                      Double(0),
                       "Box width in m for a nuclei file (the box is [0, width] x [0, height]).");
     prm.declare_entry("Box height", "0", Double(0), "Box height in m for a nuclei file.");
-    prm.declare_entry("Boundary", "box", Selection("box|periodic"),
+    prm.declare_entry("Boundary",
+                      "box",
+                      Selection("box|periodic"),
                       "box: cells clipped to the box sides; periodic: opposite sides identified "
                       "(square box).");
-    prm.declare_entry("Edge tolerance", "1e-9", Double(0, 1e-2),
+    prm.declare_entry("Edge tolerance",
+                      "1e-9",
+                      Double(0, 1e-2),
                       "Voronoi edges shorter than this fraction of the nucleus spacing are "
                       "contracted (co-circular nuclei share one vertex).");
     prm.leave_subsection();
 
     prm.enter_subsection("Solidification");
-    prm.declare_entry("Model", "uniform", Selection("uniform"),
+    prm.declare_entry("Model",
+                      "uniform",
+                      Selection("uniform"),
                       "uniform: every elementary triangle at the same solid fraction.");
-    prm.declare_entry("Solid fraction", "0.92", Double(0, 1),
+    prm.declare_entry("Solid fraction",
+                      "0.92",
+                      Double(0, 1),
                       "Solid fraction g of every triangle (uniform model), in (0, 1).");
     prm.leave_subsection();
 
     prm.enter_subsection("Output");
-    prm.declare_entry("Pictures", "true", Bool(), "Write rve.svg (and rve.png when rsvg-convert "
-                                                  "is installed) and rve.vtu.");
+    prm.declare_entry("Pictures",
+                      "true",
+                      Bool(),
+                      "Write rve.svg (and rve.png when rsvg-convert "
+                      "is installed) and rve.vtu.");
     prm.declare_entry("Label grains", "false", Bool(), "Number the grains in rve.svg.");
     prm.leave_subsection();
   }
@@ -69,9 +93,8 @@ namespace hottear::coupling
   RveScene
   parse_rve_scene(dealii::ParameterHandler &prm, const std::string &scene)
   {
-    const auto fail = [&](const std::string &message) {
-      throw SceneError("Scene '" + scene + "': " + message);
-    };
+    const auto fail = [&](const std::string &message)
+    { throw SceneError("Scene '" + scene + "': " + message); };
     RveScene result;
     result.output_directory = prm.get("Output directory");
     if (result.output_directory.empty())
@@ -85,8 +108,8 @@ namespace hottear::coupling
     result.nuclei_file                       = prm.get("Nuclei file");
     result.box.width                         = prm.get_double("Box width");
     result.box.height                        = prm.get_double("Box height");
-    result.boundary = prm.get("Boundary") == "periodic" ? micro::BoundaryKind::periodic :
-                                                          micro::BoundaryKind::box;
+    result.boundary = prm.get("Boundary") == "periodic" ? micro::BoundaryKind::periodic
+                                                        : micro::BoundaryKind::box;
     result.tessellation.edge_tolerance = prm.get_double("Edge tolerance");
     prm.leave_subsection();
 
@@ -103,7 +126,8 @@ namespace hottear::coupling
     // Checks that a pattern cannot express, each naming its entries.
     if (!(result.random_nuclei.mean_grain_diameter > 0))
       fail("Microstructure/Mean grain diameter = " +
-           format_number(result.random_nuclei.mean_grain_diameter) + ": it must be a positive length (m).");
+           format_number(result.random_nuclei.mean_grain_diameter) +
+           ": it must be a positive length (m).");
     if (result.random_nuclei.minimum_separation >= 1)
       fail("Microstructure/Minimum separation = " +
            format_number(result.random_nuclei.minimum_separation) + ": it must lie in [0, 1).");

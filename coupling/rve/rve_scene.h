@@ -22,17 +22,17 @@ namespace hottear::coupling
     std::string output_directory;
 
     // subsection Microstructure
-    micro::BoundaryKind            boundary = micro::BoundaryKind::box;
-    micro::RandomNucleiParameters  random_nuclei;
+    micro::BoundaryKind boundary = micro::BoundaryKind::box;
+    micro::RandomNucleiParameters random_nuclei;
     /** CSV of nucleus positions (m); empty: random nuclei. */
-    std::string                    nuclei_file;
+    std::string nuclei_file;
     /** Box of a nuclei file (m). */
-    micro::Box                     box;
-    micro::TessellationOptions     tessellation;
+    micro::Box box;
+    micro::TessellationOptions tessellation;
 
     // subsection Solidification
-    std::string model          = "uniform";
-    double      solid_fraction = 0.92;
+    std::string model     = "uniform";
+    double solid_fraction = 0.92;
 
     // subsection Output
     bool pictures     = true;

@@ -8,7 +8,7 @@
 namespace hottear::coupling
 {
   OutputDirectory::OutputDirectory(const std::string &path, const std::string &entry)
-    : directory(path.empty() ? "." : path)
+      : directory(path.empty() ? "." : path)
   {
     std::error_code error;
     std::filesystem::create_directories(directory, error);
@@ -29,11 +29,11 @@ namespace hottear::coupling
   {
     if (!committed)
       for (const auto &name : written)
-        {
-          const std::string full = directory + "/" + name;
-          std::remove(full.c_str());
-          std::remove((full + ".partial").c_str());
-        }
+      {
+        const std::string full = directory + "/" + name;
+        std::remove(full.c_str());
+        std::remove((full + ".partial").c_str());
+      }
   }
 
   std::string

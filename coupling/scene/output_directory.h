@@ -47,8 +47,8 @@ namespace hottear::coupling
     }
 
   private:
-    std::string              directory;
+    std::string directory;
     std::vector<std::string> written;
-    bool                     committed = false;
+    bool committed = false;
   };
 } // namespace hottear::coupling

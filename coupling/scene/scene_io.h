@@ -20,9 +20,7 @@ namespace hottear::coupling
   class SceneError : public std::runtime_error
   {
   public:
-    explicit SceneError(const std::string &message)
-      : std::runtime_error(message)
-    {}
+    explicit SceneError(const std::string &message) : std::runtime_error(message) {}
   };
 
   /** What a `hottear <command>` invocation asked for. */
@@ -36,11 +34,11 @@ namespace hottear::coupling
     std::vector<std::pair<std::string, std::string>> overrides;
     /** --output DIR: replaces the scene's "Output directory". */
     std::string output_directory;
-    bool        print_parameters = false;
+    bool print_parameters = false;
     /** --markdown: --print-parameters writes Markdown tables (docs/scenes.md). */
-    bool        markdown         = false;
-    bool        validate         = false;
-    bool        verbose          = false;
+    bool markdown = false;
+    bool validate = false;
+    bool verbose  = false;
   };
 
   /**
@@ -50,9 +48,9 @@ namespace hottear::coupling
    * --print-parameters is given. Throws SceneError for unknown options.
    */
   CommandLine
-  parse_command_line(const std::string              &command,
+  parse_command_line(const std::string &command,
                      const std::vector<std::string> &arguments,
-                     bool                            scene_optional = false);
+                     bool scene_optional = false);
 
   /** Usage text of the options shared by every command. */
   std::string
@@ -70,9 +68,9 @@ namespace hottear::coupling
   /** Same, from an embedded scene text (@p origin names it in messages). */
   void
   read_scene_text(dealii::ParameterHandler &prm,
-                  const std::string        &text,
-                  const std::string        &origin,
-                  const CommandLine        &command_line);
+                  const std::string &text,
+                  const std::string &origin,
+                  const CommandLine &command_line);
 
   /** Every entry with its default, allowed values and documentation (units). */
   void

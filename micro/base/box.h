@@ -34,7 +34,7 @@ namespace hottear::micro
   Point
   outward_normal(Side s);
 
-  constexpr std::array<Side, 4> all_sides = {Side::left, Side::right, Side::bottom, Side::top};
+  constexpr std::array<Side, 4> all_sides = { Side::left, Side::right, Side::bottom, Side::top };
 
   /** How the RVE is closed at its sides. */
   enum class BoundaryKind
@@ -62,16 +62,16 @@ namespace hottear::micro
     side_coordinate(const Side s) const
     {
       switch (s)
-        {
-          case Side::left:
-          case Side::bottom:
-            return 0.;
-          case Side::right:
-            return width;
-          case Side::top:
-          default:
-            return height;
-        }
+      {
+      case Side::left:
+      case Side::bottom:
+        return 0.;
+      case Side::right:
+        return width;
+      case Side::top:
+      default:
+        return height;
+      }
     }
 
     /** Signed distance of @p p inside from side @p s (negative outside). */
@@ -79,17 +79,17 @@ namespace hottear::micro
     distance_inside(const Point &p, const Side s) const
     {
       switch (s)
-        {
-          case Side::left:
-            return p.x();
-          case Side::right:
-            return width - p.x();
-          case Side::bottom:
-            return p.y();
-          case Side::top:
-          default:
-            return height - p.y();
-        }
+      {
+      case Side::left:
+        return p.x();
+      case Side::right:
+        return width - p.x();
+      case Side::bottom:
+        return p.y();
+      case Side::top:
+      default:
+        return height - p.y();
+      }
     }
 
     bool

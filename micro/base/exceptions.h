@@ -13,9 +13,7 @@ namespace hottear::micro
   class InputError : public std::runtime_error
   {
   public:
-    explicit InputError(const std::string &message)
-      : std::runtime_error(message)
-    {}
+    explicit InputError(const std::string &message) : std::runtime_error(message) {}
   };
 
   /**
@@ -26,8 +24,6 @@ namespace hottear::micro
   class TessellationError : public std::runtime_error
   {
   public:
-    explicit TessellationError(const std::string &message)
-      : std::runtime_error(message)
-    {}
+    explicit TessellationError(const std::string &message) : std::runtime_error(message) {}
   };
 } // namespace hottear::micro

@@ -16,8 +16,9 @@ namespace hottear::micro
   public:
     /** Stream number @p stream lets one seed feed independent streams. */
     explicit RandomStream(const std::uint64_t seed, const std::uint64_t stream = 0)
-      : engine(seed ^ (0x9E3779B97F4A7C15ull * (stream + 1)))
-    {}
+        : engine(seed ^ (0x9E3779B97F4A7C15ull * (stream + 1)))
+    {
+    }
 
     /** Uniform double in [0, 1). */
     double

@@ -38,7 +38,7 @@ namespace
   peak_memory_mib()
   {
     std::ifstream in("/proc/self/status");
-    std::string   line;
+    std::string line;
     while (std::getline(in, line))
       if (line.rfind("VmHWM:", 0) == 0)
         return std::stod(line.substr(6)) / 1024.;
@@ -51,8 +51,8 @@ main(int argc, char **argv)
 {
   using namespace hottear::micro;
   std::vector<unsigned> sizes;
-  unsigned              repeat   = 3;
-  bool                  periodic = false;
+  unsigned repeat = 3;
+  bool periodic   = false;
   for (int k = 1; k < argc; ++k)
     if (std::strcmp(argv[k], "--repeat") == 0 && k + 1 < argc)
       repeat = std::stoul(argv[++k]);
@@ -61,48 +61,55 @@ main(int argc, char **argv)
     else
       sizes.push_back(std::stoul(argv[k]));
   if (sizes.empty())
-    sizes = {1000, 10000, 100000, 1000000};
+    sizes = { 1000, 10000, 100000, 1000000 };
 
   std::cout << "| N | boundary | nuclei (s) | tessellation + topology (s) | per grain (us) | "
                "CGAL Delaunay alone (s) | ratio | channels | peak RSS (MiB) |\n"
                "|---|---|---|---|---|---|---|---|---|\n";
   for (const unsigned n : sizes)
+  {
+    std::vector<double> t_nuclei, t_tessellation, t_delaunay;
+    unsigned n_channels = 0;
+    for (unsigned r = 0; r < repeat; ++r)
     {
-      std::vector<double> t_nuclei, t_tessellation, t_delaunay;
-      unsigned            n_channels = 0;
-      for (unsigned r = 0; r < repeat; ++r)
-        {
-          RandomNucleiParameters p;
-          p.n_grains        = n;
-          p.seed            = 1 + r;
-          const auto t0     = Clock::now();
-          const auto nuclei = generate_random_nuclei(p);
-          const auto t1     = Clock::now();
-          const auto topology =
-            tessellate(nuclei, periodic ? BoundaryKind::periodic : BoundaryKind::box);
-          const auto t2 = Clock::now();
-          n_channels    = topology.n_channels();
-          // Reference in the same run: CGAL's own range insertion of the
-          // same points into a plain Delaunay triangulation.
-          {
-            using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
-            std::vector<Kernel::Point_2> points;
-            points.reserve(n);
-            for (const auto &q : nuclei.positions)
-              points.emplace_back(q.x(), q.y());
-            const auto                              t3 = Clock::now();
-            CGAL::Delaunay_triangulation_2<Kernel> dt(points.begin(), points.end());
-            t_delaunay.push_back(std::chrono::duration<double>(Clock::now() - t3).count());
-          }
-          t_nuclei.push_back(std::chrono::duration<double>(t1 - t0).count());
-          t_tessellation.push_back(std::chrono::duration<double>(t2 - t1).count());
-        }
-      const double t = median(t_tessellation);
-      const double d = median(t_delaunay);
-      std::printf("| %u | %s | %.3f | %.3f | %.2f | %.3f | %.1f | %u | %.0f |\n", n,
-                  periodic ? "periodic" : "box", median(t_nuclei), t, 1e6 * t / n, d, t / d,
-                  n_channels, peak_memory_mib());
-      std::fflush(stdout);
+      RandomNucleiParameters p;
+      p.n_grains        = n;
+      p.seed            = 1 + r;
+      const auto t0     = Clock::now();
+      const auto nuclei = generate_random_nuclei(p);
+      const auto t1     = Clock::now();
+      const auto topology =
+          tessellate(nuclei, periodic ? BoundaryKind::periodic : BoundaryKind::box);
+      const auto t2 = Clock::now();
+      n_channels    = topology.n_channels();
+      // Reference in the same run: CGAL's own range insertion of the
+      // same points into a plain Delaunay triangulation.
+      {
+        using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+        std::vector<Kernel::Point_2> points;
+        points.reserve(n);
+        for (const auto &q : nuclei.positions)
+          points.emplace_back(q.x(), q.y());
+        const auto t3 = Clock::now();
+        CGAL::Delaunay_triangulation_2<Kernel> dt(points.begin(), points.end());
+        t_delaunay.push_back(std::chrono::duration<double>(Clock::now() - t3).count());
+      }
+      t_nuclei.push_back(std::chrono::duration<double>(t1 - t0).count());
+      t_tessellation.push_back(std::chrono::duration<double>(t2 - t1).count());
     }
+    const double t = median(t_tessellation);
+    const double d = median(t_delaunay);
+    std::printf("| %u | %s | %.3f | %.3f | %.2f | %.3f | %.1f | %u | %.0f |\n",
+                n,
+                periodic ? "periodic" : "box",
+                median(t_nuclei),
+                t,
+                1e6 * t / n,
+                d,
+                t / d,
+                n_channels,
+                peak_memory_mib());
+    std::fflush(stdout);
+  }
   return 0;
 }

@@ -15,8 +15,8 @@ namespace hottear::micro
    */
   struct Nuclei
   {
-    Box                 box;
-    std::vector<Point>  positions;
+    Box box;
+    std::vector<Point> positions;
     std::vector<double> orientations;
 
     unsigned
@@ -31,7 +31,8 @@ namespace hottear::micro
   {
     /** Number of grains N (>= 1). */
     unsigned n_grains = 200;
-    /** Mean grain diameter D_av in metres; sets the square box edge L_V from L_V^2 = N pi D_av^2 / 4. */
+    /** Mean grain diameter D_av in metres; sets the square box edge L_V from L_V^2 = N pi D_av^2
+     * / 4. */
     double mean_grain_diameter = 100e-6;
     /** Hard-core minimum separation of two nuclei, as a fraction of D_av (0 = Poisson points). */
     double minimum_separation = 0.3;
@@ -39,7 +40,8 @@ namespace hottear::micro
     std::uint64_t seed = 1;
   };
 
-  /** Edge L_V of the square box holding @p n_grains grains of mean diameter @p mean_grain_diameter. */
+  /** Edge L_V of the square box holding @p n_grains grains of mean diameter @p mean_grain_diameter.
+   */
   double
   box_edge_for(unsigned n_grains, double mean_grain_diameter);
 

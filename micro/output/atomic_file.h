@@ -32,9 +32,9 @@ namespace hottear::micro
     commit();
 
   private:
-    std::string   final_name;
-    std::string   partial_name;
+    std::string final_name;
+    std::string partial_name;
     std::ofstream out;
-    bool          committed = false;
+    bool committed = false;
   };
 } // namespace hottear::micro

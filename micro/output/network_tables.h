@@ -20,7 +20,9 @@ namespace hottear::micro
   void
   write_vertices_csv(const Topology &topology, const std::string &file_name);
   void
-  write_channels_csv(const Topology &topology, const SolidState &state, const std::string &file_name);
+  write_channels_csv(const Topology &topology,
+                     const SolidState &state,
+                     const std::string &file_name);
   void
   write_boundary_faces_csv(const Topology &topology, const std::string &file_name);
 } // namespace hottear::micro

@@ -15,7 +15,7 @@ namespace hottear::micro
     {
       const double target = extent / 5;
       const double power  = std::pow(10., std::floor(std::log10(target)));
-      for (const double f : {5., 2., 1.})
+      for (const double f : { 5., 2., 1. })
         if (f * power <= target)
           return f * power;
       return power;
@@ -27,11 +27,12 @@ namespace hottear::micro
     {
       const double h = orientation / (M_PI / 3.) * 6.; // 0..6
       const double c = 0.35, base = 0.55;
-      const double x = c * (1 - std::abs(std::fmod(h, 2.) - 1));
-      std::array<double, 3> rgb = {0, 0, 0};
-      const int sector = static_cast<int>(h) % 6;
+      const double x                                   = c * (1 - std::abs(std::fmod(h, 2.) - 1));
+      std::array<double, 3> rgb                        = { 0, 0, 0 };
+      const int sector                                 = static_cast<int>(h) % 6;
       const std::array<std::array<double, 3>, 6> table = {
-        {{c, x, 0}, {x, c, 0}, {0, c, x}, {0, x, c}, {x, 0, c}, {c, 0, x}}};
+        { { c, x, 0 }, { x, c, 0 }, { 0, c, x }, { 0, x, c }, { x, 0, c }, { c, 0, x } }
+      };
       rgb = table[sector];
       std::ostringstream s;
       s << "rgb(";
@@ -42,74 +43,74 @@ namespace hottear::micro
   } // namespace
 
   void
-  write_svg(const Topology    &topology,
-            const SolidState  &state,
+  write_svg(const Topology &topology,
+            const SolidState &state,
             const std::string &file_name,
-            const SvgOptions  &options)
+            const SvgOptions &options)
   {
-    const Box   &box    = topology.box;
+    const Box &box      = topology.box;
     const double scale  = options.width_px / box.width;
     const double margin = 20, caption = 46;
     const double width  = options.width_px + 2 * margin;
     const double height = box.height * scale + 2 * margin + caption;
-    const auto   X      = [&](const double x) { return margin + x * scale; };
-    const auto   Y      = [&](const double y) { return margin + (box.height - y) * scale; };
+    const auto X        = [&](const double x) { return margin + x * scale; };
+    const auto Y        = [&](const double y) { return margin + (box.height - y) * scale; };
 
     AtomicFile file(file_name);
-    auto      &out = file.stream();
+    auto &out = file.stream();
     out << std::fixed << std::setprecision(2);
-    out << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\""
-        << height << "\" viewBox=\"0 0 " << width << " " << height << "\">\n";
+    out << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\"" << height
+        << "\" viewBox=\"0 0 " << width << " " << height << "\">\n";
     out << "<defs><clipPath id=\"box\"><rect x=\"" << X(0) << "\" y=\"" << Y(box.height)
         << "\" width=\"" << box.width * scale << "\" height=\"" << box.height * scale
         << "\"/></clipPath></defs>\n";
     out << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
     // Liquid everywhere, solid on top: the films are what remains visible.
-    out << "<rect x=\"" << X(0) << "\" y=\"" << Y(box.height) << "\" width=\""
-        << box.width * scale << "\" height=\"" << box.height * scale
-        << "\" fill=\"rgb(150,200,240)\"/>\n";
+    out << "<rect x=\"" << X(0) << "\" y=\"" << Y(box.height) << "\" width=\"" << box.width * scale
+        << "\" height=\"" << box.height * scale << "\" fill=\"rgb(150,200,240)\"/>\n";
 
-    const bool periodic = topology.boundary == BoundaryKind::periodic;
-    std::vector<Point> shifts = {Point(0, 0)};
+    const bool periodic       = topology.boundary == BoundaryKind::periodic;
+    std::vector<Point> shifts = { Point(0, 0) };
     if (periodic)
       for (int i = -1; i <= 1; ++i)
         for (int j = -1; j <= 1; ++j)
           if (i != 0 || j != 0)
             shifts.emplace_back(i * box.width, j * box.height);
 
-    const auto polygon_points = [&](const std::vector<Point> &polygon, const Point &shift) {
+    const auto polygon_points = [&](const std::vector<Point> &polygon, const Point &shift)
+    {
       std::ostringstream s;
       s << std::fixed << std::setprecision(2);
       for (const auto &p : polygon)
         s << X(p.x() + shift.x()) << "," << Y(p.y() + shift.y()) << " ";
       return s.str();
     };
-    const double line = std::max(0.3, std::min(1.0, 0.15 * options.width_px /
-                                                       std::sqrt(topology.n_grains())));
+    const double line =
+        std::max(0.3, std::min(1.0, 0.15 * options.width_px / std::sqrt(topology.n_grains())));
 
     out << "<g clip-path=\"url(#box)\">\n";
     for (unsigned g = 0; g < topology.n_grains(); ++g)
+    {
+      const auto &grain = topology.grains[g];
+      const auto solid  = solid_polygon(topology, state, g);
+      for (const auto &shift : shifts)
       {
-        const auto &grain = topology.grains[g];
-        const auto  solid = solid_polygon(topology, state, g);
-        for (const auto &shift : shifts)
-          {
-            if (options.draw_cells)
-              out << "<polygon points=\"" << polygon_points(grain.corners, shift)
-                  << "\" fill=\"none\" stroke=\"rgb(60,90,130)\" stroke-width=\"" << 0.5 * line
-                  << "\" stroke-dasharray=\"2,2\"/>\n";
-            out << "<polygon points=\"" << polygon_points(solid, shift) << "\" fill=\""
-                << grain_colour(grain.orientation) << "\" stroke=\"rgb(40,40,40)\" stroke-width=\""
-                << line << "\"/>\n";
-          }
-        if (options.label_grains)
-          out << "<text x=\"" << X(grain.nucleus.x()) << "\" y=\"" << Y(grain.nucleus.y())
-              << "\" font-size=\"9\" text-anchor=\"middle\" dominant-baseline=\"middle\""
-              << " font-family=\"sans-serif\">" << g << "</text>\n";
+        if (options.draw_cells)
+          out << "<polygon points=\"" << polygon_points(grain.corners, shift)
+              << "\" fill=\"none\" stroke=\"rgb(60,90,130)\" stroke-width=\"" << 0.5 * line
+              << "\" stroke-dasharray=\"2,2\"/>\n";
+        out << "<polygon points=\"" << polygon_points(solid, shift) << "\" fill=\""
+            << grain_colour(grain.orientation) << "\" stroke=\"rgb(40,40,40)\" stroke-width=\""
+            << line << "\"/>\n";
       }
+      if (options.label_grains)
+        out << "<text x=\"" << X(grain.nucleus.x()) << "\" y=\"" << Y(grain.nucleus.y())
+            << "\" font-size=\"9\" text-anchor=\"middle\" dominant-baseline=\"middle\""
+            << " font-family=\"sans-serif\">" << g << "</text>\n";
+    }
     out << "</g>\n";
-    out << "<rect x=\"" << X(0) << "\" y=\"" << Y(box.height) << "\" width=\""
-        << box.width * scale << "\" height=\"" << box.height * scale
+    out << "<rect x=\"" << X(0) << "\" y=\"" << Y(box.height) << "\" width=\"" << box.width * scale
+        << "\" height=\"" << box.height * scale
         << "\" fill=\"none\" stroke=\"black\" stroke-width=\"1.5\"/>\n";
 
     // Scale bar and caption.
@@ -133,16 +134,16 @@ namespace hottear::micro
   write_vtu(const Topology &topology, const SolidState &state, const std::string &file_name)
   {
     std::vector<std::vector<Point>> solids(topology.n_grains());
-    std::size_t                     n_points = topology.n_vertices();
+    std::size_t n_points = topology.n_vertices();
     for (unsigned g = 0; g < topology.n_grains(); ++g)
-      {
-        solids[g] = solid_polygon(topology, state, g);
-        n_points += solids[g].size();
-      }
+    {
+      solids[g] = solid_polygon(topology, state, g);
+      n_points += solids[g].size();
+    }
     const std::size_t n_cells = topology.n_grains() + topology.n_channels();
 
     AtomicFile file(file_name);
-    auto      &out = file.stream();
+    auto &out = file.stream();
     out << std::setprecision(12);
     out << "<?xml version=\"1.0\"?>\n"
         << "<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
@@ -159,12 +160,12 @@ namespace hottear::micro
     out << "<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
     std::size_t next = topology.n_vertices();
     for (const auto &solid : solids)
-      {
-        for (std::size_t k = 0; k < solid.size(); ++k)
-          out << next + k << " ";
-        out << "\n";
-        next += solid.size();
-      }
+    {
+      for (std::size_t k = 0; k < solid.size(); ++k)
+        out << next + k << " ";
+      out << "\n";
+      next += solid.size();
+    }
     for (const auto &c : topology.channels)
       out << c.vertices[0] << " " << c.vertices[1] << "\n";
     out << "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
@@ -180,7 +181,8 @@ namespace hottear::micro
       out << "3\n"; // VTK_LINE
     out << "</DataArray>\n</Cells>\n<CellData>\n";
 
-    const auto array = [&](const char *name, const auto &grain_value, const auto &channel_value) {
+    const auto array = [&](const char *name, const auto &grain_value, const auto &channel_value)
+    {
       out << "<DataArray type=\"Float64\" Name=\"" << name << "\" format=\"ascii\">\n";
       for (unsigned g = 0; g < topology.n_grains(); ++g)
         out << grain_value(g) << "\n";
@@ -189,36 +191,36 @@ namespace hottear::micro
       out << "</DataArray>\n";
     };
     const auto minus_one = [](unsigned) { return -1.; };
-    array("grain_id", [](unsigned g) { return double(g); }, minus_one);
-    array("channel_id", minus_one, [](unsigned c) { return double(c); });
-    array("orientation_rad", [&](unsigned g) { return topology.grains[g].orientation; }, minus_one);
     array(
-      "solid_fraction",
-      [&](unsigned g) {
-        double solid = 0, total = 0;
-        for (const auto &edge : topology.grains[g].edges)
+        "grain_id", [](unsigned g) { return double(g); }, minus_one);
+    array("channel_id", minus_one, [](unsigned c) { return double(c); });
+    array(
+        "orientation_rad", [&](unsigned g) { return topology.grains[g].orientation; }, minus_one);
+    array(
+        "solid_fraction",
+        [&](unsigned g)
+        {
+          double solid = 0, total = 0;
+          for (const auto &edge : topology.grains[g].edges)
           {
-            const auto  &t  = edge;
-            const double gk = t.is_boundary ? state.face_solid_fraction[t.index] :
-                                              state.channel_solid_fraction[t.index];
-            const double a  = t.is_boundary ?
-                                0.5 * topology.boundary_faces[t.index].length *
-                                  topology.boundary_faces[t.index].height :
-                                0.5 * topology.channels[t.index].length *
-                                  topology.channels[t.index].height;
+            const auto &t   = edge;
+            const double gk = t.is_boundary ? state.face_solid_fraction[t.index]
+                                            : state.channel_solid_fraction[t.index];
+            const double a  = t.is_boundary ? 0.5 * topology.boundary_faces[t.index].length *
+                                                 topology.boundary_faces[t.index].height
+                                            : 0.5 * topology.channels[t.index].length *
+                                                 topology.channels[t.index].height;
             solid += gk * a;
             total += a;
           }
-        return total > 0 ? solid / total : 0.;
-      },
-      [&](unsigned c) { return state.channel_solid_fraction[c]; });
+          return total > 0 ? solid / total : 0.;
+        },
+        [&](unsigned c) { return state.channel_solid_fraction[c]; });
     array("length_m", minus_one, [&](unsigned c) { return topology.channels[c].length; });
-    array(
-      "half_width_m",
-      minus_one,
-      [&](unsigned c) {
-        return half_width(topology.channels[c].height, state.channel_solid_fraction[c]);
-      });
+    array("half_width_m",
+          minus_one,
+          [&](unsigned c)
+          { return half_width(topology.channels[c].height, state.channel_solid_fraction[c]); });
     out << "</CellData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
     file.commit();
   }

@@ -24,10 +24,10 @@ namespace hottear::micro
    * and a caption with N, the boundary kind and the solid fraction.
    */
   void
-  write_svg(const Topology    &topology,
-            const SolidState  &state,
+  write_svg(const Topology &topology,
+            const SolidState &state,
             const std::string &file_name,
-            const SvgOptions  &options = {});
+            const SvgOptions &options = {});
 
   /**
    * VTU (ParaView) of the RVE: one polygon cell per grain's solid with

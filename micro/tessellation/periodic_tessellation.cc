@@ -65,30 +65,30 @@ namespace hottear::micro::internal
       for (unsigned k = 0; k < positions.size(); ++k)
         points.emplace_back(CgalPoint(positions[k].x(), positions[k].y()), k);
       using SortTraits = CGAL::Spatial_sort_traits_adapter_2<
-        Kernel,
-        CGAL::First_of_pair_property_map<std::pair<CgalPoint, unsigned>>>;
+          Kernel,
+          CGAL::First_of_pair_property_map<std::pair<CgalPoint, unsigned>>>;
       CGAL::hilbert_sort(points.begin(), points.end(), SortTraits());
 
       std::vector<Periodic::Vertex_handle> dummies = triangulation.insert_dummy_points();
-      Periodic::Vertex_handle              hint    = dummies.front();
+      Periodic::Vertex_handle hint                 = dummies.front();
       for (const auto &[point, info] : points)
+      {
+        const auto n_before = triangulation.number_of_vertices();
+        hint                = triangulation.insert(point, hint->face());
+        if (triangulation.number_of_vertices() == n_before)
         {
-          const auto n_before = triangulation.number_of_vertices();
-          hint                = triangulation.insert(point, hint->face());
-          if (triangulation.number_of_vertices() == n_before)
-            {
-              // The point was there: a dummy, whose vertex the nucleus takes
-              // over (it then stays), or an earlier nucleus (ruled out by
-              // check_distinct; guarded anyway).
-              const auto dummy = std::find(dummies.begin(), dummies.end(), hint);
-              if (dummy == dummies.end())
-                throw TessellationError("periodic tessellation: nuclei " +
-                                        std::to_string(hint->info()) + " and " +
-                                        std::to_string(info) + " fall on the same periodic point");
-              dummies.erase(dummy);
-            }
-          hint->info() = info;
+          // The point was there: a dummy, whose vertex the nucleus takes
+          // over (it then stays), or an earlier nucleus (ruled out by
+          // check_distinct; guarded anyway).
+          const auto dummy = std::find(dummies.begin(), dummies.end(), hint);
+          if (dummy == dummies.end())
+            throw TessellationError("periodic tessellation: nuclei " +
+                                    std::to_string(hint->info()) + " and " + std::to_string(info) +
+                                    " fall on the same periodic point");
+          dummies.erase(dummy);
         }
+        hint->info() = info;
+      }
       for (const auto &d : dummies)
         triangulation.remove(d);
     }
@@ -96,7 +96,7 @@ namespace hottear::micro::internal
     /** Circumcentre of a face and the offsets of its vertices, in one frame. */
     struct FaceGeometry
     {
-      Point                 centre;
+      Point centre;
       std::array<Offset, 3> offsets;
     };
   } // namespace
@@ -104,8 +104,8 @@ namespace hottear::micro::internal
   Topology
   tessellate_periodic(const Nuclei &nuclei, const TessellationOptions &options)
   {
-    const Box     &box = nuclei.box;
-    const unsigned n   = nuclei.n_nuclei();
+    const Box &box   = nuclei.box;
+    const unsigned n = nuclei.n_nuclei();
     if (box.width != box.height)
       throw InputError("Boundary = periodic needs a square box (the periodic domain of CGAL's "
                        "Periodic_2_Delaunay_triangulation_2): Box width = " +
@@ -115,14 +115,15 @@ namespace hottear::micro::internal
     // is the same point as its image on the left or bottom side.
     std::vector<Point> wrapped(nuclei.positions);
     for (auto &p : wrapped)
-      {
-        if (p.x() >= box.width)
-          p.x() -= box.width;
-        if (p.y() >= box.height)
-          p.y() -= box.height;
-      }
+    {
+      if (p.x() >= box.width)
+        p.x() -= box.width;
+      if (p.y() >= box.height)
+        p.y() -= box.height;
+    }
     const double spacing = std::sqrt(box.area() / n);
-    check_distinct(wrapped, 64 * std::numeric_limits<double>::epsilon() * box.width,
+    check_distinct(wrapped,
+                   64 * std::numeric_limits<double>::epsilon() * box.width,
                    "nuclei (periodic images identified)");
     const double tol = options.edge_tolerance * spacing;
 
@@ -144,9 +145,8 @@ namespace hottear::micro::internal
       triangulation.convert_to_1_sheeted_covering();
 
     const Point period(box.width, box.height);
-    const auto  shift_of = [&](const Offset &o) {
-      return Point(o.x() * period.x(), o.y() * period.y());
-    };
+    const auto shift_of = [&](const Offset &o)
+    { return Point(o.x() * period.x(), o.y() * period.y()); };
 
     // Every face once: circumcentre and vertex offsets.
     int n_faces = 0;
@@ -154,43 +154,47 @@ namespace hottear::micro::internal
       f->info() = n_faces++;
     std::vector<FaceGeometry> faces(n_faces);
     for (auto f = triangulation.faces_begin(); f != triangulation.faces_end(); ++f)
-      {
-        const auto periodic_triangle = triangulation.periodic_triangle(f);
-        const auto c = CGAL::circumcenter(triangulation.triangle(periodic_triangle));
-        auto      &face = faces[f->info()];
-        face.centre     = Point(c.x(), c.y());
-        for (int i = 0; i < 3; ++i)
-          face.offsets[i] = periodic_triangle[i].second;
-      }
+    {
+      const auto periodic_triangle = triangulation.periodic_triangle(f);
+      const auto c                 = CGAL::circumcenter(triangulation.triangle(periodic_triangle));
+      auto &face                   = faces[f->info()];
+      face.centre                  = Point(c.x(), c.y());
+      for (int i = 0; i < 3; ++i)
+        face.offsets[i] = periodic_triangle[i].second;
+    }
 
     // Faces whose circumcentres coincide (co-circular nuclei, asked of the
     // exact predicate with offsets) or lie within the edge tolerance form
     // one vertex; its representative is its smallest face.
-    UnionFind   classes(n_faces);
+    UnionFind classes(n_faces);
     const auto &side_of_circle = triangulation.geom_traits().side_of_oriented_circle_2_object();
     for (auto f = triangulation.faces_begin(); f != triangulation.faces_end(); ++f)
       for (int e = 0; e < 3; ++e)
+      {
+        const auto g = f->neighbor(e);
+        if (g->info() < f->info())
+          continue; // each edge once
+        // Bring g into f's frame through a vertex they share.
+        const auto shared     = f->vertex(Periodic::ccw(e));
+        const FaceGeometry &a = faces[f->info()], &b = faces[g->info()];
+        const Offset to_f = a.offsets[f->index(shared)] - b.offsets[g->index(shared)];
+        const double gap  = (b.centre + shift_of(to_f) - a.centre).norm();
+        bool merge        = gap <= tol;
+        if (!merge && gap <= 1e-6 * spacing)
         {
-          const auto g = f->neighbor(e);
-          if (g->info() < f->info())
-            continue; // each edge once
-          // Bring g into f's frame through a vertex they share.
-          const auto     shared   = f->vertex(Periodic::ccw(e));
-          const FaceGeometry &a   = faces[f->info()], &b = faces[g->info()];
-          const Offset   to_f     = a.offsets[f->index(shared)] - b.offsets[g->index(shared)];
-          const double   gap      = (b.centre + shift_of(to_f) - a.centre).norm();
-          bool           merge    = gap <= tol;
-          if (!merge && gap <= 1e-6 * spacing)
-            {
-              const int opposite = g->index(f);
-              merge = side_of_circle(f->vertex(0)->point(), f->vertex(1)->point(),
-                                     f->vertex(2)->point(), g->vertex(opposite)->point(),
-                                     a.offsets[0], a.offsets[1], a.offsets[2],
-                                     b.offsets[opposite] + to_f) == CGAL::ON_ORIENTED_BOUNDARY;
-            }
-          if (merge)
-            classes.unite(f->info(), g->info());
+          const int opposite = g->index(f);
+          merge              = side_of_circle(f->vertex(0)->point(),
+                                 f->vertex(1)->point(),
+                                 f->vertex(2)->point(),
+                                 g->vertex(opposite)->point(),
+                                 a.offsets[0],
+                                 a.offsets[1],
+                                 a.offsets[2],
+                                 b.offsets[opposite] + to_f) == CGAL::ON_ORIENTED_BOUNDARY;
         }
+        if (merge)
+          classes.unite(f->info(), g->info());
+      }
 
     Topology topology;
     topology.box      = box;
@@ -201,7 +205,6 @@ namespace hottear::micro::internal
     // Channels are found from their second grain through their Delaunay
     // edge, named 3 f + e by the smaller of its two faces.
     std::vector<unsigned> edge_channel(3 * static_cast<std::size_t>(n_faces), invalid_index);
-    std::vector<unsigned char> sightings;
 
     std::vector<Periodic::Vertex_handle> handles(n);
     for (auto v = triangulation.vertices_begin(); v != triangulation.vertices_end(); ++v)
@@ -211,158 +214,141 @@ namespace hottear::micro::internal
     struct Corner
     {
       unsigned face_class;
-      Point    position;
-      unsigned across;       // nucleus across the edge leaving this corner
-      Point    across_shift; // its periodic shift relative to this nucleus, metres
-      unsigned edge;         // Delaunay edge of that Voronoi edge
+      Point position;
+      unsigned across;    // nucleus across the edge leaving this corner
+      Point across_shift; // its periodic shift relative to this nucleus, metres
+      unsigned edge;      // Delaunay edge of that Voronoi edge
     };
     std::vector<Corner> ring, runs;
     for (unsigned k = 0; k < n; ++k)
+    {
+      const auto v = handles[k];
+      auto f = triangulation.incident_faces(v), done = f;
+      ring.clear();
+      do
       {
-        const auto v = handles[k];
-        auto       f = triangulation.incident_faces(v), done = f;
-        ring.clear();
-        do
-          {
-            const FaceGeometry &face = faces[f->info()];
-            const int           i    = f->index(v);
-            const int           j    = Periodic::cw(i);
-            const Point         own  = shift_of(face.offsets[i]);
-            // The edge leaving this corner is dual to the Delaunay edge (v,
-            // vertex cw(i)), opposite vertex ccw(i).
-            const int  e    = Periodic::ccw(i);
-            const auto g    = f->neighbor(e);
-            Corner     corner;
-            corner.face_class   = classes.find(f->info());
-            corner.position     = face.centre - own;
-            corner.across       = f->vertex(j)->info();
-            corner.across_shift = shift_of(face.offsets[j]) - own;
-            corner.edge = std::min(3 * static_cast<unsigned>(f->info()) + e,
-                                   3 * static_cast<unsigned>(g->info()) + g->index(f));
-            ring.push_back(corner);
-          }
-        while (++f != done);
+        const FaceGeometry &face = faces[f->info()];
+        const int i              = f->index(v);
+        const int j              = Periodic::cw(i);
+        const Point own          = shift_of(face.offsets[i]);
+        // The edge leaving this corner is dual to the Delaunay edge (v,
+        // vertex cw(i)), opposite vertex ccw(i).
+        const int e  = Periodic::ccw(i);
+        const auto g = f->neighbor(e);
+        Corner corner;
+        corner.face_class   = classes.find(f->info());
+        corner.position     = face.centre - own;
+        corner.across       = f->vertex(j)->info();
+        corner.across_shift = shift_of(face.offsets[j]) - own;
+        corner.edge         = std::min(3 * static_cast<unsigned>(f->info()) + e,
+                               3 * static_cast<unsigned>(g->info()) + g->index(f));
+        ring.push_back(corner);
+      } while (++f != done);
 
-        // Runs of one class are one corner; the edge leaving a run is the
-        // one leaving its last face. Start where a run begins.
-        const auto size  = static_cast<unsigned>(ring.size());
-        unsigned   start = 0;
-        while (start < size && ring[start].face_class == ring[(start + size - 1) % size].face_class)
-          ++start;
-        runs.clear();
-        for (unsigned step = 0; step < size && start < size; ++step)
-          {
-            const Corner &c = ring[(start + step) % size];
-            if (runs.empty() || runs.back().face_class != c.face_class)
-              runs.push_back(c);
-            else
-              {
-                runs.back().across       = c.across;
-                runs.back().across_shift = c.across_shift;
-                runs.back().edge         = c.edge;
-              }
-          }
-        if (runs.size() < 3)
-          throw TessellationError("periodic tessellation: cell of nucleus " + std::to_string(k) +
-                                  " collapsed to " + std::to_string(runs.size()) +
-                                  " corners (edge tolerance too large?)");
-
-        Grain &grain      = topology.grains[k];
-        grain.nucleus     = wrapped[k];
-        grain.position    = wrapped[k];
-        grain.orientation = nuclei.orientations[k];
-        grain.vertices.reserve(runs.size());
-        grain.corners.reserve(runs.size());
-        grain.edges.reserve(runs.size());
-        for (const Corner &c : runs)
-          {
-            auto &vertex = class_vertex[c.face_class];
-            if (vertex == invalid_index)
-              {
-                // The class position, wrapped into [0, L) x [0, L).
-                Point p = faces[c.face_class].centre;
-                p.x() -= std::floor(p.x() / box.width) * box.width;
-                p.y() -= std::floor(p.y() / box.height) * box.height;
-                if (p.x() >= box.width)
-                  p.x() = 0;
-                if (p.y() >= box.height)
-                  p.y() = 0;
-                Vertex created;
-                created.position = p;
-                topology.vertices.push_back(created);
-                vertex = topology.n_vertices() - 1;
-              }
-            // The vertex's one position, moved by whole periods to this cell.
-            const Point &p = topology.vertices[vertex].position;
-            const Point  d = c.position - p;
-            grain.vertices.push_back(vertex);
-            grain.corners.push_back(p + Point(std::round(d.x() / box.width) * box.width,
-                                              std::round(d.y() / box.height) * box.height));
-          }
-
-        const auto m = static_cast<unsigned>(runs.size());
-        for (unsigned e = 0; e < m; ++e)
-          {
-            const Corner  &leaving = runs[e];
-            const unsigned q       = leaving.across;
-            const unsigned u = grain.vertices[e], w = grain.vertices[(e + 1) % m];
-            Grain::Edge    edge;
-            auto          &c = edge_channel[leaving.edge];
-            if (c == invalid_index)
-              {
-                // First of the two grains: the channel runs from the lower to
-                // the higher index (for a nucleus facing its own image, from
-                // this side); grain a walks it from i to j counter-clockwise.
-                const bool  forward = k <= q;
-                const Point shift   = forward ? leaving.across_shift : Point(-leaving.across_shift);
-                const unsigned a = forward ? k : q, b = forward ? q : k;
-                const Point    pu = grain.corners[e], pw = grain.corners[(e + 1) % m];
-                Channel        channel;
-                channel.grains     = {a, b};
-                const Point d      = wrapped[b] + shift - wrapped[a];
-                channel.normal     = d.normalized();
-                channel.tangent    = Point(-channel.normal.y(), channel.normal.x());
-                channel.height     = 0.5 * d.norm();
-                channel.vertices   = forward ? std::array<unsigned, 2>{u, w} :
-                                               std::array<unsigned, 2>{w, u};
-                // End points in grain a's frame.
-                channel.end_points = forward ? std::array<Point, 2>{pu, pw} :
-                                               std::array<Point, 2>{Point(pw + shift),
-                                                                    Point(pu + shift)};
-                channel.length     = (pw - pu).norm();
-                channel.offset     = shift;
-                topology.channels.push_back(channel);
-                sightings.push_back(1);
-                c = topology.n_channels() - 1;
-              }
-            else
-              {
-                const auto &channel = topology.channels[c];
-                const bool  forward = channel.grains[0] == k &&
-                                     (channel.grains[1] != k ||
-                                      (leaving.across_shift - channel.offset).norm() <
-                                        1e-9 * box.width);
-                if (channel.grains[forward ? 1 : 0] != q ||
-                    channel.vertices[forward ? 0 : 1] != u || channel.vertices[forward ? 1 : 0] != w)
-                  throw TessellationError("periodic tessellation: grains " + std::to_string(q) +
-                                          " and " + std::to_string(k) +
-                                          " disagree on their channel (vertices " +
-                                          std::to_string(u) + ", " + std::to_string(w) + ")");
-                ++sightings[c];
-              }
-            edge.index = c;
-            grain.edges.push_back(edge);
-          }
+      // Runs of one class are one corner; the edge leaving a run is the
+      // one leaving its last face. Start where a run begins.
+      const auto size = static_cast<unsigned>(ring.size());
+      unsigned start  = 0;
+      while (start < size && ring[start].face_class == ring[(start + size - 1) % size].face_class)
+        ++start;
+      runs.clear();
+      for (unsigned step = 0; step < size && start < size; ++step)
+      {
+        const Corner &c = ring[(start + step) % size];
+        if (runs.empty() || runs.back().face_class != c.face_class)
+          runs.push_back(c);
+        else
+        {
+          runs.back().across       = c.across;
+          runs.back().across_shift = c.across_shift;
+          runs.back().edge         = c.edge;
+        }
       }
-    for (unsigned c = 0; c < topology.n_channels(); ++c)
-      if (sightings[c] != 2)
-        throw TessellationError("periodic tessellation: channel between grains " +
-                                std::to_string(topology.channels[c].grains[0]) + " and " +
-                                std::to_string(topology.channels[c].grains[1]) +
-                                " is seen from one grain only");
-    for (const auto &grain : topology.grains)
-      for (const unsigned v : grain.vertices)
-        ++topology.vertices[v].n_grains;
+      if (runs.size() < 3)
+        throw TessellationError("periodic tessellation: cell of nucleus " + std::to_string(k) +
+                                " collapsed to " + std::to_string(runs.size()) +
+                                " corners (edge tolerance too large?)");
+
+      Grain &grain      = topology.grains[k];
+      grain.nucleus     = wrapped[k];
+      grain.position    = wrapped[k];
+      grain.orientation = nuclei.orientations[k];
+      grain.vertices.reserve(runs.size());
+      grain.corners.reserve(runs.size());
+      grain.edges.reserve(runs.size());
+      for (const Corner &c : runs)
+      {
+        auto &vertex = class_vertex[c.face_class];
+        if (vertex == invalid_index)
+        {
+          // The class position, wrapped into [0, L) x [0, L).
+          Point p = faces[c.face_class].centre;
+          p.x() -= std::floor(p.x() / box.width) * box.width;
+          p.y() -= std::floor(p.y() / box.height) * box.height;
+          if (p.x() >= box.width)
+            p.x() = 0;
+          if (p.y() >= box.height)
+            p.y() = 0;
+          Vertex created;
+          created.position = p;
+          topology.vertices.push_back(created);
+          vertex = topology.n_vertices() - 1;
+        }
+        // The vertex's one position, moved by whole periods to this cell.
+        const Point &p = topology.vertices[vertex].position;
+        const Point d  = c.position - p;
+        grain.vertices.push_back(vertex);
+        grain.corners.push_back(p + Point(std::round(d.x() / box.width) * box.width,
+                                          std::round(d.y() / box.height) * box.height));
+      }
+
+      const auto m = static_cast<unsigned>(runs.size());
+      for (unsigned e = 0; e < m; ++e)
+      {
+        const Corner &leaving = runs[e];
+        const unsigned q      = leaving.across;
+        const unsigned u = grain.vertices[e], w = grain.vertices[(e + 1) % m];
+        Grain::Edge edge;
+        auto &c = edge_channel[leaving.edge];
+        if (c == invalid_index)
+        {
+          // First of the two grains: the channel runs from the lower to
+          // the higher index (for a nucleus facing its own image, from
+          // this side); grain a walks it from i to j counter-clockwise.
+          const bool forward = k <= q;
+          const Point shift  = forward ? leaving.across_shift : Point(-leaving.across_shift);
+          const unsigned a = forward ? k : q, b = forward ? q : k;
+          const Point pu = grain.corners[e], pw = grain.corners[(e + 1) % m];
+          // End points in grain a's frame.
+          const Channel channel = make_channel(
+              a,
+              b,
+              wrapped[a],
+              wrapped[b] + shift,
+              forward ? std::array<unsigned, 2>{ u, w } : std::array<unsigned, 2>{ w, u },
+              forward ? std::array<Point, 2>{ pu, pw }
+                      : std::array<Point, 2>{ Point(pw + shift), Point(pu + shift) },
+              shift);
+          topology.channels.push_back(channel);
+          c = topology.n_channels() - 1;
+        }
+        else
+        {
+          const auto &channel = topology.channels[c];
+          const bool forward  = channel.grains[0] == k &&
+                               (channel.grains[1] != k ||
+                                (leaving.across_shift - channel.offset).norm() < 1e-9 * box.width);
+          if (channel.grains[forward ? 1 : 0] != q || channel.vertices[forward ? 0 : 1] != u ||
+              channel.vertices[forward ? 1 : 0] != w)
+            throw TessellationError("periodic tessellation: grains " + std::to_string(q) + " and " +
+                                    std::to_string(k) + " disagree on their channel (vertices " +
+                                    std::to_string(u) + ", " + std::to_string(w) + ")");
+        }
+        edge.index = c;
+        grain.edges.push_back(edge);
+      }
+    }
+    count_grains_at_vertices(topology);
     return topology;
   }
 } // namespace hottear::micro::internal

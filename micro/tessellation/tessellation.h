@@ -47,7 +47,7 @@ namespace hottear::micro
      */
     void
     check_distinct(const std::vector<Point> &positions,
-                   double                    tolerance,
-                   const std::string        &origin);
+                   double tolerance,
+                   const std::string &origin);
   } // namespace internal
 } // namespace hottear::micro

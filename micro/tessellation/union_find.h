@@ -15,8 +15,7 @@ namespace hottear::micro
   class UnionFind
   {
   public:
-    explicit UnionFind(const unsigned n = 0)
-      : parent(n)
+    explicit UnionFind(const unsigned n = 0) : parent(n)
     {
       std::iota(parent.begin(), parent.end(), 0u);
     }
@@ -25,10 +24,10 @@ namespace hottear::micro
     find(unsigned x)
     {
       while (parent[x] != x)
-        {
-          parent[x] = parent[parent[x]];
-          x         = parent[x];
-        }
+      {
+        parent[x] = parent[parent[x]];
+        x         = parent[x];
+      }
       return x;
     }
 

@@ -32,8 +32,8 @@ namespace hottear::micro
      */
     struct Edge
     {
-      bool     is_boundary = false;
-      unsigned index       = invalid_index;
+      bool is_boundary = false;
+      unsigned index   = invalid_index;
     };
     std::vector<Edge> edges;
   };
@@ -56,8 +56,8 @@ namespace hottear::micro
    */
   struct Channel
   {
-    std::array<unsigned, 2> grains   = {invalid_index, invalid_index};
-    std::array<unsigned, 2> vertices = {invalid_index, invalid_index};
+    std::array<unsigned, 2> grains   = { invalid_index, invalid_index };
+    std::array<unsigned, 2> vertices = { invalid_index, invalid_index };
     /** Edge length L_tot, metres. */
     double length = 0;
     /** Distance H from either nucleus to the edge, metres (half the nucleus distance). */
@@ -78,9 +78,9 @@ namespace hottear::micro
   /** A face of a boundary grain lying on a box side. */
   struct BoundaryFace
   {
-    unsigned                grain = invalid_index;
-    Side                    side  = Side::left;
-    std::array<unsigned, 2> vertices = {invalid_index, invalid_index};
+    unsigned grain                   = invalid_index;
+    Side side                        = Side::left;
+    std::array<unsigned, 2> vertices = { invalid_index, invalid_index };
     /** Face length L_b, metres. */
     double length = 0;
     /** Distance from the grain's nucleus to the side, metres. */
@@ -95,8 +95,8 @@ namespace hottear::micro
   {
     unsigned grain = invalid_index;
     /** Channel or boundary face index, per is_boundary. */
-    unsigned edge        = invalid_index;
-    bool     is_boundary = false;
+    unsigned edge    = invalid_index;
+    bool is_boundary = false;
   };
 
   /**
@@ -106,12 +106,12 @@ namespace hottear::micro
    */
   struct Topology
   {
-    Box                             box;
-    BoundaryKind                    boundary = BoundaryKind::box;
-    std::vector<Grain>              grains;
-    std::vector<Vertex>             vertices;
-    std::vector<Channel>            channels;
-    std::vector<BoundaryFace>       boundary_faces;
+    Box box;
+    BoundaryKind boundary = BoundaryKind::box;
+    std::vector<Grain> grains;
+    std::vector<Vertex> vertices;
+    std::vector<Channel> channels;
+    std::vector<BoundaryFace> boundary_faces;
     std::vector<ElementaryTriangle> triangles;
 
     unsigned
@@ -155,6 +155,25 @@ namespace hottear::micro
    */
   int
   euler_characteristic(const Topology &topology);
+
+  /**
+   * The channel between grains @p a and @p b whose nucleus, seen from a
+   * across the channel, is at @p nucleus_b (= its position + @p offset).
+   * @p vertices and @p end_points (in a's frame) run from i to j, the way
+   * grain a walks its cell counter-clockwise.
+   */
+  Channel
+  make_channel(unsigned a,
+               unsigned b,
+               const Point &nucleus_a,
+               const Point &nucleus_b,
+               const std::array<unsigned, 2> &vertices,
+               const std::array<Point, 2> &end_points,
+               const Point &offset = Point::Zero());
+
+  /** Sets Vertex::n_grains from the grains' corner lists. */
+  void
+  count_grains_at_vertices(Topology &topology);
 
   /**
    * Fills Topology::triangles from the grains' edges. Called by the

@@ -17,22 +17,22 @@ namespace hottear::micro::testing
   inline Nuclei
   hexagonal_lattice(const unsigned n_x, const unsigned n_y, const double s, const bool periodic)
   {
-    Nuclei       nuclei;
+    Nuclei nuclei;
     const double dy = s * std::sqrt(3.) / 2;
-    nuclei.box      = Box{n_x * s, n_y * dy};
+    nuclei.box      = Box{ n_x * s, n_y * dy };
     for (unsigned r = 0; r <= n_y; ++r)
+    {
+      if (periodic && r == n_y)
+        break;
+      const bool odd = r % 2;
+      for (unsigned c = 0; c <= n_x; ++c)
       {
-        if (periodic && r == n_y)
-          break;
-        const bool odd = r % 2;
-        for (unsigned c = 0; c <= n_x; ++c)
-          {
-            const double x = (odd ? 0.5 * s : 0.) + c * s;
-            if (x > nuclei.box.width || (periodic && x >= nuclei.box.width))
-              continue;
-            nuclei.positions.emplace_back(x, r * dy);
-          }
+        const double x = (odd ? 0.5 * s : 0.) + c * s;
+        if (x > nuclei.box.width || (periodic && x >= nuclei.box.width))
+          continue;
+        nuclei.positions.emplace_back(x, r * dy);
       }
+    }
     nuclei.orientations = random_orientations(nuclei.n_nuclei(), 1);
     return nuclei;
   }
@@ -46,13 +46,13 @@ namespace hottear::micro::testing
   square_lattice(const unsigned n, const double a, const bool through_centres)
   {
     Nuclei nuclei;
-    nuclei.box = Box{n * a, n * a};
+    nuclei.box = Box{ n * a, n * a };
     if (through_centres)
-      {
-        for (unsigned j = 0; j <= n; ++j)
-          for (unsigned i = 0; i <= n; ++i)
-            nuclei.positions.emplace_back(i * a, j * a);
-      }
+    {
+      for (unsigned j = 0; j <= n; ++j)
+        for (unsigned i = 0; i <= n; ++i)
+          nuclei.positions.emplace_back(i * a, j * a);
+    }
     else
       for (unsigned j = 0; j < n; ++j)
         for (unsigned i = 0; i < n; ++i)
@@ -67,13 +67,13 @@ namespace hottear::micro::testing
   message_of(F &&f)
   {
     try
-      {
-        f();
-      }
+    {
+      f();
+    }
     catch (const E &e)
-      {
-        return e.what();
-      }
+    {
+      return e.what();
+    }
     return "";
   }
 } // namespace hottear::micro::testing

@@ -17,7 +17,7 @@ namespace
   std::string
   read(const std::string &path)
   {
-    std::ifstream     in(path);
+    std::ifstream in(path);
     std::stringstream s;
     s << in.rdbuf();
     return s.str();
@@ -26,7 +26,7 @@ namespace
   unsigned
   count(const std::string &text, const std::string &what)
   {
-    unsigned    n = 0;
+    unsigned n     = 0;
     std::size_t at = 0;
     while ((at = text.find(what, at)) != std::string::npos)
       ++n, at += what.size();
@@ -43,9 +43,9 @@ namespace
 TEST(Output, SvgDrawsEveryGrainAndTheCaption)
 {
   RandomNucleiParameters p;
-  p.n_grains           = 50;
-  const auto topology  = tessellate(generate_random_nuclei(p), BoundaryKind::box);
-  const auto state     = uniform_solid_state(topology, 0.9);
+  p.n_grains             = 50;
+  const auto topology    = tessellate(generate_random_nuclei(p), BoundaryKind::box);
+  const auto state       = uniform_solid_state(topology, 0.9);
   const std::string path = ::testing::TempDir() + "rve.svg";
   write_svg(topology, state, path);
   const auto text = read(path);
@@ -59,12 +59,12 @@ TEST(Output, SvgDrawsEveryGrainAndTheCaption)
 TEST(Output, VtuHasOneCellPerGrainAndChannel)
 {
   RandomNucleiParameters p;
-  p.n_grains          = 30;
-  const auto topology = tessellate(generate_random_nuclei(p), BoundaryKind::periodic);
-  const auto state    = uniform_solid_state(topology, 0.95);
+  p.n_grains             = 30;
+  const auto topology    = tessellate(generate_random_nuclei(p), BoundaryKind::periodic);
+  const auto state       = uniform_solid_state(topology, 0.95);
   const std::string path = ::testing::TempDir() + "rve.vtu";
   write_vtu(topology, state, path);
-  const auto text = read(path);
+  const auto text      = read(path);
   std::size_t n_points = topology.n_vertices();
   for (const auto &g : topology.grains)
     n_points += g.corners.size();
@@ -78,9 +78,9 @@ TEST(Output, VtuHasOneCellPerGrainAndChannel)
 TEST(Output, UnwritableDirectoryLeavesNoFile)
 {
   Nuclei nuclei;
-  nuclei.box          = Box{1e-4, 1e-4};
-  nuclei.positions    = {Point(0.5e-4, 0.5e-4)};
-  nuclei.orientations = {0};
+  nuclei.box          = Box{ 1e-4, 1e-4 };
+  nuclei.positions    = { Point(0.5e-4, 0.5e-4) };
+  nuclei.orientations = { 0 };
   const auto topology = tessellate(nuclei, BoundaryKind::box);
   const auto state    = uniform_solid_state(topology, 0.9);
   EXPECT_EQ(message_of<InputError>([&] { write_svg(topology, state, "/nonexistent/dir/rve.svg"); }),

@@ -23,12 +23,12 @@ namespace
 
 TEST(SolidState, UniformSolidFractionIsTheRveSolidFraction)
 {
-  for (const auto kind : {BoundaryKind::box, BoundaryKind::periodic})
-    {
-      const auto topology = random_rve(kind);
-      for (const double g : {0.5, 0.92, 0.975, 1.0})
-        EXPECT_NEAR(solid_fraction(topology, uniform_solid_state(topology, g)) / g, 1., 1e-12);
-    }
+  for (const auto kind : { BoundaryKind::box, BoundaryKind::periodic })
+  {
+    const auto topology = random_rve(kind);
+    for (const double g : { 0.5, 0.92, 0.975, 1.0 })
+      EXPECT_NEAR(solid_fraction(topology, uniform_solid_state(topology, g)) / g, 1., 1e-12);
+  }
 }
 
 TEST(SolidState, NonUniformSolidFractionByHand)
@@ -61,20 +61,20 @@ TEST(SolidState, FilmHalfWidthAndInterfaceLength)
 
 TEST(SolidState, UniformSolidIsTheCellScaledAboutItsNucleus)
 {
-  const auto   topology = random_rve(BoundaryKind::box);
-  const double g        = 0.9;
-  const auto   state    = uniform_solid_state(topology, g);
+  const auto topology = random_rve(BoundaryKind::box);
+  const double g      = 0.9;
+  const auto state    = uniform_solid_state(topology, g);
   for (unsigned k = 0; k < topology.n_grains(); ++k)
+  {
+    const auto &grain = topology.grains[k];
+    const auto solid  = solid_polygon(topology, state, k);
+    ASSERT_EQ(solid.size(), grain.corners.size());
+    for (std::size_t j = 0; j < solid.size(); ++j)
     {
-      const auto &grain = topology.grains[k];
-      const auto  solid = solid_polygon(topology, state, k);
-      ASSERT_EQ(solid.size(), grain.corners.size());
-      for (std::size_t j = 0; j < solid.size(); ++j)
-        {
-          const Point expected = grain.nucleus + std::sqrt(g) * (grain.corners[j] - grain.nucleus);
-          ASSERT_NEAR((solid[j] - expected).norm(), 0., 1e-9 * std::sqrt(topology.box.area() / 200));
-        }
+      const Point expected = grain.nucleus + std::sqrt(g) * (grain.corners[j] - grain.nucleus);
+      ASSERT_NEAR((solid[j] - expected).norm(), 0., 1e-9 * std::sqrt(topology.box.area() / 200));
     }
+  }
 }
 
 TEST(SolidState, NonUniformSolidFacesLieAtTheirOwnOffsets)
@@ -87,26 +87,26 @@ TEST(SolidState, NonUniformSolidFacesLieAtTheirOwnOffsets)
   for (unsigned c = 0; c < topology.n_channels(); ++c)
     state.channel_solid_fraction[c] = 0.88 + 0.05 * ((c * 7919) % 11) / 10.;
   for (unsigned k = 0; k < topology.n_grains(); ++k)
+  {
+    const auto &grain = topology.grains[k];
+    const auto solid  = solid_polygon(topology, state, k);
+    ASSERT_EQ(solid.size(), grain.corners.size());
+    for (std::size_t j = 0; j < solid.size(); ++j)
     {
-      const auto &grain = topology.grains[k];
-      const auto  solid = solid_polygon(topology, state, k);
-      ASSERT_EQ(solid.size(), grain.corners.size());
-      for (std::size_t j = 0; j < solid.size(); ++j)
-        {
-          const auto  &edge   = grain.edges[j];
-          const double g      = edge.is_boundary ? state.face_solid_fraction[edge.index] :
-                                                   state.channel_solid_fraction[edge.index];
-          const double height = edge.is_boundary ? topology.boundary_faces[edge.index].height :
-                                                   topology.channels[edge.index].height;
-          const Point  d      = solid[(j + 1) % solid.size()] - solid[j];
-          const Point  cell_d = grain.corners[(j + 1) % solid.size()] - grain.corners[j];
-          // Faces stay parallel to the cell edges, pointing the same way.
-          ASSERT_GT(d.normalized().dot(cell_d.normalized()), 1 - 1e-12) << k << " " << j;
-          const Point n(d.y(), -d.x());
-          ASSERT_NEAR(n.normalized().dot(solid[j] - grain.nucleus), std::sqrt(g) * height,
-                      1e-12 * 1e-4);
-        }
+      const auto &edge    = grain.edges[j];
+      const double g      = edge.is_boundary ? state.face_solid_fraction[edge.index]
+                                             : state.channel_solid_fraction[edge.index];
+      const double height = edge.is_boundary ? topology.boundary_faces[edge.index].height
+                                             : topology.channels[edge.index].height;
+      const Point d       = solid[(j + 1) % solid.size()] - solid[j];
+      const Point cell_d  = grain.corners[(j + 1) % solid.size()] - grain.corners[j];
+      // Faces stay parallel to the cell edges, pointing the same way.
+      ASSERT_GT(d.normalized().dot(cell_d.normalized()), 1 - 1e-12) << k << " " << j;
+      const Point n(d.y(), -d.x());
+      ASSERT_NEAR(
+          n.normalized().dot(solid[j] - grain.nucleus), std::sqrt(g) * height, 1e-12 * 1e-4);
     }
+  }
 }
 
 TEST(SolidState, SolidFractionOutsideRangeIsAnError)

@@ -24,20 +24,19 @@ namespace
 
 TEST(BoxTessellation, RandomRveIsAValidClippedVoronoiNetwork)
 {
-  for (const std::uint64_t seed : {1u, 2u, 3u})
-    {
-      const auto topology = tessellate(random_nuclei(200, seed), BoundaryKind::box);
-      EXPECT_EQ(topology.n_grains(), 200u);
-      expect_valid_geometry(topology);
-      expect_sides_covered(topology);
-      EXPECT_EQ(euler_characteristic(topology), 2);
-      EXPECT_EQ(topology.triangles.size(),
-                2 * topology.n_channels() + topology.n_boundary_faces());
-      // Random nuclei are in general position: only triple junctions inside.
-      for (const auto &v : topology.vertices)
-        if (v.sides == 0)
-          EXPECT_EQ(v.n_grains, 3u);
-    }
+  for (const std::uint64_t seed : { 1u, 2u, 3u })
+  {
+    const auto topology = tessellate(random_nuclei(200, seed), BoundaryKind::box);
+    EXPECT_EQ(topology.n_grains(), 200u);
+    expect_valid_geometry(topology);
+    expect_sides_covered(topology);
+    EXPECT_EQ(euler_characteristic(topology), 2);
+    EXPECT_EQ(topology.triangles.size(), 2 * topology.n_channels() + topology.n_boundary_faces());
+    // Random nuclei are in general position: only triple junctions inside.
+    for (const auto &v : topology.vertices)
+      if (v.sides == 0)
+        EXPECT_EQ(v.n_grains, 3u);
+  }
 }
 
 TEST(BoxTessellation, PoissonNucleiWithoutHardCore)
@@ -64,63 +63,63 @@ TEST(BoxTessellation, SameSeedGivesIdenticalTopology)
   for (unsigned v = 0; v < a.n_vertices(); ++v)
     ASSERT_EQ(a.vertices[v].position, b.vertices[v].position) << "vertex " << v;
   for (unsigned g = 0; g < a.n_grains(); ++g)
-    {
-      ASSERT_EQ(a.grains[g].vertices, b.grains[g].vertices);
-      ASSERT_EQ(a.grains[g].corners, b.grains[g].corners);
-    }
+  {
+    ASSERT_EQ(a.grains[g].vertices, b.grains[g].vertices);
+    ASSERT_EQ(a.grains[g].corners, b.grains[g].corners);
+  }
   for (unsigned c = 0; c < a.n_channels(); ++c)
-    {
-      ASSERT_EQ(a.channels[c].grains, b.channels[c].grains);
-      ASSERT_EQ(a.channels[c].vertices, b.channels[c].vertices);
-      ASSERT_EQ(a.channels[c].length, b.channels[c].length);
-    }
+  {
+    ASSERT_EQ(a.channels[c].grains, b.channels[c].grains);
+    ASSERT_EQ(a.channels[c].vertices, b.channels[c].vertices);
+    ASSERT_EQ(a.channels[c].length, b.channels[c].length);
+  }
 }
 
 TEST(BoxTessellation, HexagonalLatticeGivesRegularHexagons)
 {
-  const double s        = 100e-6;
-  const auto   nuclei   = hexagonal_lattice(8, 8, s, false);
-  const auto   topology = tessellate(nuclei, BoundaryKind::box);
+  const double s      = 100e-6;
+  const auto nuclei   = hexagonal_lattice(8, 8, s, false);
+  const auto topology = tessellate(nuclei, BoundaryKind::box);
   expect_valid_geometry(topology);
   expect_sides_covered(topology);
   EXPECT_EQ(euler_characteristic(topology), 2);
   const double edge = s / std::sqrt(3.);
   for (const auto &c : topology.channels)
-    {
-      EXPECT_NEAR(c.height, s / 2, 1e-12 * s);
-      // Channels cut in half by the bottom and top sides (which run through
-      // centres); the left and right sides pass through hexagon corners.
-      const unsigned bottom_top = side_bit(Side::bottom) | side_bit(Side::top);
-      const bool     cut        = (topology.vertices[c.vertices[0]].sides |
-                        topology.vertices[c.vertices[1]].sides) &
-                       bottom_top;
-      EXPECT_NEAR(c.length, cut ? edge / 2 : edge, 1e-9 * s);
-    }
+  {
+    EXPECT_NEAR(c.height, s / 2, 1e-12 * s);
+    // Channels cut in half by the bottom and top sides (which run through
+    // centres); the left and right sides pass through hexagon corners.
+    const unsigned bottom_top = side_bit(Side::bottom) | side_bit(Side::top);
+    const bool cut =
+        (topology.vertices[c.vertices[0]].sides | topology.vertices[c.vertices[1]].sides) &
+        bottom_top;
+    EXPECT_NEAR(c.length, cut ? edge / 2 : edge, 1e-9 * s);
+  }
   // Interior grains are regular hexagons: six corners, six channels, area (sqrt 3 / 2) s^2.
   unsigned n_hexagons = 0;
   for (unsigned g = 0; g < topology.n_grains(); ++g)
-    {
-      const auto &grain    = topology.grains[g];
-      bool        interior = true;
-      for (const auto &e : grain.edges)
-        interior = interior && !e.is_boundary;
-      for (const unsigned v : grain.vertices)
-        interior = interior && topology.vertices[v].sides == 0;
-      if (!interior)
-        continue;
-      ++n_hexagons;
-      EXPECT_EQ(grain.corners.size(), 6u);
-      EXPECT_NEAR(cell_area(topology, g), std::sqrt(3.) / 2 * s * s, 1e-9 * s * s);
-    }
+  {
+    const auto &grain = topology.grains[g];
+    bool interior     = true;
+    for (const auto &e : grain.edges)
+      interior = interior && !e.is_boundary;
+    for (const unsigned v : grain.vertices)
+      interior = interior && topology.vertices[v].sides == 0;
+    if (!interior)
+      continue;
+    ++n_hexagons;
+    EXPECT_EQ(grain.corners.size(), 6u);
+    EXPECT_NEAR(cell_area(topology, g), std::sqrt(3.) / 2 * s * s, 1e-9 * s * s);
+  }
   EXPECT_GT(n_hexagons, 30u);
 }
 
 TEST(BoxTessellation, SingleGrainFillsTheBox)
 {
   Nuclei nuclei;
-  nuclei.box          = Box{2e-4, 1e-4};
-  nuclei.positions    = {Point(0.7e-4, 0.4e-4)};
-  nuclei.orientations = {0.1};
+  nuclei.box          = Box{ 2e-4, 1e-4 };
+  nuclei.positions    = { Point(0.7e-4, 0.4e-4) };
+  nuclei.orientations = { 0.1 };
   const auto topology = tessellate(nuclei, BoundaryKind::box);
   EXPECT_EQ(topology.n_grains(), 1u);
   EXPECT_EQ(topology.n_channels(), 0u);
@@ -134,9 +133,9 @@ TEST(BoxTessellation, SingleGrainFillsTheBox)
 TEST(BoxTessellation, TwoGrainsShareOneChannel)
 {
   Nuclei nuclei;
-  nuclei.box          = Box{2e-4, 1e-4};
-  nuclei.positions    = {Point(0.5e-4, 0.5e-4), Point(1.5e-4, 0.5e-4)};
-  nuclei.orientations = {0.1, 0.2};
+  nuclei.box          = Box{ 2e-4, 1e-4 };
+  nuclei.positions    = { Point(0.5e-4, 0.5e-4), Point(1.5e-4, 0.5e-4) };
+  nuclei.orientations = { 0.1, 0.2 };
   const auto topology = tessellate(nuclei, BoundaryKind::box);
   ASSERT_EQ(topology.n_channels(), 1u);
   const auto &c = topology.channels[0];

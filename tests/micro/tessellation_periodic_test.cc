@@ -25,22 +25,22 @@ namespace
 
 TEST(PeriodicTessellation, RandomRveTilesTheTorus)
 {
-  for (const std::uint64_t seed : {1u, 2u})
+  for (const std::uint64_t seed : { 1u, 2u })
+  {
+    const auto topology = tessellate(random_nuclei(200, seed), BoundaryKind::periodic);
+    EXPECT_EQ(topology.n_grains(), 200u);
+    EXPECT_EQ(topology.n_boundary_faces(), 0u);
+    expect_valid_geometry(topology);
+    EXPECT_EQ(euler_characteristic(topology), 0);
+    // On a torus every Delaunay triangulation has 2N faces and 3N edges.
+    EXPECT_EQ(topology.n_vertices(), 2 * topology.n_grains());
+    EXPECT_EQ(topology.n_channels(), 3 * topology.n_grains());
+    for (const auto &v : topology.vertices)
     {
-      const auto topology = tessellate(random_nuclei(200, seed), BoundaryKind::periodic);
-      EXPECT_EQ(topology.n_grains(), 200u);
-      EXPECT_EQ(topology.n_boundary_faces(), 0u);
-      expect_valid_geometry(topology);
-      EXPECT_EQ(euler_characteristic(topology), 0);
-      // On a torus every Delaunay triangulation has 2N faces and 3N edges.
-      EXPECT_EQ(topology.n_vertices(), 2 * topology.n_grains());
-      EXPECT_EQ(topology.n_channels(), 3 * topology.n_grains());
-      for (const auto &v : topology.vertices)
-        {
-          EXPECT_EQ(v.n_grains, 3u);
-          EXPECT_TRUE(topology.box.contains(v.position));
-        }
+      EXPECT_EQ(v.n_grains, 3u);
+      EXPECT_TRUE(topology.box.contains(v.position));
     }
+  }
 }
 
 TEST(PeriodicTessellation, InteriorCellsAgreeWithTheBoxTessellation)
@@ -50,27 +50,27 @@ TEST(PeriodicTessellation, InteriorCellsAgreeWithTheBoxTessellation)
   const auto box      = tessellate(nuclei, BoundaryKind::box);
   const auto periodic = tessellate(nuclei, BoundaryKind::periodic);
   const double margin = 2.5 * std::sqrt(nuclei.box.area() / nuclei.n_nuclei());
-  unsigned     compared = 0;
+  unsigned compared   = 0;
   for (unsigned g = 0; g < nuclei.n_nuclei(); ++g)
-    {
-      const Point &p = nuclei.positions[g];
-      bool         far = true;
-      for (const Side s : all_sides)
-        far = far && nuclei.box.distance_inside(p, s) > margin;
-      if (!far)
-        continue;
-      ++compared;
-      EXPECT_NEAR(cell_area(box, g), cell_area(periodic, g), 1e-12 * nuclei.box.area() / 400);
-      EXPECT_EQ(box.grains[g].corners.size(), periodic.grains[g].corners.size());
-    }
+  {
+    const Point &p = nuclei.positions[g];
+    bool far       = true;
+    for (const Side s : all_sides)
+      far = far && nuclei.box.distance_inside(p, s) > margin;
+    if (!far)
+      continue;
+    ++compared;
+    EXPECT_NEAR(cell_area(box, g), cell_area(periodic, g), 1e-12 * nuclei.box.area() / 400);
+    EXPECT_EQ(box.grains[g].corners.size(), periodic.grains[g].corners.size());
+  }
   EXPECT_GT(compared, 100u);
 }
 
 TEST(PeriodicTessellation, SquareLatticeHasFourGrainVertices)
 {
-  const double a        = 1e-4;
-  const auto   nuclei   = square_lattice(6, a, false);
-  const auto   topology = tessellate(nuclei, BoundaryKind::periodic);
+  const double a      = 1e-4;
+  const auto nuclei   = square_lattice(6, a, false);
+  const auto topology = tessellate(nuclei, BoundaryKind::periodic);
   expect_valid_geometry(topology);
   EXPECT_EQ(euler_characteristic(topology), 0);
   EXPECT_EQ(topology.n_channels(), 2u * 36);
@@ -78,15 +78,15 @@ TEST(PeriodicTessellation, SquareLatticeHasFourGrainVertices)
   for (const auto &v : topology.vertices)
     EXPECT_EQ(v.n_grains, 4u);
   for (const auto &c : topology.channels)
-    {
-      EXPECT_NEAR(c.length, a, 1e-12 * a);
-      EXPECT_NEAR(c.height, a / 2, 1e-12 * a);
-    }
+  {
+    EXPECT_NEAR(c.length, a, 1e-12 * a);
+    EXPECT_NEAR(c.height, a / 2, 1e-12 * a);
+  }
 }
 
 TEST(PeriodicTessellation, NucleusOnTheRightSideIsItsLeftImage)
 {
-  auto nuclei = random_nuclei(100, 9);
+  auto nuclei             = random_nuclei(100, 9);
   nuclei.positions[0].x() = nuclei.box.width; // same point as x = 0 on the torus
   const auto topology     = tessellate(nuclei, BoundaryKind::periodic);
   expect_valid_geometry(topology);
@@ -96,9 +96,9 @@ TEST(PeriodicTessellation, NucleusOnTheRightSideIsItsLeftImage)
 TEST(PeriodicTessellation, TooFewNucleiForOneSheetIsAnError)
 {
   Nuclei nuclei;
-  nuclei.box          = Box{1e-4, 1e-4};
-  nuclei.positions    = {Point(0.2e-4, 0.3e-4), Point(0.7e-4, 0.6e-4)};
-  nuclei.orientations = {0., 0.};
+  nuclei.box          = Box{ 1e-4, 1e-4 };
+  nuclei.positions    = { Point(0.2e-4, 0.3e-4), Point(0.7e-4, 0.6e-4) };
+  nuclei.orientations = { 0., 0. };
   EXPECT_EQ(message_of<InputError>([&] { tessellate(nuclei, BoundaryKind::periodic); }),
             "Boundary = periodic: the Delaunay triangulation of these 2 nuclei is not valid in "
             "one sheet of the periodic box (some empty circle is too large for the box: too few "
@@ -107,7 +107,7 @@ TEST(PeriodicTessellation, TooFewNucleiForOneSheetIsAnError)
 
 TEST(PeriodicTessellation, NonSquareBoxIsAnError)
 {
-  Nuclei nuclei       = random_nuclei(50, 1);
+  Nuclei nuclei = random_nuclei(50, 1);
   nuclei.box.width *= 1.5;
   EXPECT_EQ(message_of<InputError>([&] { tessellate(nuclei, BoundaryKind::periodic); }),
             "Boundary = periodic needs a square box (the periodic domain of CGAL's "
@@ -127,16 +127,16 @@ TEST(PeriodicTessellation, SameSeedGivesIdenticalTopology)
   for (unsigned v = 0; v < a.n_vertices(); ++v)
     ASSERT_EQ(a.vertices[v].position, b.vertices[v].position) << "vertex " << v;
   for (unsigned g = 0; g < a.n_grains(); ++g)
-    {
-      ASSERT_EQ(a.grains[g].vertices, b.grains[g].vertices);
-      ASSERT_EQ(a.grains[g].corners, b.grains[g].corners);
-    }
+  {
+    ASSERT_EQ(a.grains[g].vertices, b.grains[g].vertices);
+    ASSERT_EQ(a.grains[g].corners, b.grains[g].corners);
+  }
   for (unsigned c = 0; c < a.n_channels(); ++c)
-    {
-      ASSERT_EQ(a.channels[c].grains, b.channels[c].grains);
-      ASSERT_EQ(a.channels[c].vertices, b.channels[c].vertices);
-      ASSERT_EQ(a.channels[c].offset, b.channels[c].offset);
-    }
+  {
+    ASSERT_EQ(a.channels[c].grains, b.channels[c].grains);
+    ASSERT_EQ(a.channels[c].vertices, b.channels[c].vertices);
+    ASSERT_EQ(a.channels[c].offset, b.channels[c].offset);
+  }
 }
 
 TEST(PeriodicTessellation, LatticeNucleiOnCgalDummyPoints)
