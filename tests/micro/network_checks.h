@@ -139,6 +139,29 @@ namespace hottear::micro::testing
     }
   }
 
+  /** Two networks are the same bit for bit: counts, positions, cells, channels. */
+  inline void
+  expect_identical_networks(const Topology &a, const Topology &b)
+  {
+    ASSERT_EQ(a.n_vertices(), b.n_vertices());
+    ASSERT_EQ(a.n_channels(), b.n_channels());
+    ASSERT_EQ(a.n_boundary_faces(), b.n_boundary_faces());
+    for (unsigned v = 0; v < a.n_vertices(); ++v)
+      ASSERT_EQ(a.vertices[v].position, b.vertices[v].position) << "vertex " << v;
+    for (unsigned g = 0; g < a.n_grains(); ++g)
+      {
+        ASSERT_EQ(a.grains[g].vertices, b.grains[g].vertices) << "grain " << g;
+        ASSERT_EQ(a.grains[g].corners, b.grains[g].corners) << "grain " << g;
+      }
+    for (unsigned c = 0; c < a.n_channels(); ++c)
+      {
+        ASSERT_EQ(a.channels[c].grains, b.channels[c].grains) << "channel " << c;
+        ASSERT_EQ(a.channels[c].vertices, b.channels[c].vertices) << "channel " << c;
+        ASSERT_EQ(a.channels[c].length, b.channels[c].length) << "channel " << c;
+        ASSERT_EQ(a.channels[c].offset, b.channels[c].offset) << "channel " << c;
+      }
+  }
+
   /** Sum of boundary face lengths on each side equals the side length. */
   inline void
   expect_sides_covered(const Topology &topology)

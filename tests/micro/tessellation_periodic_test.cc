@@ -122,21 +122,7 @@ TEST(PeriodicTessellation, SameSeedGivesIdenticalTopology)
   for (unsigned k = 0; k < 200; ++k)
     clutter.emplace_back(17 + 13 * k, 1.);
   const auto b = tessellate(random_nuclei(300, 5), BoundaryKind::periodic);
-  ASSERT_EQ(a.n_vertices(), b.n_vertices());
-  ASSERT_EQ(a.n_channels(), b.n_channels());
-  for (unsigned v = 0; v < a.n_vertices(); ++v)
-    ASSERT_EQ(a.vertices[v].position, b.vertices[v].position) << "vertex " << v;
-  for (unsigned g = 0; g < a.n_grains(); ++g)
-  {
-    ASSERT_EQ(a.grains[g].vertices, b.grains[g].vertices);
-    ASSERT_EQ(a.grains[g].corners, b.grains[g].corners);
-  }
-  for (unsigned c = 0; c < a.n_channels(); ++c)
-  {
-    ASSERT_EQ(a.channels[c].grains, b.channels[c].grains);
-    ASSERT_EQ(a.channels[c].vertices, b.channels[c].vertices);
-    ASSERT_EQ(a.channels[c].offset, b.channels[c].offset);
-  }
+  expect_identical_networks(a, b);
 }
 
 TEST(PeriodicTessellation, LatticeNucleiOnCgalDummyPoints)
