@@ -56,7 +56,9 @@ namespace hottear::micro
    */
   struct Channel
   {
-    std::array<unsigned, 2> grains   = { invalid_index, invalid_index };
+    /** Grains a < b (a == b only for a nucleus facing its own periodic image). */
+    std::array<unsigned, 2> grains = { invalid_index, invalid_index };
+    /** End vertices i and j; grain a walks its cell from i to j. */
     std::array<unsigned, 2> vertices = { invalid_index, invalid_index };
     /** Edge length L_tot, metres. */
     double length = 0;
@@ -78,8 +80,11 @@ namespace hottear::micro
   /** A face of a boundary grain lying on a box side. */
   struct BoundaryFace
   {
-    unsigned grain                   = invalid_index;
-    Side side                        = Side::left;
+    /** The boundary grain this face belongs to. */
+    unsigned grain = invalid_index;
+    /** The box side it lies on. */
+    Side side = Side::left;
+    /** End vertices, in the grain's counter-clockwise order. */
     std::array<unsigned, 2> vertices = { invalid_index, invalid_index };
     /** Face length L_b, metres. */
     double length = 0;
@@ -106,12 +111,19 @@ namespace hottear::micro
    */
   struct Topology
   {
+    /** The RVE rectangle. */
     Box box;
+    /** How its sides are closed. */
     BoundaryKind boundary = BoundaryKind::box;
+    /** One per nucleus, in the nuclei's order. */
     std::vector<Grain> grains;
+    /** Cell corners (pressure nodes). */
     std::vector<Vertex> vertices;
+    /** Voronoi edges between two grains. */
     std::vector<Channel> channels;
+    /** Cell edges on the box sides (none for periodic RVEs). */
     std::vector<BoundaryFace> boundary_faces;
+    /** Nucleus + edge triangles, grain by grain in cell order. */
     std::vector<ElementaryTriangle> triangles;
 
     unsigned
