@@ -14,7 +14,7 @@ if(HOTTEAR_WITH_DEALII AND HOTTEAR_BUILD_TESTS)
     "n_grains=200;boundary=box;euler_characteristic=2;n_vertices_of_4plus_grains=0;solid_fraction=0.92=1e-12")
   hottear_example(rve_periodic_200
     "n_grains=200;boundary=periodic;euler_characteristic=0;n_boundary_faces=0;n_vertices=400;n_channels=600;solid_fraction=0.92=1e-12")
-  # 137 nuclei: 11 + 10 per row pair...; 6 x 11 + 6 x 10 + 11 = 137.
+  # 13 rows of nuclei: 7 even rows of 11 and 6 odd rows of 10 = 137.
   hottear_example(rve_hexagonal
     "n_grains=137;boundary=box;euler_characteristic=2;solid_fraction=0.95=1e-12")
 endif()

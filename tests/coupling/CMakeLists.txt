@@ -66,6 +66,12 @@ hottear_expect_failure(nuclei_duplicate
 hottear_expect_failure(periodic_too_few
   "Boundary = periodic: the Delaunay triangulation of these 2 nuclei is not valid in one sheet"
   rve ${SCENES}/periodic_too_few.prm --output ${RUNS}/periodic_too_few)
+hottear_expect_failure(periodic_not_square
+  "Boundary = periodic needs a square box .*Box width = 0.0004 m, Box height = 0.0003 m"
+  rve ${SCENES}/periodic_rectangle.prm --output ${RUNS}/periodic_not_square)
+hottear_expect_failure(validate_finds_periodic_too_few
+  "Boundary = periodic: the Delaunay triangulation of these 2 nuclei is not valid in one sheet"
+  rve ${SCENES}/periodic_too_few.prm --validate --output ${RUNS}/validate_finds_periodic_too_few)
 hottear_expect_failure(unwritable_output
   "Output directory = /proc/hottear-test: cannot create the directory"
   rve ${SCENES}/small.prm --output /proc/hottear-test)
