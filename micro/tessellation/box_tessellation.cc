@@ -80,29 +80,22 @@ namespace hottear::micro::internal
     }
 
     /**
-     * Inserts points with their info in Hilbert order, one by one with the
-     * previous vertex as hint. CGAL's range insertion shuffles with a global
-     * random generator, so the same nuclei could give a differently
-     * numbered (and rounded) network on a second call; this order is fixed.
+     * Inserts points with their info by CGAL's range insertion (spatial sort
+     * with a local, fixed-seed generator: the same points give the same
+     * triangulation on every call). Points that CGAL merges with an earlier
+     * one are an error: check_distinct rules out coincident nuclei, so only a
+     * mirror rounding onto a point could do it.
      */
     void
-    insert_in_fixed_order(Delaunay &triangulation, std::vector<std::pair<CgalPoint, int>> &points)
+    insert_points(Delaunay &triangulation, const std::vector<std::pair<CgalPoint, int>> &points)
     {
-      using Traits = CGAL::Spatial_sort_traits_adapter_2<
-          Kernel,
-          CGAL::First_of_pair_property_map<std::pair<CgalPoint, int>>>;
-      CGAL::hilbert_sort(points.begin(), points.end(), Traits());
-      Delaunay::Vertex_handle hint;
-      for (const auto &[point, info] : points)
-      {
-        const auto n_before = triangulation.number_of_vertices();
-        hint                = hint == Delaunay::Vertex_handle() ? triangulation.insert(point)
-                                                                : triangulation.insert(point, hint->face());
-        if (triangulation.number_of_vertices() == n_before)
-          throw TessellationError("box tessellation: point " + std::to_string(info) +
-                                  " coincides with an earlier one after mirroring");
-        hint->info() = info;
-      }
+      const auto n_before = triangulation.number_of_vertices();
+      triangulation.insert(points.begin(), points.end());
+      if (triangulation.number_of_vertices() != n_before + points.size())
+        throw TessellationError("box tessellation: " +
+                                std::to_string(n_before + points.size() -
+                                               triangulation.number_of_vertices()) +
+                                " mirror images coincide with other points after rounding");
     }
 
     /** Puts @p p exactly on every side it is within @p tol of; returns the side bits. */
@@ -221,10 +214,11 @@ namespace hottear::micro::internal
                                                          { far + box.width, far + box.height },
                                                          { -far, far + box.height } } })
           points.emplace_back(CgalPoint(fx, fy), far_point);
-        insert_in_fixed_order(triangulation, points);
-        for (const auto &point : points)
-          if (point.second >= 0)
-            order.push_back(static_cast<unsigned>(point.second));
+        insert_points(triangulation, points);
+        // Random nuclei are numbered along a Hilbert curve already, so the
+        // nucleus order is a good order for building cells.
+        for (unsigned k = 0; k < n; ++k)
+          order.push_back(k);
       }
 
       std::vector<std::array<bool, 4>> mirrored(n, { false, false, false, false });
@@ -242,7 +236,7 @@ namespace hottear::micro::internal
           const Point m = mirror(p, box, s);
           points.emplace_back(CgalPoint(m.x(), m.y()), mirror_info(k, s));
         }
-        insert_in_fixed_order(triangulation, points);
+        insert_points(triangulation, points);
         return points.size();
       };
       {
