@@ -809,6 +809,12 @@ namespace hottear::macro
       ARKStepSetErrHandlerFn(mem, &arkode_error_handler<dim>, this);
       if (time.fixed_step > 0.)
         ARKStepSetFixedStep(mem, time.fixed_step);
+      // Stage predictor (docs/macro.md, section 3): 0 trivial, 1 maximum
+      // order, 2 variable order, 3 cutoff order.
+      const std::map<std::string, int> predictors = {
+        { "trivial", 0 }, { "maximum order", 1 }, { "variable order", 2 }, { "cutoff order", 3 }
+      };
+      ARKStepSetPredictorMethod(mem, predictors.at(time.predictor));
     };
 
     Vector state(owned_state, communicator);

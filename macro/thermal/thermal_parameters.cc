@@ -276,6 +276,13 @@ namespace hottear::macro
                         std::to_string(d.time.maximum_nonlinear_iterations),
                         Integer(1, 100),
                         "Newton iterations per stage before the step is retried");
+      prm.declare_entry("Predictor",
+                        d.time.predictor,
+                        Selection("trivial|maximum order|variable order|cutoff order"),
+                        "ARKode's initial guess for the Newton iterations of each stage: "
+                        "trivial (the last step's solution) or interpolants of the last step "
+                        "(maximum/variable/cutoff order); variable order halves the Newton "
+                        "failures on castings (docs/macro.md)");
     }
     prm.leave_subsection();
 
@@ -374,6 +381,7 @@ namespace hottear::macro
     time.fixed_step                   = prm.get_double("Fixed step");
     time.maximum_steps                = prm.get_integer("Maximum steps");
     time.maximum_nonlinear_iterations = prm.get_integer("Maximum nonlinear iterations");
+    time.predictor                    = prm.get("Predictor");
     prm.leave_subsection();
 
     prm.enter_subsection("Linear solver");

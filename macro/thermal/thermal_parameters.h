@@ -87,6 +87,8 @@ namespace hottear::macro
       double fixed_step                         = 0.;
       unsigned int maximum_steps                = 100000;
       unsigned int maximum_nonlinear_iterations = 10;
+      /** trivial | maximum order | variable order | cutoff order */
+      std::string predictor = "variable order";
     } time;
 
     struct LinearSolver
