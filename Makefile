@@ -49,8 +49,11 @@ test: build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) -LE slow
 	$(MAKE) --no-print-directory test-asan
 
+# Benchmark programs (Release): tessellation up to 10^6 grains (~1 min), then
+# the thermal model's work-precision runs (~4 min). Tables: docs/benchmarks.md, docs/macro.md.
 bench: build
-	$(BUILD_DIR)/bin/bench_tessellation
+	$(BUILD_DIR)/bin/bench_tessellation 1000 10000 100000 1000000 --repeat 3
+	$(BUILD_DIR)/bin/bench_thermal bench-thermal-output
 
 clean:
 	rm -rf $(BUILD_DIR) $(ASAN_DIR)
