@@ -92,7 +92,7 @@ hottear_expect_summary(small_periodic "${NETWORK_FILES}"
 add_test(NAME coupling.run.validate_only
   COMMAND ${CMAKE_COMMAND} -DHOTTEAR=$<TARGET_FILE:hottear> -DSUCCESS=ON
           "-DARGS=rve;${SCENES}/small.prm;--validate;--output;${RUNS}/validate_only"
-          "-DEXPECT=scene '.*small.prm' is valid \\(50 nuclei\\)" -DOUTDIR=${RUNS}/validate_only
+          "-DEXPECT=scene '.*small.prm' is valid \\(50 nuclei, [0-9]+ channels\\)" -DOUTDIR=${RUNS}/validate_only
           -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.cmake)
 set_tests_properties(coupling.run.validate_only PROPERTIES LABELS coupling)
 add_test(NAME coupling.run.print_parameters COMMAND hottear rve --print-parameters)
