@@ -54,9 +54,11 @@ TEST(SolidState, FilmHalfWidthAndInterfaceLength)
   const auto topology = tessellate(hexagonal_lattice(6, 6, s, false), BoundaryKind::box);
   for (const auto &c : topology.channels)
     if (!topology.vertices[c.vertices[0]].sides && !topology.vertices[c.vertices[1]].sides)
-      EXPECT_NEAR(2 * half_width(c.height, g) / interface_length(c.length, g),
-                  std::sqrt(3.) * (1 - std::sqrt(g)) / std::sqrt(g),
-                  1e-12);
+      {
+        EXPECT_NEAR(2 * half_width(c.height, g) / interface_length(c.length, g),
+                    std::sqrt(3.) * (1 - std::sqrt(g)) / std::sqrt(g),
+                    1e-12);
+      }
 }
 
 TEST(SolidState, UniformSolidIsTheCellScaledAboutItsNucleus)

@@ -35,7 +35,9 @@ TEST(BoxTessellation, RandomRveIsAValidClippedVoronoiNetwork)
     // Random nuclei are in general position: only triple junctions inside.
     for (const auto &v : topology.vertices)
       if (v.sides == 0)
-        EXPECT_EQ(v.n_grains, 3u);
+        {
+          EXPECT_EQ(v.n_grains, 3u);
+        }
   }
 }
 
