@@ -11,6 +11,7 @@ add_library(hottear_micro
   output/atomic_file.cc
   output/rve_pictures.cc
   output/network_tables.cc
+  channel/channel_element.cc
 )
 target_include_directories(hottear_micro PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hottear_micro PUBLIC Eigen3::Eigen CGAL::CGAL)

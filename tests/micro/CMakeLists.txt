@@ -4,7 +4,8 @@ hottear_add_gtest(micro_tests micro
   tessellation_periodic_test.cc
   degenerate_test.cc
   solid_state_test.cc
-  output_test.cc)
+  output_test.cc
+  channel_element_test.cc)
 target_link_libraries(micro_tests PRIVATE hottear_micro)
 target_compile_definitions(micro_tests PRIVATE
   HOTTEAR_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
