@@ -12,10 +12,30 @@ add_library(hottear_micro
   output/rve_pictures.cc
   output/network_tables.cc
   channel/channel_element.cc
+  solver/sparse_solver.cc
+  solver/mumps_factorization.cc
+  solver/klu_factorization.cc
+  solver/umfpack_factorization.cc
+  solver/mpi_session.cc
 )
 target_include_directories(hottear_micro PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hottear_micro PUBLIC Eigen3::Eigen CGAL::CGAL)
 target_compile_features(hottear_micro PUBLIC cxx_std_17)
+
+# micro/solver: MUMPS, the MPI build only (never libmumps-seq: deal.II's PETSc loads
+# libdmumps and both define the same symbols), run on MPI_COMM_SELF; SuiteSparse KLU, UMFPACK.
+find_package(MPI REQUIRED COMPONENTS C)
+find_path(HOTTEAR_MUMPS_INCLUDE_DIR dmumps_c.h PATH_SUFFIXES mumps)
+find_path(HOTTEAR_SUITESPARSE_INCLUDE_DIR klu.h PATH_SUFFIXES suitesparse)
+foreach(library dmumps mumps_common pord klu umfpack)
+  find_library(HOTTEAR_${library}_LIBRARY ${library})
+  if(NOT HOTTEAR_${library}_LIBRARY OR NOT HOTTEAR_MUMPS_INCLUDE_DIR OR NOT HOTTEAR_SUITESPARSE_INCLUDE_DIR)
+    message(FATAL_ERROR "micro/solver needs lib${library} and its headers (Debian: libmumps-dev, libsuitesparse-dev)")
+  endif()
+  target_link_libraries(hottear_micro PRIVATE ${HOTTEAR_${library}_LIBRARY})
+endforeach()
+target_include_directories(hottear_micro PRIVATE ${HOTTEAR_MUMPS_INCLUDE_DIR} ${HOTTEAR_SUITESPARSE_INCLUDE_DIR})
+target_link_libraries(hottear_micro PRIVATE MPI::MPI_C)
 
 if(HOTTEAR_BUILD_BENCHMARKS)
   add_executable(bench_tessellation bench/bench_tessellation.cc)

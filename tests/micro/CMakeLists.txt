@@ -5,6 +5,7 @@ hottear_add_gtest(micro_tests micro
   degenerate_test.cc
   solid_state_test.cc
   output_test.cc
+  sparse_solver_test.cc
   channel_element_test.cc)
 target_link_libraries(micro_tests PRIVATE hottear_micro)
 target_compile_definitions(micro_tests PRIVATE

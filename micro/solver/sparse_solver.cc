@@ -1,0 +1,291 @@
+#include <micro/base/format.h>
+#include <micro/solver/factorization.h>
+#include <micro/solver/sparse_solver.h>
+
+#include <algorithm>
+#include <cassert>
+#include <chrono>
+#include <cmath>
+#include <string>
+
+namespace hottear::micro
+{
+  namespace
+  {
+    /** Adds the wall time of its scope to a statistics entry, also when an exception leaves it. */
+    class ScopedTimer
+    {
+    public:
+      explicit ScopedTimer(double &seconds)
+        : seconds(seconds), start(std::chrono::steady_clock::now())
+      {}
+
+      ~ScopedTimer()
+      {
+        seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      }
+
+    private:
+      double                               &seconds;
+      std::chrono::steady_clock::time_point start;
+    };
+
+    std::string
+    display_name(const SolverBackend backend)
+    {
+      switch (backend)
+      {
+      case SolverBackend::mumps:
+        return "MUMPS";
+      case SolverBackend::klu:
+        return "KLU";
+      case SolverBackend::umfpack:
+        return "UMFPACK";
+      case SolverBackend::automatic:
+      default:
+        return "automatic";
+      }
+    }
+
+    std::unique_ptr<Factorization>
+    make_factorization(const SolverBackend backend, const SolverSettings &settings)
+    {
+      switch (backend)
+      {
+      case SolverBackend::mumps:
+        return make_mumps_factorization(settings.symmetry, settings.backend_scaling);
+      case SolverBackend::klu:
+        return make_klu_factorization(settings.backend_scaling);
+      case SolverBackend::umfpack:
+        return make_umfpack_factorization(settings.backend_scaling);
+      case SolverBackend::automatic:
+      default:
+        assert(false && "make_factorization needs a resolved backend");
+        return nullptr;
+      }
+    }
+
+    bool
+    same_pattern(const SparseMatrixCSC &a, const SparseMatrixCSC &b)
+    {
+      return a.rows() == b.rows() && a.cols() == b.cols() && a.nonZeros() == b.nonZeros() &&
+             std::equal(a.outerIndexPtr(), a.outerIndexPtr() + a.cols() + 1, b.outerIndexPtr()) &&
+             std::equal(a.innerIndexPtr(), a.innerIndexPtr() + a.nonZeros(), b.innerIndexPtr());
+    }
+
+    /**
+     * Throws if a row or a column of @p matrix holds no nonzero value: the
+     * matrix is singular whatever the backend, and the unknown is known
+     * exactly (backends would name some pivot of their own ordering).
+     */
+    void
+    check_no_zero_row_or_column(const SparseMatrixCSC &matrix)
+    {
+      const int         n = static_cast<int>(matrix.cols());
+      std::vector<char> row_has_value(n, 0);
+      for (int j = 0; j < n; ++j)
+        {
+          bool column_has_value = false;
+          for (SparseMatrixCSC::InnerIterator entry(matrix, j); entry; ++entry)
+            if (entry.value() != 0)
+              {
+                column_has_value            = true;
+                row_has_value[entry.row()] = 1;
+              }
+          if (!column_has_value)
+            throw SolverError("sparse solver: singular matrix, column " + std::to_string(j) +
+                                " has no nonzero entry (unknown " + std::to_string(j) +
+                                " does not appear in any equation)",
+                              static_cast<unsigned>(j));
+        }
+      const auto zero_row = std::find(row_has_value.begin(), row_has_value.end(), 0);
+      if (zero_row != row_has_value.end())
+        {
+          const auto i = static_cast<unsigned>(zero_row - row_has_value.begin());
+          throw SolverError("sparse solver: singular matrix, row " + std::to_string(i) +
+                              " has no nonzero entry (equation " + std::to_string(i) +
+                              " involves no unknown)",
+                            i);
+        }
+    }
+
+    /** ||A||_inf, the largest absolute row sum. */
+    double
+    infinity_norm(const SparseMatrixCSC &matrix)
+    {
+      Eigen::VectorXd row_sums = Eigen::VectorXd::Zero(matrix.rows());
+      for (int j = 0; j < matrix.outerSize(); ++j)
+        for (SparseMatrixCSC::InnerIterator entry(matrix, j); entry; ++entry)
+          row_sums[entry.row()] += std::abs(entry.value());
+      return row_sums.size() > 0 ? row_sums.maxCoeff() : 0.;
+    }
+
+#ifndef NDEBUG
+    bool
+    is_symmetric(const SparseMatrixCSC &matrix)
+    {
+      const SparseMatrixCSC transpose  = matrix.transpose();
+      const double          difference = (matrix - transpose).coeffs().abs().maxCoeff();
+      const double          largest    = matrix.coeffs().abs().maxCoeff();
+      return difference <= 1e-12 * largest;
+    }
+#endif
+  } // namespace
+
+  class SparseSolver::Implementation
+  {
+  public:
+    explicit Implementation(const SolverSettings &settings) : settings(settings)
+    {
+      statistics.backend = to_string(settings.backend);
+    }
+
+    void
+    factorize(const Eigen::SparseMatrix<double> &new_matrix);
+
+    Eigen::VectorXd
+    solve(const Eigen::VectorXd &rhs);
+
+    const SolverSettings settings;
+    SolverStatistics     statistics;
+
+  private:
+    /** The backend actually used (never automatic once something was factorized). */
+    SolverBackend                  backend = SolverBackend::automatic;
+    std::unique_ptr<Factorization> factorization;
+    /** Copy of the matrix last passed: the pattern analysed, the values factorized. */
+    SparseMatrixCSC matrix;
+    double          matrix_norm = 0;
+    bool            analysed    = false;
+    bool            factorized  = false;
+  };
+
+  void
+  SparseSolver::Implementation::factorize(const Eigen::SparseMatrix<double> &new_matrix)
+  {
+    if (new_matrix.rows() != new_matrix.cols())
+      throw SolverError("sparse solver: the matrix is not square (" +
+                        std::to_string(new_matrix.rows()) + " rows, " +
+                        std::to_string(new_matrix.cols()) + " columns)");
+    if (new_matrix.rows() == 0)
+      throw SolverError("sparse solver: the matrix is empty (0 unknowns)");
+    assert((settings.symmetry != MatrixSymmetry::symmetric_indefinite || is_symmetric(new_matrix)) &&
+           "symmetric_indefinite needs a symmetric matrix (both triangles)");
+
+    factorized = false;
+    SparseMatrixCSC copy(new_matrix);
+    copy.makeCompressed();
+
+    const SolverBackend wanted = resolve_backend(settings, static_cast<unsigned>(copy.rows()));
+    if (factorization == nullptr || wanted != backend)
+      {
+        factorization.reset();
+        analysed           = false;
+        factorization      = make_factorization(wanted, settings);
+        backend            = wanted;
+        statistics.backend = to_string(backend);
+      }
+    if (analysed && !same_pattern(copy, matrix))
+      analysed = false;
+    matrix = std::move(copy);
+
+    check_no_zero_row_or_column(matrix);
+    if (!analysed)
+      {
+        {
+          ScopedTimer timer(statistics.analysis_seconds);
+          factorization->analyse(matrix);
+        }
+        analysed = true;
+        ++statistics.n_analyses;
+      }
+    {
+      ScopedTimer timer(statistics.factorization_seconds);
+      factorization->factorize(matrix);
+    }
+    ++statistics.n_factorizations;
+    statistics.last_delayed_pivots = factorization->delayed_pivots();
+    matrix_norm                    = infinity_norm(matrix);
+    factorized                     = true;
+  }
+
+  Eigen::VectorXd
+  SparseSolver::Implementation::solve(const Eigen::VectorXd &rhs)
+  {
+    if (!factorized)
+      throw SolverError("sparse solver: solve without a successful factorization (call "
+                        "factorize first; the last one failed or none was done)");
+    if (rhs.size() != matrix.rows())
+      throw SolverError("sparse solver: the right-hand side has " + std::to_string(rhs.size()) +
+                        " entries, the matrix " + std::to_string(matrix.rows()) + " rows");
+
+    Eigen::VectorXd x = rhs;
+    {
+      ScopedTimer timer(statistics.solve_seconds);
+      factorization->solve(matrix, x);
+    }
+    ++statistics.n_solves;
+
+    for (Eigen::Index i = 0; i < x.size(); ++i)
+      if (!std::isfinite(x[i]))
+        throw SolverError(display_name(backend) + " solve failed: non-finite solution at unknown " +
+                            std::to_string(i) + " (" + format_number(x[i]) + ")",
+                          static_cast<unsigned>(i));
+
+    const double residual    = (matrix * x - rhs).lpNorm<Eigen::Infinity>();
+    const double denominator = matrix_norm * x.lpNorm<Eigen::Infinity>() + rhs.lpNorm<Eigen::Infinity>();
+    statistics.last_backward_error = denominator > 0 ? residual / denominator : 0.;
+    statistics.max_backward_error =
+      std::max(statistics.max_backward_error, statistics.last_backward_error);
+    return x;
+  }
+
+  SparseSolver::SparseSolver(const SolverSettings &settings)
+    : implementation(std::make_unique<Implementation>(settings))
+  {}
+
+  SparseSolver::~SparseSolver() = default;
+
+  void
+  SparseSolver::factorize(const Eigen::SparseMatrix<double> &matrix)
+  {
+    implementation->factorize(matrix);
+  }
+
+  Eigen::VectorXd
+  SparseSolver::solve(const Eigen::VectorXd &rhs)
+  {
+    return implementation->solve(rhs);
+  }
+
+  const SolverStatistics &
+  SparseSolver::statistics() const
+  {
+    return implementation->statistics;
+  }
+
+  SolverBackend
+  resolve_backend(const SolverSettings &settings, const unsigned n_unknowns)
+  {
+    if (settings.backend != SolverBackend::automatic)
+      return settings.backend;
+    return n_unknowns < settings.automatic_threshold ? SolverBackend::klu : SolverBackend::mumps;
+  }
+
+  std::string
+  to_string(const SolverBackend backend)
+  {
+    switch (backend)
+    {
+    case SolverBackend::automatic:
+      return "automatic";
+    case SolverBackend::mumps:
+      return "mumps";
+    case SolverBackend::klu:
+      return "klu";
+    case SolverBackend::umfpack:
+    default:
+      return "umfpack";
+    }
+  }
+} // namespace hottear::micro

@@ -1,0 +1,136 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace hottear::micro
+{
+  /** Which sparse direct solver factorizes the RVE system. */
+  enum class SolverBackend
+  {
+    /** KLU below SolverSettings::automatic_threshold unknowns, MUMPS above. */
+    automatic,
+    /** MUMPS 5.5 (MPI build, one process on MPI_COMM_SELF). */
+    mumps,
+    /** SuiteSparse KLU (left-looking, good for small circuit-like systems). */
+    klu,
+    /** SuiteSparse UMFPACK (multifrontal, unsymmetric). */
+    umfpack
+  };
+
+  /** How the matrix handed to SparseSolver is to be treated. */
+  enum class MatrixSymmetry
+  {
+    /** Symmetric indefinite: LDL^T (MUMPS SYM = 2); LU backends use the full matrix. */
+    symmetric_indefinite,
+    /** General: LU (MUMPS SYM = 0). */
+    unsymmetric
+  };
+
+  struct SolverSettings
+  {
+    SolverBackend  backend  = SolverBackend::automatic;
+    MatrixSymmetry symmetry = MatrixSymmetry::symmetric_indefinite;
+    /** Let the backend scale the matrix too (MUMPS ICNTL(8) = 77, KLU/UMFPACK scaling). */
+    bool backend_scaling = true;
+    /** Number of unknowns from which `automatic` picks MUMPS instead of KLU (measured default). */
+    unsigned automatic_threshold = 20000;
+  };
+
+  /** Cumulative counters and timings of one SparseSolver (wall seconds). */
+  struct SolverStatistics
+  {
+    /** Name of the backend in use ("mumps", "klu", "umfpack"). */
+    std::string backend;
+    unsigned n_analyses       = 0;
+    unsigned n_factorizations = 0;
+    unsigned n_solves         = 0;
+    double   analysis_seconds      = 0;
+    double   factorization_seconds = 0;
+    double   solve_seconds         = 0;
+    /**
+     * Normwise backward error of the last solve,
+     * ||A x - b||_inf / (||A||_inf ||x||_inf + ||b||_inf).
+     */
+    double last_backward_error = 0;
+    /** Largest backward error over all solves. */
+    double max_backward_error = 0;
+    /** Delayed pivots of the last factorization (MUMPS INFOG(13); 0 for others). */
+    long last_delayed_pivots = 0;
+  };
+
+  /**
+   * The factorization failed (structurally or numerically singular matrix,
+   * out of memory, backend error) or a solve produced a non-finite value.
+   * unknown() is the index of an offending row/column when the backend
+   * names one (a zero pivot), otherwise invalid_unknown.
+   */
+  class SolverError : public std::runtime_error
+  {
+  public:
+    static constexpr unsigned invalid_unknown = static_cast<unsigned>(-1);
+
+    SolverError(const std::string &message, unsigned unknown = invalid_unknown)
+      : std::runtime_error(message), unknown_(unknown)
+    {}
+
+    unsigned
+    unknown() const
+    {
+      return unknown_;
+    }
+
+  private:
+    unsigned unknown_;
+  };
+
+  /**
+   * A sparse direct solver for the (already scaled) RVE system. Keeps the
+   * symbolic analysis while the sparsity pattern is unchanged and only
+   * refactorizes; a new pattern triggers a new analysis.
+   *
+   * The matrix is passed complete (both triangles, compressed, column
+   * major); for symmetric_indefinite it must be symmetric and MUMPS is
+   * given its lower triangle.
+   */
+  class SparseSolver
+  {
+  public:
+    explicit SparseSolver(const SolverSettings &settings = SolverSettings());
+    ~SparseSolver();
+    SparseSolver(const SparseSolver &) = delete;
+    SparseSolver &
+    operator=(const SparseSolver &) = delete;
+
+    /** Analyses (when the pattern changed) and factorizes @p matrix. Throws SolverError. */
+    void
+    factorize(const Eigen::SparseMatrix<double> &matrix);
+
+    /**
+     * Solves with the last factorization and records the backward error.
+     * Throws SolverError if the result is not finite.
+     */
+    Eigen::VectorXd
+    solve(const Eigen::VectorXd &rhs);
+
+    const SolverStatistics &
+    statistics() const;
+
+  private:
+    class Implementation;
+    std::unique_ptr<Implementation> implementation;
+  };
+
+  /** The backend `automatic` resolves to for @p n_unknowns under @p settings. */
+  SolverBackend
+  resolve_backend(const SolverSettings &settings, unsigned n_unknowns);
+
+  /** "automatic", "mumps", "klu", "umfpack". */
+  std::string
+  to_string(SolverBackend backend);
+} // namespace hottear::micro
