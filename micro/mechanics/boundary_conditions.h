@@ -1,0 +1,66 @@
+#pragma once
+
+#include <micro/base/box.h>
+
+#include <array>
+
+namespace hottear::micro
+{
+  /**
+   * What is imposed on one side of a box RVE (spec granular-model.md
+   * section 4). Grain velocities and liquid pressures not imposed are
+   * free; a side without imposed pressure exchanges no liquid (zero flux,
+   * in the frame of the grains).
+   */
+  struct SideCondition
+  {
+    /**
+     * Impose the velocity component of the boundary grains normal to this
+     * side (V_X on left/right, V_Y on bottom/top; global components, m/s).
+     * The force needed to do so is the side's reaction.
+     */
+    bool   fix_velocity = false;
+    double velocity     = 0;
+    /** Impose the liquid pressure at the vertices on this side (ideal feeding), Pa. */
+    bool   fix_pressure = false;
+    double pressure     = 0;
+    /** Pressure acting on the boundary faces of the grains on this side: a force -p L_b n, Pa. */
+    double grain_pressure = 0;
+  };
+
+  /** How essential conditions (imposed velocity or pressure) enter the linear system. */
+  enum class ConstraintMethod
+  {
+    /** Imposed unknowns leave the system; their columns go to the right-hand side. */
+    elimination,
+    /** Imposed unknowns stay; a large diagonal term enforces them (the source's method). */
+    penalty
+  };
+
+  /** Everything imposed on a grain network for one solve. */
+  struct BoundaryConditions
+  {
+    /** Per side, indexed by Side (box RVEs; ignored for periodic ones). */
+    std::array<SideCondition, 4> sides;
+    /** All grains at rest (permeability): no velocity unknowns at all. */
+    bool fix_all_grains = false;
+    /**
+     * Mean liquid pressure gradient, Pa/m (periodic RVEs): the pressure is
+     * this linear field plus a periodic fluctuation.
+     */
+    Point pressure_gradient = Point::Zero();
+    /** Pressure of vertices with no other reference (sealed pockets, the periodic datum), Pa. */
+    double reference_pressure = 0;
+
+    SideCondition &
+    operator[](const Side s)
+    {
+      return sides[static_cast<unsigned>(s)];
+    }
+    const SideCondition &
+    operator[](const Side s) const
+    {
+      return sides[static_cast<unsigned>(s)];
+    }
+  };
+} // namespace hottear::micro

@@ -1,0 +1,152 @@
+#pragma once
+
+#include <micro/mechanics/network_system.h>
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace hottear::micro
+{
+  /** The tension test of spec section 4. */
+  struct TensionParameters
+  {
+    /** Imposed strain rate eps_dot: the right side moves at eps_dot L_V, 1/s. */
+    double strain_rate = 4e-3;
+    /** Engineering strain at which the load path ends. */
+    double final_strain = 0.04;
+    /** Ideal feeding (liquid pressure P_0 imposed at the top) or none (no flux at the top). */
+    bool ideal_feeding = true;
+    /** Pressure P_0 on the top side (on its grains, and on the liquid when fed), Pa. */
+    double pressure = 0;
+  };
+
+  /** How grain positions advance between solves. */
+  enum class TimeScheme
+  {
+    /** u += dt V(u): one solve per step. */
+    forward_euler,
+    /** Heun's explicit trapezoidal rule: two solves per step, second order. */
+    heun
+  };
+
+  /** How the step length is chosen. */
+  enum class StepControl
+  {
+    /** Constant strain increment (shortened only to land on closure events). */
+    fixed,
+    /** No closing film loses more than closure_fraction of its half-width per step. */
+    closure,
+    /** Error-controlled (Heun + embedded Euler), relative to the film widths; closure bound as a guard. */
+    adaptive
+  };
+
+  struct StepParameters
+  {
+    TimeScheme scheme   = TimeScheme::forward_euler;
+    StepControl control = StepControl::closure;
+    /** Largest strain increment per step (the step of `fixed`). */
+    double max_strain_increment = 1e-3;
+    /** Largest relative closure of a film per step (closure; guard of adaptive). */
+    double closure_fraction = 0.2;
+    /** Relative local error per step of the film half-widths (adaptive). */
+    double tolerance = 1e-2;
+    /** Give up after this many steps. */
+    unsigned max_steps = 1000000;
+  };
+
+  /** One row of history.csv. */
+  struct TensionRecord
+  {
+    double time   = 0;
+    double strain = 0;
+    /** Reaction on the pulled (right) side per unit length of it, Pa (positive in tension). */
+    double stress_xx = 0;
+    /** Minus the bottom reaction per unit width, Pa. */
+    double stress_yy = 0;
+    /** Tangential reaction on the right side per unit length (zero: its grains slide freely in Y), Pa. */
+    double stress_xy = 0;
+    /** Volume average (1/A) sum_g F_g (x) x_g of the external forces on the grains, Pa. */
+    Eigen::Matrix2d average_stress = Eigen::Matrix2d::Zero();
+    unsigned n_clusters = 0;
+    unsigned n_bridges  = 0;
+    unsigned n_steps    = 0;
+    double min_pressure = 0, max_pressure = 0;
+    /** Cavitation pressure -I/h of the widest liquid film, Pa. */
+    double widest_cavitation_pressure = 0;
+    /** Channels whose mean pressure is below their cavitation pressure -I/h. */
+    unsigned n_cavitating = 0;
+    /** Dissipation rate, W/m. */
+    double dissipation = 0;
+    /** Liquid area sum 2 h L over liquid channels, m^2 per unit depth. */
+    double liquid_area = 0;
+    /** Liquid fed through the boundary per unit time, m^2/s. */
+    double feeding_rate = 0;
+    double backward_error = 0;
+    double mass_imbalance = 0, force_imbalance = 0;
+  };
+
+  struct TensionResult
+  {
+    std::vector<TensionRecord> history;
+    NetworkState final_state;
+    NetworkSolution final_solution;
+    /** The load path ended before the final strain (locked RVE, neighbours changed). */
+    bool ended_early = false;
+    /** Why it ended early, empty otherwise. */
+    std::string end_reason;
+    unsigned n_steps = 0, n_rejected = 0, n_solves = 0;
+    /** Strain at which each bridge formed, in order. */
+    std::vector<std::pair<unsigned, double>> closures;
+    double wall_seconds = 0;
+    double assembly_seconds = 0;
+    SolverStatistics solver;
+  };
+
+  /** The boundary conditions of the tension test at strain rate and pressure of @p p. */
+  BoundaryConditions
+  tension_conditions(const Box &box, const TensionParameters &p);
+
+  /**
+   * Runs the tension test from @p initial (usually reference_state) to the
+   * final strain, or until the RVE locks. @p on_step, when set, sees every
+   * record as it is made. Throws MechanicsError (with the step and strain)
+   * when a solve fails.
+   */
+  TensionResult
+  run_tension_test(const Topology &topology,
+                   const SolidState &solid,
+                   const MechanicsParameters &mechanics,
+                   const TensionParameters &tension,
+                   const StepParameters &steps,
+                   const NetworkState &initial,
+                   const std::function<void(const TensionRecord &)> &on_step = {});
+
+  /** The permeability tensor of an RVE with its grains at rest. */
+  struct PermeabilityResult
+  {
+    /** K (m^2, per unit depth): column d is the response to a pressure drop along d. */
+    Eigen::Matrix2d K = Eigen::Matrix2d::Zero();
+    /** Box RVEs: K_dd from the flux through the inlet side (equals K(d, d) from the volume average). */
+    Eigen::Vector2d K_from_boundary_flux = Eigen::Vector2d::Zero();
+    double mass_imbalance = 0;
+    double backward_error = 0;
+    unsigned n_sealed_pockets = 0;
+  };
+
+  /**
+   * Darcy permeability K = mu Q L / (dP A) per unit depth: grains fixed, a
+   * pressure difference @p pressure_drop across the RVE in X and then in Y
+   * (box: imposed on opposite sides, the others closed; periodic: a mean
+   * gradient). Mean fluxes are volume averages over the channels.
+   */
+  PermeabilityResult
+  compute_permeability(const Topology &topology,
+                       const SolidState &solid,
+                       const MechanicsParameters &mechanics,
+                       double pressure_drop = 1.0);
+
+  /** Permeability of a regular hexagonal array, (s^2/12)(1 - sqrt g)^3 / sqrt g (spec section 6). */
+  double
+  hexagonal_permeability(double spacing, double g);
+} // namespace hottear::micro

@@ -1,0 +1,629 @@
+#include <micro/base/exceptions.h>
+#include <micro/mechanics/network_system.h>
+#include <micro/tessellation/union_find.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+namespace hottear::micro
+{
+  namespace
+  {
+    using Clock = std::chrono::steady_clock;
+
+    double
+    seconds_since(const Clock::time_point start)
+    {
+      return std::chrono::duration<double>(Clock::now() - start).count();
+    }
+
+    /** Global velocity component (0 = X, 1 = Y) normal to side @p s. */
+    unsigned
+    normal_component(const Side s)
+    {
+      return (s == Side::left || s == Side::right) ? 0 : 1;
+    }
+
+    /**
+     * Rotation of a channel's local unknowns (P_i, P_j, V_a^n, V_b^n, V_a^t,
+     * V_b^t) from the global ones (P_i, P_j, V_aX, V_aY, V_bX, V_bY).
+     */
+    Eigen::Matrix<double, 6, 6>
+    local_from_global(const Channel &c)
+    {
+      Eigen::Matrix<double, 6, 6> T = Eigen::Matrix<double, 6, 6>::Zero();
+      T(0, 0)                       = 1;
+      T(1, 1)                       = 1;
+      T(2, 2)                       = c.normal.x();
+      T(2, 3)                       = c.normal.y();
+      T(3, 4)                       = c.normal.x();
+      T(3, 5)                       = c.normal.y();
+      T(4, 2)                       = c.tangent.x();
+      T(4, 3)                       = c.tangent.y();
+      T(5, 4)                       = c.tangent.x();
+      T(5, 5)                       = c.tangent.y();
+      return T;
+    }
+
+    std::string
+    grain_label(const Clusters &clusters, const unsigned cluster)
+    {
+      std::ostringstream s;
+      s << "grain " << clusters.first_grain[cluster];
+      if (clusters.size[cluster] > 1)
+        s << " (cluster of " << clusters.size[cluster] << " grains)";
+      return s.str();
+    }
+  } // namespace
+
+  NetworkState
+  reference_state(const Topology &topology)
+  {
+    NetworkState state;
+    state.displacement.assign(topology.n_grains(), Point::Zero());
+    state.bridged.assign(topology.n_channels(), 0);
+    return state;
+  }
+
+  ChannelGeometry
+  channel_geometry(const Topology &topology,
+                   const SolidState &solid,
+                   const NetworkState &state,
+                   const unsigned channel)
+  {
+    const Channel &c = topology.channels[channel];
+    const double g   = solid.channel_solid_fraction[channel];
+    ChannelGeometry geometry;
+    geometry.relative_displacement =
+      state.displacement[c.grains[1]] - state.displacement[c.grains[0]] + state.displacement_gradient * c.offset;
+    geometry.h = half_width(c.height, g) + 0.5 * geometry.relative_displacement.dot(c.normal);
+    geometry.overlap =
+      channel_overlap(interface_length(c.length, g), geometry.relative_displacement.dot(c.tangent));
+    return geometry;
+  }
+
+  Clusters
+  find_clusters(const Topology &topology, const NetworkState &state)
+  {
+    UnionFind sets(topology.n_grains());
+    for (unsigned c = 0; c < topology.n_channels(); ++c)
+      if (state.bridged[c])
+        sets.unite(topology.channels[c].grains[0], topology.channels[c].grains[1]);
+    Clusters clusters;
+    clusters.cluster_of.assign(topology.n_grains(), invalid_index);
+    for (unsigned g = 0; g < topology.n_grains(); ++g)
+    {
+      const unsigned root = sets.find(g);
+      if (root == g)
+      {
+        clusters.cluster_of[g] = clusters.n_clusters();
+        clusters.first_grain.push_back(g);
+        clusters.size.push_back(0);
+      }
+      // The root is the smallest grain of the set, so it was numbered first.
+      clusters.cluster_of[g] = clusters.cluster_of[root];
+      ++clusters.size[clusters.cluster_of[g]];
+    }
+    return clusters;
+  }
+
+  NetworkSystem::NetworkSystem(const Topology &topology,
+                               const SolidState &solid,
+                               const MechanicsParameters &parameters)
+    : topo(topology), solid(solid), parameters(parameters), solver(parameters.solver)
+  {
+    if (solid.channel_solid_fraction.size() != topology.n_channels() ||
+        solid.face_solid_fraction.size() != topology.n_boundary_faces())
+      throw std::invalid_argument("NetworkSystem: the solid state does not belong to this topology");
+  }
+
+  const SolverStatistics &
+  NetworkSystem::solver_statistics() const
+  {
+    return solver.statistics();
+  }
+
+  void
+  NetworkSystem::build_layout(const NetworkState &state, const BoundaryConditions &conditions)
+  {
+    const unsigned n_vertices = topo.n_vertices();
+    const bool periodic       = topo.boundary == BoundaryKind::periodic;
+    if (periodic && !conditions.fix_all_grains)
+      throw MechanicsError("moving grains in a periodic RVE need a macroscopic strain rate, which is not "
+                           "implemented yet: periodic RVEs support fixed grains (permeability) only");
+
+    clusters          = find_clusters(topo, state);
+    bridged_in_layout = state.bridged;
+    layout_fix_all_grains = conditions.fix_all_grains;
+    const unsigned n_clusters = clusters.n_clusters();
+    const unsigned n_extended = n_vertices + 2 * n_clusters;
+
+    // Liquid channels and pressure nodes.
+    liquid_channels.clear();
+    is_liquid_vertex.assign(n_vertices, 0);
+    for (unsigned c = 0; c < topo.n_channels(); ++c)
+      if (!state.bridged[c])
+      {
+        liquid_channels.push_back(c);
+        for (const unsigned v : topo.channels[c].vertices)
+          is_liquid_vertex[v] = 1;
+      }
+
+    // Films between boundary grains and a side their normal motion is tied
+    // to (a symmetry plane moving with them) keep their width: half channels.
+    boundary_films.clear();
+    if (!periodic)
+      for (unsigned f = 0; f < topo.n_boundary_faces(); ++f)
+      {
+        const BoundaryFace &face = topo.boundary_faces[f];
+        if ((conditions.fix_all_grains || conditions[face.side].fix_velocity) &&
+            half_width(face.height, solid.face_solid_fraction[f]) > 0)
+        {
+          boundary_films.push_back(f);
+          for (const unsigned v : face.vertices)
+            is_liquid_vertex[v] = 1;
+        }
+      }
+
+    // Imposed unknowns: pressures on fed sides, grain velocities on constrained sides.
+    is_imposed.assign(n_extended, 0);
+    imposing_side.assign(n_extended, -1);
+    std::vector<double> imposed_value(n_extended, 0);
+    if (!periodic)
+      for (unsigned v = 0; v < n_vertices; ++v)
+        for (const Side s : all_sides)
+          if ((topo.vertices[v].sides & side_bit(s)) && conditions[s].fix_pressure && is_liquid_vertex[v])
+          {
+            if (is_imposed[v] && imposed_value[v] != conditions[s].pressure)
+            {
+              std::ostringstream m;
+              m << "vertex " << v << " lies on two sides with different imposed pressures ("
+                << imposed_value[v] << " Pa and " << conditions[s].pressure << " Pa on the " << side_name(s)
+                << " side)";
+              throw InputError(m.str());
+            }
+            is_imposed[v]    = 1;
+            imposed_value[v] = conditions[s].pressure;
+          }
+    if (conditions.fix_all_grains)
+      std::fill(is_imposed.begin() + n_vertices, is_imposed.end(), 1);
+    else
+      for (const BoundaryFace &f : topo.boundary_faces)
+      {
+        const SideCondition &side = conditions[f.side];
+        if (!side.fix_velocity)
+          continue;
+        const unsigned k = clusters.cluster_of[f.grain];
+        const unsigned u = n_vertices + 2 * k + normal_component(f.side);
+        if (is_imposed[u] && imposed_value[u] != side.velocity)
+        {
+          std::ostringstream m;
+          const Side first = static_cast<Side>(std::min<int>(imposing_side[u], static_cast<int>(f.side)));
+          const Side second = static_cast<Side>(std::max<int>(imposing_side[u], static_cast<int>(f.side)));
+          m << "the RVE has locked: " << grain_label(clusters, k) << " spans the " << side_name(first)
+            << " and " << side_name(second) << " sides, which impose different velocities";
+          throw LockedError(m.str());
+        }
+        is_imposed[u]    = 1;
+        imposed_value[u] = side.velocity;
+        if (imposing_side[u] < 0)
+          imposing_side[u] = static_cast<int>(f.side);
+      }
+
+    // Liquid components without an imposed pressure: if a uniform pressure in
+    // them pushes no free grain, their level is undetermined (a sealed pocket).
+    UnionFind components(n_vertices);
+    for (const unsigned c : liquid_channels)
+      components.unite(topo.channels[c].vertices[0], topo.channels[c].vertices[1]);
+    for (const unsigned f : boundary_films)
+      components.unite(topo.boundary_faces[f].vertices[0], topo.boundary_faces[f].vertices[1]);
+    std::vector<char> referenced(n_vertices, 0);
+    for (unsigned v = 0; v < n_vertices; ++v)
+      if (is_liquid_vertex[v] && is_imposed[v])
+        referenced[components.find(v)] = 1;
+    std::vector<std::vector<double>> push(n_vertices); // per component root: force on free unknowns
+    std::vector<double> face_total(n_vertices, 0);
+    std::vector<unsigned> free_velocity_index(n_extended, invalid_index);
+    unsigned n_free_velocities = 0;
+    for (unsigned u = n_vertices; u < n_extended; ++u)
+      if (!is_imposed[u])
+        free_velocity_index[u] = n_free_velocities++;
+    for (const unsigned c : liquid_channels)
+    {
+      const Channel &ch   = topo.channels[c];
+      const unsigned root = components.find(ch.vertices[0]);
+      if (referenced[root])
+        continue;
+      std::vector<double> &p = push[root];
+      if (p.empty())
+        p.assign(n_free_velocities, 0);
+      const double L = interface_length(ch.length, solid.channel_solid_fraction[c]);
+      face_total[root] += 2 * L;
+      for (unsigned side = 0; side < 2; ++side)
+      {
+        const unsigned k  = clusters.cluster_of[ch.grains[side]];
+        const double sign = side == 0 ? 1 : -1;
+        for (unsigned d = 0; d < 2; ++d)
+        {
+          const unsigned f = free_velocity_index[n_vertices + 2 * k + d];
+          if (f != invalid_index)
+            p[f] += sign * L * ch.normal[d];
+        }
+      }
+    }
+    sealed_vertex.assign(n_vertices, 0);
+    n_sealed = 0;
+    for (unsigned v = 0; v < n_vertices; ++v)
+      if (is_liquid_vertex[v] && components.find(v) == v && !referenced[v])
+      {
+        double largest = 0;
+        for (const double f : push[v])
+          largest = std::max(largest, std::abs(f));
+        if (largest <= 1e-9 * face_total[v])
+        {
+          sealed_vertex[v] = 1; // v is the smallest vertex of its component
+          is_imposed[v]    = 1;
+          ++n_sealed;
+        }
+      }
+
+    // Rows of the matrix.
+    const bool penalty = parameters.constraints == ConstraintMethod::penalty;
+    row_of.assign(n_extended, -1);
+    n_rows = 0;
+    for (unsigned u = 0; u < n_extended; ++u)
+    {
+      const bool exists = u < n_vertices ? is_liquid_vertex[u] != 0 : !conditions.fix_all_grains;
+      if (exists && (!is_imposed[u] || penalty))
+        row_of[u] = static_cast<int>(n_rows++);
+    }
+
+    // Pattern and the slot of every element entry.
+    std::vector<Eigen::Triplet<double>> entries;
+    entries.reserve(36 * liquid_channels.size() + n_rows);
+    std::vector<std::array<unsigned, 6>> extended(liquid_channels.size());
+    for (std::size_t e = 0; e < liquid_channels.size(); ++e)
+    {
+      const Channel &c = topo.channels[liquid_channels[e]];
+      const unsigned ka = clusters.cluster_of[c.grains[0]], kb = clusters.cluster_of[c.grains[1]];
+      extended[e] = { c.vertices[0], c.vertices[1], n_vertices + 2 * ka, n_vertices + 2 * ka + 1,
+                      n_vertices + 2 * kb, n_vertices + 2 * kb + 1 };
+      for (const unsigned r : extended[e])
+        for (const unsigned q : extended[e])
+          if (row_of[r] >= 0 && row_of[q] >= 0)
+            entries.emplace_back(row_of[r], row_of[q], 1.0);
+    }
+    for (const unsigned f : boundary_films)
+      for (const unsigned r : topo.boundary_faces[f].vertices)
+        for (const unsigned q : topo.boundary_faces[f].vertices)
+          if (row_of[r] >= 0 && row_of[q] >= 0)
+            entries.emplace_back(row_of[r], row_of[q], 1.0);
+    for (unsigned r = 0; r < n_rows; ++r)
+      entries.emplace_back(r, r, 1.0);
+    matrix.resize(n_rows, n_rows);
+    matrix.setFromTriplets(entries.begin(), entries.end());
+    matrix.makeCompressed();
+
+    const auto slot = [&](const int r, const int q) -> int {
+      const int *inner = matrix.innerIndexPtr();
+      const int begin = matrix.outerIndexPtr()[q], end = matrix.outerIndexPtr()[q + 1];
+      return static_cast<int>(std::lower_bound(inner + begin, inner + end, r) - inner);
+    };
+    slots.resize(liquid_channels.size());
+    for (std::size_t e = 0; e < liquid_channels.size(); ++e)
+      for (unsigned r = 0; r < 6; ++r)
+        for (unsigned q = 0; q < 6; ++q)
+        {
+          const int R = row_of[extended[e][r]], Q = row_of[extended[e][q]];
+          slots[e][6 * r + q] = (R >= 0 && Q >= 0) ? slot(R, Q) : -1;
+        }
+    film_slots.resize(boundary_films.size());
+    for (std::size_t e = 0; e < boundary_films.size(); ++e)
+      for (unsigned r = 0; r < 2; ++r)
+        for (unsigned q = 0; q < 2; ++q)
+        {
+          const int R = row_of[topo.boundary_faces[boundary_films[e]].vertices[r]];
+          const int Q = row_of[topo.boundary_faces[boundary_films[e]].vertices[q]];
+          film_slots[e][2 * r + q] = (R >= 0 && Q >= 0) ? slot(R, Q) : -1;
+        }
+    diagonal_slot.resize(n_rows);
+    for (unsigned r = 0; r < n_rows; ++r)
+      diagonal_slot[r] = slot(static_cast<int>(r), static_cast<int>(r));
+  }
+
+  NetworkSolution
+  NetworkSystem::solve(const NetworkState &state,
+                       const BoundaryConditions &conditions,
+                       const std::vector<double> &shrinkage_velocity)
+  {
+    const auto start = Clock::now();
+    if (state.displacement.size() != topo.n_grains() || state.bridged.size() != topo.n_channels())
+      throw std::invalid_argument("NetworkSystem::solve: the state does not belong to this topology");
+    if (!shrinkage_velocity.empty() && shrinkage_velocity.size() != topo.n_channels())
+      throw std::invalid_argument("NetworkSystem::solve: one shrinkage velocity per channel expected");
+    if (topo.boundary != BoundaryKind::periodic && conditions.pressure_gradient.squaredNorm() != 0)
+      throw std::invalid_argument("NetworkSystem::solve: a mean pressure gradient needs a periodic RVE; "
+                                  "impose side pressures on a box RVE");
+
+    bool rebuild = row_of.empty() || state.bridged != bridged_in_layout ||
+                   conditions.fix_all_grains != layout_fix_all_grains;
+    std::vector<unsigned> signature;
+    for (const Side s : all_sides)
+      signature.push_back(2 * conditions[s].fix_velocity + conditions[s].fix_pressure);
+    rebuild = rebuild || signature != layout_signature;
+    if (rebuild)
+    {
+      build_layout(state, conditions);
+      layout_signature = signature;
+    }
+
+    const unsigned n_vertices = topo.n_vertices();
+    const unsigned n_clusters = clusters.n_clusters();
+    const unsigned n_extended = n_vertices + 2 * n_clusters;
+    const bool symmetric      = parameters.solver.symmetry == MatrixSymmetry::symmetric_indefinite;
+    const bool penalty        = parameters.constraints == ConstraintMethod::penalty;
+
+    // Known values of imposed unknowns, and externally applied forces.
+    Eigen::VectorXd known = Eigen::VectorXd::Zero(n_extended);
+    for (unsigned v = 0; v < n_vertices; ++v)
+    {
+      known[v] = conditions.reference_pressure;
+      if (topo.boundary != BoundaryKind::periodic)
+        for (const Side s : all_sides)
+          if ((topo.vertices[v].sides & side_bit(s)) && conditions[s].fix_pressure)
+            known[v] = conditions[s].pressure;
+    }
+    Eigen::VectorXd applied = Eigen::VectorXd::Zero(n_extended);
+    if (!conditions.fix_all_grains)
+      for (unsigned f = 0; f < topo.n_boundary_faces(); ++f)
+      {
+        const BoundaryFace &face  = topo.boundary_faces[f];
+        const SideCondition &side = conditions[face.side];
+        const unsigned k          = clusters.cluster_of[face.grain];
+        if (side.fix_velocity)
+          known[n_vertices + 2 * k + normal_component(face.side)] = side.velocity;
+        const Point force = -side.grain_pressure *
+                            interface_length(face.length, solid.face_solid_fraction[f]) *
+                            outward_normal(face.side);
+        applied[n_vertices + 2 * k] += force.x();
+        applied[n_vertices + 2 * k + 1] += force.y();
+      }
+
+    // Assemble. Mass rows are negated in the symmetric form.
+    std::fill(matrix.valuePtr(), matrix.valuePtr() + matrix.nonZeros(), 0.);
+    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n_rows);
+    for (unsigned u = 0; u < n_extended; ++u)
+      if (row_of[u] >= 0)
+        rhs[row_of[u]] = (symmetric && u < n_vertices ? -1 : 1) * applied[u];
+
+    const std::size_t n_elements = liquid_channels.size();
+    std::vector<Eigen::Matrix<double, 6, 6>> element(n_elements);
+    std::vector<Eigen::Matrix<double, 6, 1>> offset(n_elements);
+    std::vector<std::array<unsigned, 6>> extended(n_elements);
+    std::vector<double> half_widths(topo.n_channels(), 0);
+    for (unsigned c = 0; c < topo.n_channels(); ++c)
+      half_widths[c] = channel_geometry(topo, solid, state, c).h;
+    for (std::size_t e = 0; e < n_elements; ++e)
+    {
+      const unsigned c_index = liquid_channels[e];
+      const Channel &c       = topo.channels[c_index];
+      const ChannelGeometry geometry = channel_geometry(topo, solid, state, c_index);
+      if (!(geometry.h > 0))
+      {
+        std::ostringstream m;
+        m << "channel " << c_index << " between grains " << c.grains[0] << " and " << c.grains[1]
+          << " has closed through (half-width " << geometry.h << " m): the grains interpenetrate";
+        throw MechanicsError(m.str());
+      }
+      const ChannelCoefficients coefficients = channel_coefficients(geometry.h, geometry.overlap, parameters.material);
+      const Eigen::Matrix<double, 6, 6> T    = local_from_global(c);
+      const Eigen::Matrix<double, 6, 6> E    = channel_matrix(geometry.h, geometry.overlap, coefficients);
+      element[e]                             = T.transpose() * E * T;
+      // Known local offsets: shrinkage of the faces, the mean pressure field.
+      Eigen::Matrix<double, 6, 1> s = Eigen::Matrix<double, 6, 1>::Zero();
+      if (!shrinkage_velocity.empty())
+      {
+        s[2] = -shrinkage_velocity[c_index];
+        s[3] = shrinkage_velocity[c_index];
+      }
+      s[0]      = conditions.pressure_gradient.dot(c.end_points[0]);
+      s[1]      = conditions.pressure_gradient.dot(c.end_points[1]);
+      offset[e] = T.transpose() * (E * s);
+
+      const unsigned ka = clusters.cluster_of[c.grains[0]], kb = clusters.cluster_of[c.grains[1]];
+      extended[e] = { c.vertices[0], c.vertices[1], n_vertices + 2 * ka, n_vertices + 2 * ka + 1,
+                      n_vertices + 2 * kb, n_vertices + 2 * kb + 1 };
+      double *values = matrix.valuePtr();
+      for (unsigned r = 0; r < 6; ++r)
+      {
+        const int R = row_of[extended[e][r]];
+        if (R < 0)
+          continue;
+        const double sign = (symmetric && r < 2) ? -1 : 1;
+        rhs[R] -= sign * offset[e][r];
+        for (unsigned q = 0; q < 6; ++q)
+        {
+          const int slot = slots[e][6 * r + q];
+          if (slot >= 0)
+            values[slot] += sign * element[e](r, q);
+          else if (is_imposed[extended[e][q]] && !penalty)
+            rhs[R] -= sign * element[e](r, q) * known[extended[e][q]];
+        }
+      }
+    }
+
+    // Boundary films: Poiseuille flow in half a channel of half-width h_b, h_b^3 / (3 mu L_b).
+    std::vector<double> film_conductance(boundary_films.size());
+    for (std::size_t e = 0; e < boundary_films.size(); ++e)
+    {
+      const unsigned f         = boundary_films[e];
+      const BoundaryFace &face = topo.boundary_faces[f];
+      const double g           = solid.face_solid_fraction[f];
+      const double h           = half_width(face.height, g);
+      film_conductance[e]      = h * h * h / (3 * parameters.material.viscosity * interface_length(face.length, g));
+      const double sign        = symmetric ? -1 : 1;
+      for (unsigned r = 0; r < 2; ++r)
+      {
+        const int R = row_of[face.vertices[r]];
+        if (R < 0)
+          continue;
+        for (unsigned q = 0; q < 2; ++q)
+        {
+          const double k = (r == q ? 1 : -1) * film_conductance[e];
+          const int slot = film_slots[e][2 * r + q];
+          if (slot >= 0)
+            matrix.valuePtr()[slot] += sign * k;
+          else if (is_imposed[face.vertices[q]] && !penalty)
+            rhs[R] -= sign * k * known[face.vertices[q]];
+        }
+      }
+    }
+
+    // Free unknowns with nothing on their diagonal cannot be solved for.
+    double *values = matrix.valuePtr();
+    for (unsigned u = 0; u < n_extended; ++u)
+    {
+      const int R = row_of[u];
+      if (R < 0 || values[diagonal_slot[R]] != 0)
+        continue;
+      std::ostringstream m;
+      if (u < n_vertices)
+        m << "vertex " << u << " has no liquid conductance: its pressure is undetermined";
+      else
+        m << grain_label(clusters, (u - n_vertices) / 2) << " is free in "
+          << ((u - n_vertices) % 2 ? "Y" : "X")
+          << ": no liquid film resists its motion and nothing is imposed on it";
+      throw MechanicsError(m.str());
+    }
+    if (penalty)
+      for (unsigned u = 0; u < n_extended; ++u)
+        if (row_of[u] >= 0 && is_imposed[u])
+        {
+          const int R        = row_of[u];
+          const double large = parameters.penalty_factor * values[diagonal_slot[R]];
+          values[diagonal_slot[R]] += large;
+          rhs[R] += large * known[u];
+        }
+
+    // Symmetric diagonal scaling to unit diagonal: the nondimensional system.
+    Eigen::VectorXd scale(n_rows);
+    for (unsigned r = 0; r < n_rows; ++r)
+      scale[r] = 1 / std::sqrt(std::abs(values[diagonal_slot[r]]));
+    for (int q = 0; q < matrix.outerSize(); ++q)
+      for (int p = matrix.outerIndexPtr()[q]; p < matrix.outerIndexPtr()[q + 1]; ++p)
+        values[p] *= scale[matrix.innerIndexPtr()[p]] * scale[q];
+    const Eigen::VectorXd scaled_rhs = rhs.cwiseProduct(scale);
+    assembly_time += seconds_since(start);
+
+    Eigen::VectorXd x;
+    try
+    {
+      solver.factorize(matrix);
+      x = solver.solve(scaled_rhs).cwiseProduct(scale);
+    }
+    catch (const SolverError &error)
+    {
+      std::ostringstream m;
+      m << error.what();
+      if (error.unknown() != SolverError::invalid_unknown)
+        for (unsigned u = 0; u < n_extended; ++u)
+          if (row_of[u] == static_cast<int>(error.unknown()))
+          {
+            if (u < n_vertices)
+              m << " (the pressure of vertex " << u << ")";
+            else
+              m << " (the " << ((u - n_vertices) % 2 ? "Y" : "X") << "-velocity of "
+                << grain_label(clusters, (u - n_vertices) / 2) << ")";
+          }
+      throw MechanicsError(m.str());
+    }
+    const auto after_solve = Clock::now();
+
+    // Extended solution and the balances, channel by channel.
+    Eigen::VectorXd value = known;
+    for (unsigned u = 0; u < n_extended; ++u)
+      if (row_of[u] >= 0)
+        value[u] = x[row_of[u]];
+    Eigen::VectorXd total = -applied, magnitude = applied.cwiseAbs();
+    NetworkSolution solution;
+    solution.channel_flux.assign(topo.n_channels(), { 0, 0 });
+    solution.channel_force.assign(topo.n_channels(), { Point::Zero(), Point::Zero() });
+    solution.channel_half_width = half_widths;
+    solution.face_flux.assign(topo.n_boundary_faces(), 0);
+    for (std::size_t e = 0; e < n_elements; ++e)
+    {
+      const unsigned c_index = liquid_channels[e];
+      Eigen::Matrix<double, 6, 1> local;
+      for (unsigned r = 0; r < 6; ++r)
+        local[r] = value[extended[e][r]];
+      const Eigen::Matrix<double, 6, 1> w = element[e] * local + offset[e];
+      const Eigen::Matrix<double, 6, 1> terms =
+        element[e].cwiseAbs() * local.cwiseAbs() + offset[e].cwiseAbs();
+      for (unsigned r = 0; r < 6; ++r)
+      {
+        total[extended[e][r]] += w[r];
+        magnitude[extended[e][r]] += terms[r];
+      }
+      solution.channel_flux[c_index]  = { w[0], w[1] };
+      solution.channel_force[c_index] = { Point(w[2], w[3]), Point(w[4], w[5]) };
+      solution.dissipation += local.dot(w); // U^T E U = U^T S U (A is antisymmetric)
+    }
+
+    for (std::size_t e = 0; e < boundary_films.size(); ++e)
+    {
+      const BoundaryFace &face = topo.boundary_faces[boundary_films[e]];
+      const double p0 = value[face.vertices[0]], p1 = value[face.vertices[1]];
+      const double q  = film_conductance[e] * (p0 - p1);
+      solution.face_flux[boundary_films[e]] = q;
+      total[face.vertices[0]] += q;
+      total[face.vertices[1]] -= q;
+      for (const unsigned v : face.vertices)
+        magnitude[v] += film_conductance[e] * (std::abs(p0) + std::abs(p1));
+      solution.dissipation += q * (p0 - p1);
+    }
+
+    solution.vertex_pressure.resize(n_vertices);
+    solution.vertex_supply.assign(n_vertices, 0);
+    solution.vertex_is_liquid = is_liquid_vertex;
+    const Point gradient      = conditions.pressure_gradient;
+    for (unsigned v = 0; v < n_vertices; ++v)
+    {
+      solution.vertex_pressure[v] = value[v] + gradient.dot(topo.vertices[v].position);
+      if (!is_liquid_vertex[v])
+        continue;
+      if (is_imposed[v] && !sealed_vertex[v])
+        solution.vertex_supply[v] = total[v];
+      else if (magnitude[v] > 0)
+        solution.mass_imbalance = std::max(solution.mass_imbalance, std::abs(total[v]) / magnitude[v]);
+    }
+    solution.cluster_reaction.assign(n_clusters, Point::Zero());
+    for (unsigned k = 0; k < n_clusters; ++k)
+      for (unsigned d = 0; d < 2; ++d)
+      {
+        const unsigned u = n_vertices + 2 * k + d;
+        if (is_imposed[u])
+        {
+          solution.cluster_reaction[k][d] = total[u];
+          if (imposing_side[u] >= 0)
+            solution.side_reaction[imposing_side[u]] += total[u];
+        }
+        else if (magnitude[u] > 0)
+          solution.force_imbalance = std::max(solution.force_imbalance, std::abs(total[u]) / magnitude[u]);
+      }
+    solution.grain_velocity.resize(topo.n_grains());
+    for (unsigned g = 0; g < topo.n_grains(); ++g)
+    {
+      const unsigned k          = clusters.cluster_of[g];
+      solution.grain_velocity[g] = Point(value[n_vertices + 2 * k], value[n_vertices + 2 * k + 1]);
+    }
+    solution.backward_error   = solver.statistics().last_backward_error;
+    solution.n_sealed_pockets = n_sealed;
+    for (const double p : solution.vertex_pressure)
+      if (!std::isfinite(p))
+        throw MechanicsError("non-finite pressure after the solve");
+    assembly_time += seconds_since(after_solve);
+    return solution;
+  }
+} // namespace hottear::micro

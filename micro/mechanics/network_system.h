@@ -1,0 +1,243 @@
+#pragma once
+
+#include <micro/channel/channel_element.h>
+#include <micro/mechanics/boundary_conditions.h>
+#include <micro/solid/solid_state.h>
+#include <micro/solver/sparse_solver.h>
+#include <micro/topology/topology.h>
+
+#include <Eigen/SparseCore>
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace hottear::micro
+{
+  /**
+   * The mechanical state of a grain network: how far each grain has moved
+   * from its nucleus and which channels have closed into solid bridges.
+   * Grains only translate (spec section 3), so a channel's faces keep their
+   * directions and its geometry follows from the two displacements.
+   */
+  struct NetworkState
+  {
+    /** Displacement of every grain from its reference position, metres. */
+    std::vector<Point> displacement;
+    /** Per channel: closed into a solid bridge (permanent; merges the two grains' clusters). */
+    std::vector<char> bridged;
+    /** Macroscopic displacement gradient of periodic RVEs (unused for box RVEs). */
+    Eigen::Matrix2d displacement_gradient = Eigen::Matrix2d::Zero();
+  };
+
+  /** A network at rest in its reference configuration, with no bridges. */
+  NetworkState
+  reference_state(const Topology &topology);
+
+  /** Liquid film data and the grain material the mechanics needs. */
+  struct MechanicsParameters
+  {
+    ChannelMaterial material;
+    /** Interaction distance d: a film whose half-width reaches d/2 closes into a bridge, m. */
+    double coalescence_distance = 5e-9;
+    /** Impregnation factor I = gamma_gs - gamma_sl: cavitation pressure p_c = -I/h, J/m^2. */
+    double impregnation_factor = 1.0;
+    ConstraintMethod constraints = ConstraintMethod::elimination;
+    /** Penalty factor (relative to the row's diagonal) for ConstraintMethod::penalty. */
+    double penalty_factor = 1e14;
+    SolverSettings solver;
+  };
+
+  /** Current geometry of one channel. */
+  struct ChannelGeometry
+  {
+    /** Half-width h after the relative normal displacement, m. */
+    double h = 0;
+    ChannelOverlap overlap;
+    /** Relative displacement of grain b with respect to a (global frame), m. */
+    Point relative_displacement = Point::Zero();
+  };
+
+  /**
+   * h = H (1 - sqrt g) + (Delta . n) / 2 and the overlap after Delta . t,
+   * with Delta = u_b - u_a (+ the macroscopic part across periodic sides).
+   */
+  ChannelGeometry
+  channel_geometry(const Topology &topology,
+                   const SolidState &solid,
+                   const NetworkState &state,
+                   unsigned channel);
+
+  /**
+   * Grains bridged by solid channels form rigid clusters. cluster_of[g] is
+   * the cluster of grain g; clusters are numbered by their smallest grain.
+   */
+  struct Clusters
+  {
+    std::vector<unsigned> cluster_of;
+    /** Smallest grain of each cluster. */
+    std::vector<unsigned> first_grain;
+    /** Number of grains in each cluster. */
+    std::vector<unsigned> size;
+
+    unsigned
+    n_clusters() const
+    {
+      return static_cast<unsigned>(first_grain.size());
+    }
+  };
+
+  Clusters
+  find_clusters(const Topology &topology, const NetworkState &state);
+
+  /**
+   * The imposed motion cannot be followed any more: a rigid cluster carries
+   * two different imposed velocities (it spans the RVE between constrained
+   * sides), or grains moved so far that the channel list no longer holds.
+   */
+  class LockedError : public std::runtime_error
+  {
+  public:
+    explicit LockedError(const std::string &message) : std::runtime_error(message) {}
+  };
+
+  /**
+   * The linear system could not be solved: a singular network (a free
+   * grain, a liquid pocket without pressure reference) or a solver failure.
+   * The message names the grain or vertex and, when set, the step.
+   */
+  class MechanicsError : public std::runtime_error
+  {
+  public:
+    explicit MechanicsError(const std::string &message) : std::runtime_error(message) {}
+  };
+
+  /** Everything one solve yields (SI units, global frame). */
+  struct NetworkSolution
+  {
+    /** Velocity of every grain (its cluster's), m/s. */
+    std::vector<Point> grain_velocity;
+    /** Liquid pressure at every vertex, Pa; vertices with no liquid channel hold reference_pressure. */
+    std::vector<double> vertex_pressure;
+    /** Per vertex: is it a pressure node (at least one liquid channel)? */
+    std::vector<char> vertex_is_liquid;
+    /** Liquid supplied to each vertex from outside (imposed-pressure vertices), m^2/s per unit depth. */
+    std::vector<double> vertex_supply;
+    /** Per channel: fluxes drawn from its vertices i and j (zero for bridges), m^2/s. */
+    std::vector<std::array<double, 2>> channel_flux;
+    /** Per boundary face: flux along its film from its vertex 0 to vertex 1 (zero without film), m^2/s. */
+    std::vector<double> face_flux;
+    /** Per channel: forces of grains a and b on the liquid, global frame, N/m. */
+    std::vector<std::array<Point, 2>> channel_force;
+    /** Per channel: current half-width h, m. */
+    std::vector<double> channel_half_width;
+    /** Force the constraints apply to each cluster (zero where nothing is imposed), N/m. */
+    std::vector<Point> cluster_reaction;
+    /**
+     * Per side: sum of the constraint forces' normal-to-side global component
+     * (X for left/right, Y for bottom/top) on the clusters constrained there, N/m.
+     */
+    std::array<double, 4> side_reaction = { 0, 0, 0, 0 };
+    /** Dissipation U^T S U over all channels, W/m. */
+    double dissipation = 0;
+    /** Largest relative imbalance of mass over free vertices and of force over free clusters. */
+    double mass_imbalance  = 0;
+    double force_imbalance = 0;
+    /** Backward error of the linear solve. */
+    double backward_error = 0;
+    /** Liquid pockets with no pressure reference and no effect on the grains (pinned). */
+    unsigned n_sealed_pockets = 0;
+  };
+
+  /**
+   * The linear system of a grain network (spec section 4): one pressure
+   * per liquid vertex, two velocities per rigid cluster; mass balance at
+   * every vertex, force balance on every cluster. Assembles the channel
+   * elements rotated to the global frame into a sparse matrix whose
+   * pattern is kept while the clusters do not change, scales it
+   * symmetrically to unit diagonal (the nondimensional form), and solves
+   * it with a SparseSolver that keeps its analysis.
+   */
+  class NetworkSystem
+  {
+  public:
+    NetworkSystem(const Topology &topology, const SolidState &solid, const MechanicsParameters &parameters);
+
+    /**
+     * Solves for the velocities and pressures of @p state under @p conditions,
+     * with shrinkage velocities beta v* of the faces of each channel
+     * (@p shrinkage_velocity per channel, empty for none). Throws LockedError,
+     * MechanicsError.
+     */
+    NetworkSolution
+    solve(const NetworkState &state,
+          const BoundaryConditions &conditions,
+          const std::vector<double> &shrinkage_velocity = {});
+
+    /** Statistics of the underlying sparse solver. */
+    const SolverStatistics &
+    solver_statistics() const;
+
+    /** Seconds spent outside the solver (geometry, assembly, scaling, checks) so far. */
+    double
+    assembly_seconds() const
+    {
+      return assembly_time;
+    }
+
+    /** Number of rows of the last system. */
+    unsigned
+    n_unknowns() const
+    {
+      return n_rows;
+    }
+
+    /** The last scaled matrix (for tests and diagnostics). */
+    const Eigen::SparseMatrix<double> &
+    scaled_matrix() const
+    {
+      return matrix;
+    }
+
+    const Topology &
+    topology() const
+    {
+      return topo;
+    }
+
+  private:
+    struct Layout;
+    void
+    build_layout(const NetworkState &state, const BoundaryConditions &conditions);
+
+    /** The network (not copied: it must outlive this object). */
+    const Topology &topo;
+    /** A copy of the solid fractions. */
+    SolidState solid;
+    MechanicsParameters parameters;
+    SparseSolver solver;
+
+    /** Extended unknowns: pressures of all vertices, then 2 velocities per cluster. */
+    Clusters clusters;
+    std::vector<char> bridged_in_layout;
+    bool layout_fix_all_grains = false;
+    std::vector<int> row_of;      ///< extended -> matrix row, -1 when imposed
+    std::vector<char> is_imposed; ///< extended unknown imposed (value known)
+    std::vector<char> is_liquid_vertex;
+    std::vector<unsigned> liquid_channels;
+    /** Boundary faces carrying a film along a symmetry plane (a half channel, Poiseuille only). */
+    std::vector<unsigned> boundary_films;
+    std::vector<std::array<int, 4>> film_slots;
+    std::vector<int> imposing_side; ///< per extended velocity unknown: side imposing it, or -1
+    unsigned n_rows = 0;
+    unsigned n_sealed = 0;
+    std::vector<char> sealed_vertex;
+    Eigen::SparseMatrix<double> matrix;
+    /** Per liquid channel, 36 positions in matrix.valuePtr() (-1 where row or column is imposed). */
+    std::vector<std::array<int, 36>> slots;
+    /** Per row, position of its diagonal. */
+    std::vector<int> diagonal_slot;
+    std::vector<unsigned> layout_signature;
+    double assembly_time = 0;
+  };
+} // namespace hottear::micro

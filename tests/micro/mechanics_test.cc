@@ -1,0 +1,365 @@
+// The assembled RVE system (spec sections 4-6): balances, Terzaghi,
+// linearity, permeability of a hexagonal array, solver agreement, closures.
+
+#include <micro/mechanics/load_cases.h>
+#include <micro/microstructure/nuclei.h>
+#include <micro/tessellation/tessellation.h>
+
+#include <gtest/gtest.h>
+
+#include "lattices.h"
+
+#include <cmath>
+
+using namespace hottear::micro;
+using hottear::micro::testing::hexagonal_lattice;
+using hottear::micro::testing::message_of;
+using hottear::micro::testing::square_lattice;
+
+namespace
+{
+  Topology
+  random_rve(const unsigned n_grains, const std::uint64_t seed = 3)
+  {
+    RandomNucleiParameters p;
+    p.n_grains = n_grains;
+    p.seed     = seed;
+    return tessellate(generate_random_nuclei(p), BoundaryKind::box);
+  }
+
+  double
+  relative_difference(const std::vector<Point> &a, const std::vector<Point> &b)
+  {
+    double difference = 0, size = 0;
+    for (std::size_t i = 0; i < a.size(); ++i)
+    {
+      difference = std::max(difference, (a[i] - b[i]).norm());
+      size       = std::max(size, a[i].norm());
+    }
+    return difference / size;
+  }
+
+  TensionParameters
+  tension(const bool feeding, const double pressure = 0)
+  {
+    TensionParameters t;
+    t.ideal_feeding = feeding;
+    t.pressure      = pressure;
+    return t;
+  }
+} // namespace
+
+TEST(Mechanics, MassAndForceBalanceAfterEverySolve)
+{
+  const Topology topology = random_rve(200);
+  const SolidState solid  = uniform_solid_state(topology, 0.92);
+  for (const bool feeding : { true, false })
+  {
+    MechanicsParameters mechanics;
+    StepParameters steps;
+    TensionParameters t = tension(feeding, -20e3);
+    t.final_strain      = 0.004;
+    const TensionResult r =
+      run_tension_test(topology, solid, mechanics, t, steps, reference_state(topology));
+    ASSERT_FALSE(r.ended_early) << r.end_reason;
+    ASSERT_GT(r.history.size(), 3u);
+    for (const TensionRecord &record : r.history)
+    {
+      EXPECT_LT(record.mass_imbalance, 1e-10) << "strain " << record.strain;
+      EXPECT_LT(record.force_imbalance, 1e-10) << "strain " << record.strain;
+      EXPECT_LT(record.backward_error, 1e-12);
+    }
+    EXPECT_GT(r.history.back().stress_xx, 0) << "a pulled RVE is in tension";
+  }
+}
+
+TEST(Mechanics, SymmetricIndefiniteFormIsSymmetric)
+{
+  const Topology topology = random_rve(50);
+  const SolidState solid  = uniform_solid_state(topology, 0.92);
+  MechanicsParameters mechanics;
+  NetworkSystem system(topology, solid, mechanics);
+  system.solve(reference_state(topology), tension_conditions(topology.box, tension(false)));
+  const Eigen::SparseMatrix<double> &A = system.scaled_matrix();
+  const Eigen::SparseMatrix<double> At = A.transpose();
+  EXPECT_LT((A - At).norm(), 1e-14 * A.norm());
+  for (int r = 0; r < A.rows(); ++r)
+    EXPECT_NEAR(std::abs(A.coeff(r, r)), 1.0, 1e-14) << "scaled to unit diagonal";
+}
+
+TEST(Mechanics, TerzaghiUniformPressureShiftMovesNoGrain)
+{
+  const Topology topology = random_rve(200);
+  const SolidState solid  = uniform_solid_state(topology, 0.92);
+  MechanicsParameters mechanics;
+  for (const bool feeding : { true, false })
+  {
+    NetworkSystem system(topology, solid, mechanics);
+    const NetworkState state = reference_state(topology);
+    const NetworkSolution a  = system.solve(state, tension_conditions(topology.box, tension(feeding, 0)));
+    const NetworkSolution b  = system.solve(state, tension_conditions(topology.box, tension(feeding, 1e5)));
+    EXPECT_LT(relative_difference(a.grain_velocity, b.grain_velocity), 1e-8);
+    double pressure_scale = 0;
+    for (const double p : a.vertex_pressure)
+      pressure_scale = std::max(pressure_scale, std::abs(p));
+    for (unsigned v = 0; v < topology.n_vertices(); ++v)
+      EXPECT_NEAR(b.vertex_pressure[v] - a.vertex_pressure[v], 1e5, 1e-9 * (pressure_scale + 1e5))
+        << "vertex " << v;
+  }
+}
+
+TEST(Mechanics, ResponseIsLinearInStrainRate)
+{
+  const Topology topology = random_rve(100);
+  const SolidState solid  = uniform_solid_state(topology, 0.92);
+  MechanicsParameters mechanics;
+  StepParameters steps;
+  steps.control = StepControl::fixed;
+  steps.max_strain_increment = 5e-4;
+  TensionParameters slow = tension(false), fast = tension(false);
+  slow.final_strain = fast.final_strain = 0.01;
+  slow.strain_rate  = 1e-3;
+  fast.strain_rate  = 1e-1;
+  const TensionResult a = run_tension_test(topology, solid, mechanics, slow, steps, reference_state(topology));
+  const TensionResult b = run_tension_test(topology, solid, mechanics, fast, steps, reference_state(topology));
+  ASSERT_EQ(a.history.size(), b.history.size());
+  for (std::size_t k = 1; k < a.history.size(); ++k)
+  {
+    EXPECT_NEAR(a.history[k].strain, b.history[k].strain, 1e-12);
+    EXPECT_NEAR(a.history[k].stress_xx / slow.strain_rate, b.history[k].stress_xx / fast.strain_rate,
+                1e-9 * std::abs(a.history[k].stress_xx / slow.strain_rate));
+  }
+}
+
+TEST(Mechanics, NoFeedingConservesTheLiquidArea)
+{
+  const Topology topology = random_rve(200);
+  const SolidState solid  = uniform_solid_state(topology, 0.92);
+  MechanicsParameters mechanics;
+  StepParameters steps;
+  TensionParameters t = tension(false, -50e3);
+  t.final_strain      = 0.01;
+  const TensionResult r = run_tension_test(topology, solid, mechanics, t, steps, reference_state(topology));
+  ASSERT_GT(r.history.size(), 5u);
+  const double A0 = r.history.front().liquid_area;
+  for (const TensionRecord &record : r.history)
+  {
+    if (record.n_bridges > 0)
+      break; // a bridge takes its (d/2-thin) film out of the sum
+    EXPECT_NEAR(record.liquid_area, A0, 1e-8 * A0) << "strain " << record.strain;
+    EXPECT_NEAR(record.feeding_rate, 0, 1e-30);
+  }
+  // With ideal feeding the pull draws liquid in.
+  const TensionResult fed =
+    run_tension_test(topology, solid, mechanics, tension(true), steps, reference_state(topology));
+  EXPECT_GT(fed.history.back().liquid_area, 1.001 * A0);
+  EXPECT_GT(fed.history[1].feeding_rate, 0);
+}
+
+TEST(Mechanics, HexagonalArrayPermeabilityClosedForm)
+{
+  const double s = 100e-6;
+  for (const double g : { 0.8, 0.92, 0.96 })
+  {
+    const Topology topology = tessellate(hexagonal_lattice(10, 12, s, false), BoundaryKind::box);
+    const SolidState solid  = uniform_solid_state(topology, g);
+    const PermeabilityResult r = compute_permeability(topology, solid, MechanicsParameters());
+    const double K             = hexagonal_permeability(s, g);
+    EXPECT_NEAR(r.K(0, 0), K, 1e-8 * K) << "g = " << g;
+    EXPECT_NEAR(r.K(1, 1), K, 1e-8 * K) << "g = " << g;
+    EXPECT_NEAR(r.K_from_boundary_flux[0], K, 1e-8 * K);
+    EXPECT_NEAR(r.K_from_boundary_flux[1], K, 1e-8 * K);
+    EXPECT_LT(std::abs(r.K(0, 1)), 1e-8 * K);
+    EXPECT_LT(std::abs(r.K(1, 0)), 1e-8 * K);
+    EXPECT_LT(r.mass_imbalance, 1e-10);
+  }
+}
+
+TEST(Mechanics, RandomPermeabilityIsSymmetricAndFollowsKozenyCarmanTrend)
+{
+  const Topology topology = random_rve(400);
+  RandomNucleiParameters p;
+  p.n_grains = 400;
+  p.seed     = 3;
+  const Topology periodic = tessellate(generate_random_nuclei(p), BoundaryKind::periodic);
+  double previous         = INFINITY;
+  for (const double g : { 0.85, 0.9, 0.95 })
+  {
+    const PermeabilityResult r = compute_permeability(periodic, uniform_solid_state(periodic, g), MechanicsParameters());
+    EXPECT_NEAR(r.K(0, 1), r.K(1, 0), 1e-8 * r.K.norm()) << "Onsager symmetry of a periodic RVE";
+    EXPECT_LT(r.K(0, 0), previous);
+    previous = r.K(0, 0);
+    const PermeabilityResult b = compute_permeability(topology, uniform_solid_state(topology, g), MechanicsParameters());
+    EXPECT_NEAR(b.K_from_boundary_flux[0], b.K(0, 0), 1e-9 * b.K(0, 0));
+    // Same order as the hexagonal array of the same grain size.
+    const double hex = hexagonal_permeability(100e-6 * std::sqrt(M_PI / (2 * std::sqrt(3.))), g);
+    EXPECT_GT(b.K(0, 0), 0.2 * hex);
+    EXPECT_LT(b.K(0, 0), 5 * hex);
+  }
+}
+
+TEST(Mechanics, ShrinkageFlowIsFedThroughTheBoundary)
+{
+  const Topology topology = random_rve(100);
+  const SolidState solid  = uniform_solid_state(topology, 0.9);
+  MechanicsParameters mechanics;
+  NetworkSystem system(topology, solid, mechanics);
+  BoundaryConditions c;
+  c.fix_all_grains        = true;
+  c[Side::top].fix_pressure = true;
+  const double w           = 1e-8; // beta v*, m/s
+  std::vector<double> shrinkage(topology.n_channels(), w);
+  const NetworkSolution s = system.solve(reference_state(topology), c, shrinkage);
+  double demand = 0, supply = 0;
+  for (unsigned k = 0; k < topology.n_channels(); ++k)
+    demand += 2 * w * interface_length(topology.channels[k].length, 0.9);
+  for (const double q : s.vertex_supply)
+    supply += q;
+  EXPECT_NEAR(supply, demand, 1e-12 * demand);
+  EXPECT_LT(s.mass_imbalance, 1e-10);
+  double lowest = 0;
+  for (const double p : s.vertex_pressure)
+    lowest = std::min(lowest, p);
+  EXPECT_LT(lowest, 0) << "feeding shrinkage needs a pressure drop away from the fed side";
+}
+
+TEST(Mechanics, SolversAndFormsAgree)
+{
+  const Topology topology = random_rve(300);
+  const SolidState solid  = uniform_solid_state(topology, 0.94);
+  const NetworkState state = reference_state(topology);
+  const BoundaryConditions conditions = tension_conditions(topology.box, tension(false, -30e3));
+  MechanicsParameters reference_parameters;
+  reference_parameters.solver.backend = SolverBackend::klu;
+  NetworkSystem reference(topology, solid, reference_parameters);
+  const NetworkSolution r = reference.solve(state, conditions);
+  for (const SolverBackend backend : { SolverBackend::klu, SolverBackend::mumps, SolverBackend::umfpack })
+    for (const MatrixSymmetry symmetry : { MatrixSymmetry::symmetric_indefinite, MatrixSymmetry::unsymmetric })
+      for (const ConstraintMethod method : { ConstraintMethod::elimination, ConstraintMethod::penalty })
+      {
+        MechanicsParameters p;
+        p.solver.backend  = backend;
+        p.solver.symmetry = symmetry;
+        p.constraints     = method;
+        NetworkSystem system(topology, solid, p);
+        const NetworkSolution s = system.solve(state, conditions);
+        const double tolerance  = method == ConstraintMethod::penalty ? 1e-8 : 1e-9;
+        EXPECT_LT(relative_difference(r.grain_velocity, s.grain_velocity), tolerance)
+          << to_string(backend) << " " << static_cast<int>(symmetry) << " " << static_cast<int>(method);
+        EXPECT_NEAR(s.side_reaction[1], r.side_reaction[1], tolerance * std::abs(r.side_reaction[1]));
+        EXPECT_LT(s.backward_error, 1e-12);
+      }
+}
+
+TEST(Mechanics, ClosingFilmsBecomeBridgesAtTheLocatedStrain)
+{
+  // Square lattice pulled in X without feeding: the horizontal films
+  // (normal Y) give their liquid to the opening vertical ones and close.
+  const Topology topology = tessellate(square_lattice(6, 100e-6, false), BoundaryKind::box);
+  const SolidState solid  = uniform_solid_state(topology, 0.96);
+  MechanicsParameters mechanics;
+  mechanics.coalescence_distance = 50e-9;
+  TensionParameters t            = tension(false);
+  t.final_strain                 = 0.2;
+  StepParameters steps;
+  steps.closure_fraction = 0.2;
+  const TensionResult r = run_tension_test(topology, solid, mechanics, t, steps, reference_state(topology));
+  ASSERT_FALSE(r.closures.empty()) << "films closed";
+  const auto [channel, strain] = r.closures.front();
+  EXPECT_NEAR(std::abs(topology.channels[channel].normal.y()), 1.0, 1e-12) << "a horizontal film closes";
+  // The record at the closure strain has the channel bridged and its grains moving together.
+  bool found = false;
+  for (const TensionRecord &record : r.history)
+    if (std::abs(record.strain - strain) < 1e-15)
+    {
+      found = true;
+      EXPECT_GE(record.n_bridges, 1u);
+    }
+  EXPECT_TRUE(found);
+  const Channel &c = topology.channels[channel];
+  EXPECT_EQ(r.final_solution.grain_velocity[c.grains[0]], r.final_solution.grain_velocity[c.grains[1]]);
+  // A finer closure bound locates the same closure strain to its accuracy.
+  StepParameters fine = steps;
+  fine.closure_fraction = 0.02;
+  const TensionResult f = run_tension_test(topology, solid, mechanics, t, fine, reference_state(topology));
+  ASSERT_FALSE(f.closures.empty());
+  EXPECT_NEAR(f.closures.front().second, strain, 0.05 * strain);
+  // Adaptive Heun agrees as well.
+  StepParameters adaptive = steps;
+  adaptive.scheme  = TimeScheme::heun;
+  adaptive.control = StepControl::adaptive;
+  const TensionResult h = run_tension_test(topology, solid, mechanics, t, adaptive, reference_state(topology));
+  ASSERT_FALSE(h.closures.empty());
+  EXPECT_NEAR(h.closures.front().second, f.closures.front().second, 0.05 * strain);
+}
+
+TEST(Mechanics, ClusterSpanningThePulledSidesLocksTheRve)
+{
+  // One grain touches all four sides: left fixes V_X = 0, right pulls it.
+  Nuclei one;
+  one.box = Box{ 100e-6, 100e-6 };
+  one.positions.emplace_back(50e-6, 50e-6);
+  one.orientations = { 0.1 };
+  const Topology topology = tessellate(one, BoundaryKind::box);
+  const TensionResult r   = run_tension_test(topology,
+                                           uniform_solid_state(topology, 0.9),
+                                           MechanicsParameters(),
+                                           tension(true),
+                                           StepParameters(),
+                                           reference_state(topology));
+  EXPECT_TRUE(r.ended_early);
+  EXPECT_EQ(r.end_reason,
+            "the RVE has locked: grain 0 spans the left and right sides, which impose different velocities");
+  EXPECT_TRUE(r.history.empty());
+}
+
+TEST(Mechanics, FreeGrainIsReportedByName)
+{
+  Nuclei one;
+  one.box = Box{ 100e-6, 100e-6 };
+  one.positions.emplace_back(50e-6, 50e-6);
+  one.orientations = { 0.1 };
+  const Topology topology = tessellate(one, BoundaryKind::box);
+  const SolidState solid  = uniform_solid_state(topology, 0.9);
+  NetworkSystem system(topology, solid, MechanicsParameters());
+  BoundaryConditions c;
+  c[Side::left].fix_velocity = true;
+  EXPECT_EQ(message_of<MechanicsError>([&] { system.solve(reference_state(topology), c); }),
+            "grain 0 is free in Y: no liquid film resists its motion and nothing is imposed on it");
+}
+
+TEST(Mechanics, SealedPocketsArePinnedNotSingular)
+{
+  // Bridge every other channel at both ends of one interior channel: its
+  // film becomes a liquid pocket inside one rigid cluster, whose pressure
+  // level pushes no grain and is undetermined.
+  const Topology topology = random_rve(60);
+  const SolidState solid  = uniform_solid_state(topology, 0.92);
+  NetworkState state      = reference_state(topology);
+  unsigned pocket         = invalid_index;
+  for (unsigned c = 0; c < topology.n_channels() && pocket == invalid_index; ++c)
+    if (topology.vertices[topology.channels[c].vertices[0]].sides == 0 &&
+        topology.vertices[topology.channels[c].vertices[1]].sides == 0)
+      pocket = c;
+  ASSERT_NE(pocket, invalid_index);
+  for (unsigned c = 0; c < topology.n_channels(); ++c)
+    for (const unsigned v : topology.channels[pocket].vertices)
+      if (c != pocket && (topology.channels[c].vertices[0] == v || topology.channels[c].vertices[1] == v))
+        state.bridged[c] = 1;
+  const TensionParameters t = tension(true, 1e4);
+  NetworkSystem system(topology, solid, MechanicsParameters());
+  const NetworkSolution s = system.solve(state, tension_conditions(topology.box, t));
+  EXPECT_EQ(s.n_sealed_pockets, 1u);
+  for (const unsigned v : topology.channels[pocket].vertices)
+    EXPECT_NEAR(s.vertex_pressure[v], 1e4, 1e-8) << "pinned at the reference pressure";
+  EXPECT_LT(s.mass_imbalance, 1e-10);
+  EXPECT_LT(s.force_imbalance, 1e-10);
+
+  // With all grains at rest and no side pressure the whole network is one sealed pocket.
+  BoundaryConditions c;
+  c.fix_all_grains = true;
+  const NetworkSolution rest = system.solve(reference_state(topology), c);
+  EXPECT_EQ(rest.n_sealed_pockets, 1u);
+  for (const double p : rest.vertex_pressure)
+    EXPECT_EQ(p, 0.0);
+}
