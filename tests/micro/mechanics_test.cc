@@ -350,8 +350,11 @@ TEST(Mechanics, SealedPocketsArePinnedNotSingular)
   NetworkSystem system(topology, solid, MechanicsParameters());
   const NetworkSolution s = system.solve(state, tension_conditions(topology.box, t));
   EXPECT_EQ(s.n_sealed_pockets, 1u);
-  for (const unsigned v : topology.channels[pocket].vertices)
-    EXPECT_NEAR(s.vertex_pressure[v], 1e4, 1e-8) << "pinned at the reference pressure";
+  // The smaller vertex is pinned; the other differs by the flux the film
+  // drags along with the cluster's tangential motion (2 h V^t / C1).
+  const auto &ends = topology.channels[pocket].vertices;
+  EXPECT_EQ(s.vertex_pressure[std::min(ends[0], ends[1])], 1e4);
+  EXPECT_NEAR(s.vertex_pressure[std::max(ends[0], ends[1])], 1e4, 1e-6 * 1e4);
   EXPECT_LT(s.mass_imbalance, 1e-10);
   EXPECT_LT(s.force_imbalance, 1e-10);
 
