@@ -9,10 +9,50 @@
 
 #include <string>
 
+#if defined(__SANITIZE_ADDRESS__)
+#  define HOTTEAR_LEAK_SANITIZER 1
+#elif defined(__has_feature)
+#  if __has_feature(address_sanitizer)
+#    define HOTTEAR_LEAK_SANITIZER 1
+#  endif
+#endif
+#ifdef HOTTEAR_LEAK_SANITIZER
+#  include <sanitizer/lsan_interface.h>
+#endif
+
 namespace hottear::micro
 {
   namespace
   {
+    /**
+     * Under LeakSanitizer (the ASan builds), allocations made inside
+     * MPI_Init_thread and MPI_Finalize on this thread are not reported:
+     * Open MPI 4.1 leaves some of them behind at finalize, in plugins it
+     * has already unloaded (so a suppressions file cannot name them). A
+     * no-op in other builds.
+     */
+    class IgnoreMpiInternalLeaks
+    {
+    public:
+      IgnoreMpiInternalLeaks()
+      {
+#ifdef HOTTEAR_LEAK_SANITIZER
+        __lsan_disable();
+#endif
+      }
+
+      ~IgnoreMpiInternalLeaks()
+      {
+#ifdef HOTTEAR_LEAK_SANITIZER
+        __lsan_enable();
+#endif
+      }
+
+      IgnoreMpiInternalLeaks(const IgnoreMpiInternalLeaks &) = delete;
+      IgnoreMpiInternalLeaks &
+      operator=(const IgnoreMpiInternalLeaks &) = delete;
+    };
+
     /** MPI started by micro itself; finalized at exit (static destruction). */
     class MpiSession
     {
@@ -24,8 +64,9 @@ namespace hottear::micro
         if (initialized)
           return;
         // Several RVEs may run MUMPS from different threads at once.
-        int       provided = 0;
-        const int status   = MPI_Init_thread(nullptr, nullptr, MPI_THREAD_MULTIPLE, &provided);
+        int                          provided = 0;
+        const IgnoreMpiInternalLeaks ignore;
+        const int status = MPI_Init_thread(nullptr, nullptr, MPI_THREAD_MULTIPLE, &provided);
         if (status != MPI_SUCCESS)
           throw SolverError("MPI initialization for MUMPS failed: MPI_Init_thread returned " +
                             std::to_string(status));
@@ -37,7 +78,10 @@ namespace hottear::micro
         int finalized = 0;
         MPI_Finalized(&finalized);
         if (owned && !finalized)
-          MPI_Finalize();
+          {
+            const IgnoreMpiInternalLeaks ignore;
+            MPI_Finalize();
+          }
       }
 
       MpiSession(const MpiSession &) = delete;

@@ -124,10 +124,12 @@ namespace hottear::micro
     bool
     is_symmetric(const SparseMatrixCSC &matrix)
     {
+      if (matrix.nonZeros() == 0)
+        return true;
       const SparseMatrixCSC transpose  = matrix.transpose();
-      const double          difference = (matrix - transpose).coeffs().abs().maxCoeff();
+      const SparseMatrixCSC difference = matrix - transpose;
       const double          largest    = matrix.coeffs().abs().maxCoeff();
-      return difference <= 1e-12 * largest;
+      return difference.nonZeros() == 0 || difference.coeffs().abs().maxCoeff() <= 1e-12 * largest;
     }
 #endif
   } // namespace
