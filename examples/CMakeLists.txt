@@ -6,7 +6,7 @@ if(HOTTEAR_WITH_DEALII AND HOTTEAR_BUILD_TESTS)
   function(hottear_example name expect)
     add_test(NAME example.${name}
       COMMAND ${CMAKE_COMMAND} -DHOTTEAR=$<TARGET_FILE:hottear>
-              "-DARGS=rve;${CMAKE_CURRENT_SOURCE_DIR}/${name}.prm" "-DEXPECT=${expect}" "-DFILES=${FILES}"
+              "-DARGS=rve;${CMAKE_CURRENT_SOURCE_DIR}/${name}.prm" "-DEXPECT=${expect}" "-DFILES=${FILES};${ARGN}"
               -DOUTDIR=${CMAKE_CURRENT_BINARY_DIR}/${name} -P ${CHECK})
     set_tests_properties(example.${name} PROPERTIES LABELS coupling)
   endfunction()
@@ -16,5 +16,13 @@ if(HOTTEAR_WITH_DEALII AND HOTTEAR_BUILD_TESTS)
     "n_grains=200;boundary=periodic;euler_characteristic=0;n_boundary_faces=0;n_vertices=400;n_channels=600;solid_fraction=0.92=1e-12")
   # 13 rows of nuclei: 7 even rows of 11 and 6 odd rows of 10 = 137.
   hottear_example(rve_hexagonal
-    "n_grains=137;boundary=box;euler_characteristic=2;solid_fraction=0.95=1e-12")
+    "n_grains=137;boundary=box;euler_characteristic=2;solid_fraction=0.95=1e-12;K_xx_m2=1.387960653605635e-14=1e-8;K_yy_m2=1.387960653605635e-14=1e-8;K_xx_from_boundary_flux_m2=1.387960653605635e-14=1e-8"
+    permeability.csv)
+  # The reference tension test reaches 4 % strain; stress from this code's first run (regression, 1e-6).
+  hottear_example(rve_tension_200
+    "n_grains=200;load_case=tension;final_strain=0.04=1e-12;ended_early=OFF;n_steps=125;final_stress_xx_Pa=0.532216182143832=1e-6"
+    history.csv closures.csv)
+  hottear_example(rve_tension_no_feeding
+    "load_case=tension;ended_early=ON;final_strain=0.0357283=1e-3"
+    history.csv closures.csv)
 endif()

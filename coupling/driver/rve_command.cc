@@ -2,6 +2,8 @@
 
 #include <deal.II/base/parameter_handler.h>
 
+#include <micro/base/format.h>
+#include <micro/mechanics/load_cases.h>
 #include <micro/output/atomic_file.h>
 #include <micro/output/network_tables.h>
 #include <micro/output/rve_pictures.h>
@@ -19,6 +21,9 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <sstream>
+#include <utility>
+#include <vector>
 
 namespace hottear::coupling
 {
@@ -26,7 +31,7 @@ namespace hottear::coupling
   {
     /** The embedded default of `hottear demo`: the source paper's 200-grain RVE at gs = 0.92. */
     const char *const demo_scene =
-        R"(# hottear demo: 200-grain RVE, D_av = 100 um, uniform gs = 0.92
+        R"(# hottear demo: 200-grain RVE, D_av = 100 um, uniform gs = 0.92, pulled to 4 % at 4e-3 1/s
 set Output directory = demo-output
 subsection Microstructure
   set Number of grains    = 200
@@ -37,6 +42,12 @@ end
 subsection Solidification
   set Model          = uniform
   set Solid fraction = 0.92
+end
+subsection Load
+  set Case        = tension
+  set Strain rate = 4e-3
+  set Final strain = 0.04
+  set Feeding     = ideal
 end
 )";
 
@@ -59,11 +70,37 @@ end
       return std::system(command.c_str()) == 0;
     }
 
+    /** Extra "key": value lines of summary.json (values already JSON). */
+    using JsonFields = std::vector<std::pair<std::string, std::string>>;
+
+    std::string
+    json_string(const std::string &text)
+    {
+      std::string quoted = "\"";
+      for (const char c : text)
+      {
+        if (c == '"' || c == '\\')
+          quoted += '\\';
+        quoted += c;
+      }
+      return quoted + "\"";
+    }
+
+    std::string
+    json_number(const double value)
+    {
+      std::ostringstream s;
+      s.precision(15);
+      s << value;
+      return s.str();
+    }
+
     void
     write_summary(const micro::Topology &topology,
                   const micro::SolidState &state,
                   const RveScene &scene,
                   const double tessellation_s,
+                  const JsonFields &extra,
                   const std::string &file_name)
     {
       unsigned n_multiple = 0;
@@ -86,9 +123,141 @@ end
           << "  \"box_height_m\": " << topology.box.height << ",\n"
           << "  \"solidification_model\": \"" << scene.model << "\",\n"
           << "  \"solid_fraction\": " << micro::solid_fraction(topology, state) << ",\n"
-          << "  \"tessellation_time_s\": " << tessellation_s << "\n"
+          << "  \"load_case\": " << json_string(scene.load_case) << ",\n";
+      for (const auto &[key, value] : extra)
+        out << "  " << json_string(key) << ": " << value << ",\n";
+      out << "  \"tessellation_time_s\": " << tessellation_s << "\n"
           << "}\n";
       file.commit();
+    }
+
+    const char *
+    backend_name(const micro::SolverStatistics &s)
+    {
+      return s.backend.empty() ? "none" : s.backend.c_str();
+    }
+
+    /** The tension test: history.csv, and the summary fields. */
+    JsonFields
+    run_tension(const RveScene &scene,
+                const micro::Topology &topology,
+                const micro::SolidState &state,
+                OutputDirectory &output)
+    {
+      const micro::TensionParameters &t = scene.tension;
+      std::cout << "*** Tension: strain rate " << t.strain_rate << " 1/s to strain " << t.final_strain
+                << ", feeding " << (t.ideal_feeding ? "ideal" : "none") << ", P_0 = " << t.pressure << " Pa\n";
+      const unsigned every = scene.progress_interval;
+      const auto progress  = [&](const micro::TensionRecord &r) {
+        if (every > 0 && r.n_steps > 0 && r.n_steps % every == 0)
+          std::cout << "    step " << r.n_steps << "  strain " << r.strain << "  stress_xx " << r.stress_xx
+                    << " Pa  clusters " << r.n_clusters << "  bridges " << r.n_bridges << "\n";
+      };
+      const micro::TensionResult result = micro::run_tension_test(
+        topology, state, scene.mechanics, t, scene.steps, micro::reference_state(topology), progress);
+
+      micro::AtomicFile history(output.file("history.csv"));
+      auto &out = history.stream();
+      out.precision(10);
+      out << "time_s,strain,stress_xx_Pa,stress_yy_Pa,stress_xy_Pa,n_clusters,n_steps,n_bridges,"
+             "avg_stress_xx_Pa,avg_stress_yy_Pa,avg_stress_xy_Pa,min_pressure_Pa,max_pressure_Pa,"
+             "widest_cavitation_pressure_Pa,n_cavitating,dissipation_W_per_m,liquid_area_m2,"
+             "feeding_rate_m2_per_s,backward_error,mass_imbalance,force_imbalance\n";
+      for (const micro::TensionRecord &r : result.history)
+        out << r.time << ',' << r.strain << ',' << r.stress_xx << ',' << r.stress_yy << ',' << r.stress_xy << ','
+            << r.n_clusters << ',' << r.n_steps << ',' << r.n_bridges << ',' << r.average_stress(0, 0) << ','
+            << r.average_stress(1, 1) << ',' << 0.5 * (r.average_stress(0, 1) + r.average_stress(1, 0)) << ','
+            << r.min_pressure << ',' << r.max_pressure << ',' << r.widest_cavitation_pressure << ','
+            << r.n_cavitating << ',' << r.dissipation << ',' << r.liquid_area << ',' << r.feeding_rate << ','
+            << r.backward_error << ',' << r.mass_imbalance << ',' << r.force_imbalance << '\n';
+      history.commit();
+      {
+        micro::AtomicFile closures(output.file("closures.csv"));
+        closures.stream().precision(10);
+        closures.stream() << "channel,grain_a,grain_b,strain\n";
+        for (const auto &[c, strain] : result.closures)
+          closures.stream() << c << ',' << topology.channels[c].grains[0] << ',' << topology.channels[c].grains[1]
+                            << ',' << strain << '\n';
+        closures.commit();
+      }
+
+      const double final_strain = result.history.empty() ? 0 : result.history.back().strain;
+      const double final_stress = result.history.empty() ? 0 : result.history.back().stress_xx;
+      if (result.ended_early)
+        std::cout << "    the load path ended early at strain " << final_strain << ": " << result.end_reason << "\n";
+      std::cout << "    " << result.n_steps << " steps (" << result.n_rejected << " rejected), " << result.n_solves
+                << " solves, final strain " << final_strain << ", stress_xx " << final_stress << " Pa, "
+                << result.closures.size() << " bridges formed\n";
+      std::cout << "    solver " << backend_name(result.solver) << ": analysis " << result.solver.analysis_seconds
+                << " s, factorization " << result.solver.factorization_seconds << " s, solve "
+                << result.solver.solve_seconds << " s, assembly " << result.assembly_seconds
+                << " s; largest backward error " << result.solver.max_backward_error << "\n";
+      return { { "n_steps", std::to_string(result.n_steps) },
+               { "n_rejected_steps", std::to_string(result.n_rejected) },
+               { "n_solves", std::to_string(result.n_solves) },
+               { "final_strain", json_number(final_strain) },
+               { "final_stress_xx_Pa", json_number(final_stress) },
+               { "n_bridges_formed", std::to_string(result.closures.size()) },
+               { "n_clusters", std::to_string(result.history.empty() ? topology.n_grains() : result.history.back().n_clusters) },
+               { "ended_early", result.ended_early ? "true" : "false" },
+               { "end_reason", json_string(result.end_reason) },
+               { "solver_backend", json_string(backend_name(result.solver)) },
+               { "max_backward_error", json_number(result.solver.max_backward_error) },
+               { "analysis_time_s", json_number(result.solver.analysis_seconds) },
+               { "factorization_time_s", json_number(result.solver.factorization_seconds) },
+               { "solve_time_s", json_number(result.solver.solve_seconds) },
+               { "assembly_time_s", json_number(result.assembly_seconds) },
+               { "mechanics_time_s", json_number(result.wall_seconds) } };
+    }
+
+    /** The permeability: permeability.csv, and the summary fields. */
+    JsonFields
+    run_permeability(const RveScene &scene,
+                     const micro::Topology &topology,
+                     const micro::SolidState &state,
+                     OutputDirectory &output)
+    {
+      const auto start = Clock::now();
+      const auto &d    = scene.permeability_directions;
+      const micro::PermeabilityResult r =
+        micro::compute_permeability(topology, state, scene.mechanics, scene.permeability_pressure_drop, d);
+      const double seconds = seconds_since(start);
+      micro::AtomicFile file(output.file("permeability.csv"));
+      auto &out = file.stream();
+      out.precision(10);
+      std::vector<std::pair<std::string, double>> columns;
+      if (d[0])
+        columns.insert(columns.end(), { { "K_xx_m2", r.K(0, 0) }, { "K_yx_m2", r.K(1, 0) } });
+      if (d[1])
+        columns.insert(columns.end(), { { "K_xy_m2", r.K(0, 1) }, { "K_yy_m2", r.K(1, 1) } });
+      if (d[0] && d[1])
+        columns = { { "K_xx_m2", r.K(0, 0) }, { "K_xy_m2", r.K(0, 1) }, { "K_yx_m2", r.K(1, 0) }, { "K_yy_m2", r.K(1, 1) } };
+      for (std::size_t k = 0; k < columns.size(); ++k)
+        out << (k ? "," : "") << columns[k].first;
+      out << '\n';
+      for (std::size_t k = 0; k < columns.size(); ++k)
+        out << (k ? "," : "") << columns[k].second;
+      out << '\n';
+      file.commit();
+      std::cout << "*** Permeability (grains fixed, pressure drop " << scene.permeability_pressure_drop << " Pa):";
+      for (const auto &[name, value] : columns)
+        std::cout << " " << name << " = " << value;
+      std::cout << "\n    largest mass imbalance " << r.mass_imbalance << ", backward error " << r.backward_error
+                << ", sealed liquid pockets " << r.n_sealed_pockets << "\n";
+      JsonFields fields;
+      for (const auto &[name, value] : columns)
+        fields.emplace_back(name, json_number(value));
+      if (topology.boundary == micro::BoundaryKind::box)
+      {
+        if (d[0])
+          fields.emplace_back("K_xx_from_boundary_flux_m2", json_number(r.K_from_boundary_flux[0]));
+        if (d[1])
+          fields.emplace_back("K_yy_from_boundary_flux_m2", json_number(r.K_from_boundary_flux[1]));
+      }
+      fields.emplace_back("max_backward_error", json_number(r.backward_error));
+      fields.emplace_back("n_sealed_pockets", std::to_string(r.n_sealed_pockets));
+      fields.emplace_back("mechanics_time_s", json_number(seconds));
+      return fields;
     }
 
     int
@@ -152,7 +321,12 @@ end
         try_png(svg, png);
         micro::write_vtu(topology, state, output.file("rve.vtu"));
       }
-      write_summary(topology, state, scene, tessellation_s, output.file("summary.json"));
+      JsonFields extra;
+      if (scene.load_case == "tension")
+        extra = run_tension(scene, topology, state, output);
+      else if (scene.load_case == "permeability")
+        extra = run_permeability(scene, topology, state, output);
+      write_summary(topology, state, scene, tessellation_s, extra, output.file("summary.json"));
       {
         micro::AtomicFile used(output.file("parameters_used.prm"));
         used.stream() << "# Parameters used by hottear " << command_line.command << " (scene "

@@ -80,6 +80,103 @@ namespace hottear::coupling
                       "Solid fraction g of every triangle (uniform model), in (0, 1).");
     prm.leave_subsection();
 
+    prm.enter_subsection("Material");
+    prm.declare_entry("Viscosity", "1.5e-3", Double(0), "Liquid viscosity mu in Pa s (> 0; Al-Cu: 1.5e-3).");
+    prm.declare_entry("Coalescence distance",
+                      "5e-9",
+                      Double(0),
+                      "Interaction distance d in m: a film whose half-width reaches d/2 closes into a solid "
+                      "bridge and its two grains move as one cluster.");
+    prm.declare_entry("Pipe radius",
+                      "0",
+                      Double(0),
+                      "Radius r_p in m of the 3-D pipe at each channel end, one per D_av of depth "
+                      "(0: films only).");
+    prm.declare_entry("Impregnation factor",
+                      "1.0",
+                      Double(0),
+                      "I = gamma_gs - gamma_sl in J/m^2; a film cavitates below p_c = -I/h.");
+    prm.declare_entry("Minimum overlap",
+                      "1e-3",
+                      Double(0, 1),
+                      "Overlap, as a fraction of the face length, below which two faces no longer face "
+                      "each other (no normal or shear resistance; the ends stay connected).");
+    prm.leave_subsection();
+
+    prm.enter_subsection("Load");
+    prm.declare_entry("Case",
+                      "none",
+                      Selection("none|tension|permeability"),
+                      "none: microstructure only; tension: the tension test (left and bottom "
+                      "symmetry planes, right side pulled, top loaded by the pressure); "
+                      "permeability: grains fixed, a pressure drop across the RVE.");
+    prm.declare_entry("Strain rate", "4e-3", Double(0), "Imposed strain rate eps_dot in 1/s (> 0).");
+    prm.declare_entry("Final strain", "0.04", Double(0), "Engineering strain at which tension ends (> 0).");
+    prm.declare_entry("Feeding",
+                      "ideal",
+                      Selection("ideal|none"),
+                      "ideal: liquid at the top held at the pressure, flux free; none: no flux at the top.");
+    prm.declare_entry("Pressure",
+                      "0",
+                      Double(),
+                      "Pressure P_0 in Pa on the top side: a force -P_0 L_b n on its grains and, with "
+                      "ideal feeding, the liquid pressure there.");
+    prm.declare_entry("Direction",
+                      "both",
+                      Selection("x|y|both"),
+                      "Permeability: pressure drop along x, y or both (both gives the full tensor).");
+    prm.declare_entry("Pressure drop",
+                      "1",
+                      Double(0),
+                      "Permeability: pressure difference across the RVE in Pa (> 0; the response is linear).");
+    prm.leave_subsection();
+
+    prm.enter_subsection("Time stepping");
+    prm.declare_entry("Scheme",
+                      "euler",
+                      Selection("euler|heun"),
+                      "euler: forward Euler, one solve per step; heun: Heun's second-order rule, two.");
+    prm.declare_entry("Step control",
+                      "closure",
+                      Selection("fixed|closure|adaptive"),
+                      "fixed: constant strain increment; closure: no film closes by more than the "
+                      "closure fraction per step; adaptive: error control (needs heun).");
+    prm.declare_entry("Maximum strain increment", "1e-3", Double(0), "Largest strain increment per step (> 0).");
+    prm.declare_entry("Closure fraction",
+                      "0.2",
+                      Double(0, 1),
+                      "Largest relative closure of a film per step, in (0, 1).");
+    prm.declare_entry("Tolerance",
+                      "1e-2",
+                      Double(0),
+                      "Adaptive control: relative local error of the film half-widths per step.");
+    prm.declare_entry("Maximum steps", "1000000", Integer(1), "The run stops after this many steps.");
+    prm.declare_entry("Progress interval",
+                      "100",
+                      Integer(0),
+                      "Print a progress line every this many steps (0: none).");
+    prm.leave_subsection();
+
+    prm.enter_subsection("Solver");
+    prm.declare_entry("Backend",
+                      "automatic",
+                      Selection("automatic|mumps|klu|umfpack"),
+                      "Sparse direct solver; automatic picks KLU for small and MUMPS for large systems.");
+    prm.declare_entry("Form",
+                      "symmetric",
+                      Selection("symmetric|unsymmetric"),
+                      "symmetric: mass rows negated, symmetric indefinite (MUMPS LDL^T); unsymmetric: as "
+                      "assembled (LU).");
+    prm.declare_entry("Constraints",
+                      "elimination",
+                      Selection("elimination|penalty"),
+                      "How imposed velocities and pressures enter: eliminated, or by a penalty term.");
+    prm.declare_entry("Penalty factor",
+                      "1e14",
+                      Double(1),
+                      "Penalty, relative to the row's diagonal (penalty constraints).");
+    prm.leave_subsection();
+
     prm.enter_subsection("Output");
     prm.declare_entry("Pictures",
                       "true",
@@ -118,6 +215,54 @@ namespace hottear::coupling
     result.solid_fraction = prm.get_double("Solid fraction");
     prm.leave_subsection();
 
+    prm.enter_subsection("Material");
+    micro::MechanicsParameters &m = result.mechanics;
+    m.material.viscosity          = prm.get_double("Viscosity");
+    m.coalescence_distance        = prm.get_double("Coalescence distance");
+    m.material.pipe_radius        = prm.get_double("Pipe radius");
+    m.impregnation_factor         = prm.get_double("Impregnation factor");
+    m.material.minimum_overlap    = prm.get_double("Minimum overlap");
+    m.material.mean_grain_diameter = result.random_nuclei.mean_grain_diameter;
+    prm.leave_subsection();
+
+    prm.enter_subsection("Load");
+    result.load_case                  = prm.get("Case");
+    result.tension.strain_rate        = prm.get_double("Strain rate");
+    result.tension.final_strain       = prm.get_double("Final strain");
+    result.tension.ideal_feeding      = prm.get("Feeding") == "ideal";
+    result.tension.pressure           = prm.get_double("Pressure");
+    const std::string direction       = prm.get("Direction");
+    result.permeability_directions    = { { direction != "y", direction != "x" } };
+    result.permeability_pressure_drop = prm.get_double("Pressure drop");
+    prm.leave_subsection();
+
+    prm.enter_subsection("Time stepping");
+    result.steps.scheme =
+      prm.get("Scheme") == "heun" ? micro::TimeScheme::heun : micro::TimeScheme::forward_euler;
+    const std::string control  = prm.get("Step control");
+    result.steps.control       = control == "fixed"   ? micro::StepControl::fixed :
+                                 control == "closure" ? micro::StepControl::closure :
+                                                        micro::StepControl::adaptive;
+    result.steps.max_strain_increment = prm.get_double("Maximum strain increment");
+    result.steps.closure_fraction     = prm.get_double("Closure fraction");
+    result.steps.tolerance            = prm.get_double("Tolerance");
+    result.steps.max_steps            = prm.get_integer("Maximum steps");
+    result.progress_interval          = prm.get_integer("Progress interval");
+    prm.leave_subsection();
+
+    prm.enter_subsection("Solver");
+    const std::string backend = prm.get("Backend");
+    m.solver.backend          = backend == "mumps"   ? micro::SolverBackend::mumps :
+                                backend == "klu"     ? micro::SolverBackend::klu :
+                                backend == "umfpack" ? micro::SolverBackend::umfpack :
+                                                       micro::SolverBackend::automatic;
+    m.solver.symmetry         = prm.get("Form") == "symmetric" ? micro::MatrixSymmetry::symmetric_indefinite :
+                                                                 micro::MatrixSymmetry::unsymmetric;
+    m.constraints             = prm.get("Constraints") == "penalty" ? micro::ConstraintMethod::penalty :
+                                                                      micro::ConstraintMethod::elimination;
+    m.penalty_factor          = prm.get_double("Penalty factor");
+    prm.leave_subsection();
+
     prm.enter_subsection("Output");
     result.pictures     = prm.get_bool("Pictures");
     result.label_grains = prm.get_bool("Label grains");
@@ -141,6 +286,33 @@ namespace hottear::coupling
     if (result.nuclei_file.empty() && (result.box.width > 0 || result.box.height > 0))
       fail("Microstructure/Box width and Box height are set but Microstructure/Nuclei file is "
            "not: random nuclei take their box from Number of grains and Mean grain diameter.");
+    const auto positive = [&](const std::string &entry, const double value, const std::string &unit) {
+      if (!(value > 0))
+        fail(entry + " = " + format_number(value) + ": it must be positive (" + unit + ").");
+    };
+    positive("Material/Viscosity", m.material.viscosity, "Pa s");
+    positive("Material/Coalescence distance", m.coalescence_distance, "m");
+    if (result.load_case == "tension")
+    {
+      positive("Load/Strain rate", result.tension.strain_rate, "1/s");
+      positive("Load/Final strain", result.tension.final_strain, "engineering strain");
+      positive("Time stepping/Maximum strain increment", result.steps.max_strain_increment, "strain");
+      if (!(result.steps.closure_fraction > 0 && result.steps.closure_fraction < 1))
+        fail("Time stepping/Closure fraction = " + format_number(result.steps.closure_fraction) +
+             ": it must lie in (0, 1).");
+      if (result.steps.control == micro::StepControl::adaptive)
+      {
+        positive("Time stepping/Tolerance", result.steps.tolerance, "relative error");
+        if (result.steps.scheme != micro::TimeScheme::heun)
+          fail("Time stepping/Step control = adaptive estimates its error with Heun's scheme: set "
+               "Time stepping/Scheme = heun.");
+      }
+      if (result.boundary != micro::BoundaryKind::box)
+        fail("Load/Case = tension needs Microstructure/Boundary = box (its sides are the symmetry "
+             "planes and the pulled side); periodic RVEs support Load/Case = permeability.");
+    }
+    if (result.load_case == "permeability")
+      positive("Load/Pressure drop", result.permeability_pressure_drop, "Pa");
     return result;
   }
 

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <micro/mechanics/load_cases.h>
 #include <micro/microstructure/nuclei.h>
 #include <micro/tessellation/tessellation.h>
 
@@ -33,6 +34,23 @@ namespace hottear::coupling
     // subsection Solidification
     std::string model     = "uniform";
     double solid_fraction = 0.92;
+
+    // subsection Material, Solver (the mechanics)
+    micro::MechanicsParameters mechanics;
+
+    // subsection Load
+    /** none (microstructure only), tension or permeability. */
+    std::string load_case = "none";
+    micro::TensionParameters tension;
+    /** Permeability directions: X, Y. */
+    std::array<bool, 2> permeability_directions = { { true, true } };
+    /** Pressure difference across the RVE for the permeability, Pa. */
+    double permeability_pressure_drop = 1;
+
+    // subsection Time stepping
+    micro::StepParameters steps;
+    /** Print a progress line every this many steps (0: none). */
+    unsigned progress_interval = 100;
 
     // subsection Output
     bool pictures     = true;

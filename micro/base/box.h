@@ -34,7 +34,7 @@ namespace hottear::micro
   Point
   outward_normal(Side s);
 
-  constexpr std::array<Side, 4> all_sides = { Side::left, Side::right, Side::bottom, Side::top };
+  constexpr std::array<Side, 4> all_sides = { { Side::left, Side::right, Side::bottom, Side::top } };
 
   /** How the RVE is closed at its sides. */
   enum class BoundaryKind

@@ -337,7 +337,8 @@ namespace hottear::micro
   compute_permeability(const Topology &topology,
                        const SolidState &solid,
                        const MechanicsParameters &mechanics,
-                       const double pressure_drop)
+                       const double pressure_drop,
+                       const std::array<bool, 2> &directions)
   {
     if (!(pressure_drop > 0))
       throw InputError("the permeability needs a positive pressure drop");
@@ -348,6 +349,8 @@ namespace hottear::micro
     PermeabilityResult result;
     for (unsigned d = 0; d < 2; ++d)
     {
+      if (!directions[d])
+        continue;
       const double length = d == 0 ? box.width : box.height;
       BoundaryConditions conditions;
       conditions.fix_all_grains = true;

@@ -2,6 +2,7 @@
 
 #include <micro/mechanics/network_system.h>
 
+#include <array>
 #include <functional>
 #include <string>
 #include <vector>
@@ -138,13 +139,16 @@ namespace hottear::micro
    * Darcy permeability K = mu Q L / (dP A) per unit depth: grains fixed, a
    * pressure difference @p pressure_drop across the RVE in X and then in Y
    * (box: imposed on opposite sides, the others closed; periodic: a mean
-   * gradient). Mean fluxes are volume averages over the channels.
+   * gradient). Mean fluxes are volume averages over the channels and
+   * boundary films. Only the columns of @p directions are computed (the
+   * others stay zero).
    */
   PermeabilityResult
   compute_permeability(const Topology &topology,
                        const SolidState &solid,
                        const MechanicsParameters &mechanics,
-                       double pressure_drop = 1.0);
+                       double pressure_drop                  = 1.0,
+                       const std::array<bool, 2> &directions = { { true, true } });
 
   /** Permeability of a regular hexagonal array, (s^2/12)(1 - sqrt g)^3 / sqrt g (spec section 6). */
   double

@@ -265,7 +265,10 @@ namespace hottear::micro
         {
           sealed_vertex[v] = 1; // v is the smallest vertex of its component
           is_imposed[v]    = 1;
-          ++n_sealed;
+          // A periodic network needs one pressure datum anyway: its first
+          // component is not a sealed pocket.
+          if (!(periodic && v == components.find(0)))
+            ++n_sealed;
         }
       }
 

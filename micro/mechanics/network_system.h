@@ -137,7 +137,7 @@ namespace hottear::micro
      * Per side: sum of the constraint forces' normal-to-side global component
      * (X for left/right, Y for bottom/top) on the clusters constrained there, N/m.
      */
-    std::array<double, 4> side_reaction = { 0, 0, 0, 0 };
+    std::array<double, 4> side_reaction = { { 0, 0, 0, 0 } };
     /** Dissipation U^T S U over all channels, W/m. */
     double dissipation = 0;
     /** Largest relative imbalance of mass over free vertices and of force over free clusters. */

@@ -423,8 +423,6 @@ namespace hottear::micro::internal
         triangulate_with_mirrors(triangulation, nuclei, spacing, side_tol);
     FaceClasses face_classes = classify_faces(triangulation, box, tol, side_tol, spacing);
     auto &centres            = face_classes.centres;
-    auto &classes            = face_classes.classes;
-    const auto &class_sides  = face_classes.sides;
     const auto n_faces       = static_cast<unsigned>(centres.size());
 
     // One pass over the cells in Hilbert order: ring of circumcentre

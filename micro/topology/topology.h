@@ -57,9 +57,9 @@ namespace hottear::micro
   struct Channel
   {
     /** Grains a < b (a == b only for a nucleus facing its own periodic image). */
-    std::array<unsigned, 2> grains = { invalid_index, invalid_index };
+    std::array<unsigned, 2> grains = { { invalid_index, invalid_index } };
     /** End vertices i and j; grain a walks its cell from i to j. */
-    std::array<unsigned, 2> vertices = { invalid_index, invalid_index };
+    std::array<unsigned, 2> vertices = { { invalid_index, invalid_index } };
     /** Edge length L_tot, metres. */
     double length = 0;
     /** Distance H from either nucleus to the edge, metres (half the nucleus distance). */
@@ -85,7 +85,7 @@ namespace hottear::micro
     /** The box side it lies on. */
     Side side = Side::left;
     /** End vertices, in the grain's counter-clockwise order. */
-    std::array<unsigned, 2> vertices = { invalid_index, invalid_index };
+    std::array<unsigned, 2> vertices = { { invalid_index, invalid_index } };
     /** Face length L_b, metres. */
     double length = 0;
     /** Distance from the grain's nucleus to the side, metres. */

@@ -99,6 +99,33 @@ add_test(NAME coupling.run.print_parameters COMMAND hottear rve --print-paramete
 set_tests_properties(coupling.run.print_parameters PROPERTIES LABELS coupling
   PASS_REGULAR_EXPRESSION "Microstructure/Mean grain diameter = 100e-6\n *Mean grain diameter D_av in m")
 
+# Mechanics through the driver: a small tension run and its bad inputs.
+hottear_expect_summary(small_tension "summary.json;history.csv;closures.csv;parameters_used.prm"
+  "load_case=tension;final_strain=0.01=1e-12;ended_early=OFF;n_rejected_steps=0"
+  rve ${SCENES}/small.prm --set "Load/Case=tension" --set "Load/Final strain=0.01")
+hottear_expect_summary(small_tension_adaptive "summary.json;history.csv"
+  "load_case=tension;final_strain=0.01=1e-12;ended_early=OFF"
+  rve ${SCENES}/small.prm --set "Load/Case=tension" --set "Load/Final strain=0.01"
+  --set "Time stepping/Scheme=heun" --set "Time stepping/Step control=adaptive")
+hottear_expect_summary(small_permeability_periodic "summary.json;permeability.csv"
+  "load_case=permeability;n_sealed_pockets=0"
+  rve ${SCENES}/small.prm --set "Load/Case=permeability" --set "Microstructure/Boundary=periodic")
+hottear_expect_failure(tension_periodic
+  "Load/Case = tension needs Microstructure/Boundary = box"
+  rve ${SCENES}/small.prm --set "Load/Case=tension" --set "Microstructure/Boundary=periodic" --output ${RUNS}/tension_periodic)
+hottear_expect_failure(adaptive_needs_heun
+  "Time stepping/Step control = adaptive estimates its error with Heun's scheme: set Time stepping/Scheme = heun"
+  rve ${SCENES}/small.prm --set "Load/Case=tension" --set "Time stepping/Step control=adaptive" --output ${RUNS}/adaptive_needs_heun)
+hottear_expect_failure(zero_strain_rate
+  "Scene '.*small.prm': Load/Strain rate = 0: it must be positive \\(1/s\\)"
+  rve ${SCENES}/small.prm --set "Load/Case=tension" --set "Load/Strain rate=0" --output ${RUNS}/zero_strain_rate)
+hottear_expect_failure(bad_feeding
+  "--set \"Load/Feeding=sometimes\": The string sometimes does not match the given pattern"
+  rve ${SCENES}/small.prm --set "Load/Feeding=sometimes" --output ${RUNS}/bad_feeding)
+hottear_expect_failure(zero_viscosity
+  "Material/Viscosity = 0: it must be positive \\(Pa s\\)"
+  rve ${SCENES}/small.prm --set "Material/Viscosity=0" --output ${RUNS}/zero_viscosity)
+
 # docs/scenes.md is generated from the declared parameters and must match them.
 add_test(NAME docs.scenes_up_to_date
   COMMAND bash -c "diff -u ${PROJECT_SOURCE_DIR}/docs/scenes.md <(${PROJECT_SOURCE_DIR}/docs/generate_scenes.sh $<TARGET_FILE:hottear>) && echo 'docs/scenes.md is up to date'")
