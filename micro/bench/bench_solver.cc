@@ -216,7 +216,7 @@ main(int argc, char **argv)
 
   std::cout << "load average at start: " << load_average() << ", repeats: " << repeat << "\n\n"
             << "| unknowns | nnz/row | backend | analysis (s) | factorization (s) | "
-               "refactorization (s) | solve (s) | backward error |\n"
+               "refactorization (s) | solve (s) | componentwise backward error |\n"
                "|---|---|---|---|---|---|---|---|\n"
             << std::flush;
   for (const unsigned size : sizes)
@@ -262,7 +262,7 @@ main(int argc, char **argv)
                   timings.refactorization.push_back(after_second.factorization_seconds -
                                                     after_first.factorization_seconds);
                   timings.solve.push_back(s.solve_seconds);
-                  timings.backward_error.push_back(s.last_backward_error);
+                  timings.backward_error.push_back(s.last_componentwise_backward_error);
                   const double total = s.analysis_seconds + s.factorization_seconds + s.solve_seconds;
                   c.last_seconds     = r == 0 ? total : std::min(c.last_seconds, total);
                   c.last_size        = first.rows();

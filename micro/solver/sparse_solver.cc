@@ -152,6 +152,10 @@ namespace hottear::micro
     SolverStatistics     statistics;
 
   private:
+    /** Normwise and componentwise backward errors of @p x into the statistics. */
+    void
+    record_backward_errors(const Eigen::VectorXd &x, const Eigen::VectorXd &rhs);
+
     /** The backend actually used (never automatic once something was factorized). */
     SolverBackend                  backend = SolverBackend::automatic;
     std::unique_ptr<Factorization> factorization;
@@ -234,12 +238,37 @@ namespace hottear::micro
                             std::to_string(i) + " (" + format_number(x[i]) + ")",
                           static_cast<unsigned>(i));
 
-    const double residual    = (matrix * x - rhs).lpNorm<Eigen::Infinity>();
-    const double denominator = matrix_norm * x.lpNorm<Eigen::Infinity>() + rhs.lpNorm<Eigen::Infinity>();
-    statistics.last_backward_error = denominator > 0 ? residual / denominator : 0.;
-    statistics.max_backward_error =
-      std::max(statistics.max_backward_error, statistics.last_backward_error);
+    record_backward_errors(x, rhs);
     return x;
+  }
+
+  void
+  SparseSolver::Implementation::record_backward_errors(const Eigen::VectorXd &x,
+                                                       const Eigen::VectorXd &rhs)
+  {
+    // One pass over the matrix for the residual A x - b and for |A| |x|.
+    Eigen::VectorXd residual = -rhs;
+    Eigen::VectorXd magnitude = rhs.cwiseAbs();
+    for (int j = 0; j < matrix.outerSize(); ++j)
+      for (SparseMatrixCSC::InnerIterator entry(matrix, j); entry; ++entry)
+        {
+          residual[entry.row()] += entry.value() * x[j];
+          magnitude[entry.row()] += std::abs(entry.value() * x[j]);
+        }
+    const double normwise_denominator =
+      matrix_norm * x.lpNorm<Eigen::Infinity>() + rhs.lpNorm<Eigen::Infinity>();
+    const double normwise =
+      normwise_denominator > 0 ? residual.lpNorm<Eigen::Infinity>() / normwise_denominator : 0.;
+    double componentwise = 0;
+    for (Eigen::Index i = 0; i < residual.size(); ++i)
+      if (magnitude[i] > 0)
+        componentwise = std::max(componentwise, std::abs(residual[i]) / magnitude[i]);
+
+    statistics.last_backward_error = normwise;
+    statistics.max_backward_error  = std::max(statistics.max_backward_error, normwise);
+    statistics.last_componentwise_backward_error = componentwise;
+    statistics.max_componentwise_backward_error =
+      std::max(statistics.max_componentwise_backward_error, componentwise);
   }
 
   SparseSolver::SparseSolver(const SolverSettings &settings)

@@ -45,7 +45,7 @@ namespace hottear::micro
   /** Cumulative counters and timings of one SparseSolver (wall seconds). */
   struct SolverStatistics
   {
-    /** Name of the backend in use ("mumps", "klu", "umfpack"). */
+    /** Name of the backend in use ("mumps", "klu", "umfpack"; "automatic" before the first factorize). */
     std::string backend;
     unsigned n_analyses       = 0;
     unsigned n_factorizations = 0;
@@ -60,6 +60,15 @@ namespace hottear::micro
     double last_backward_error = 0;
     /** Largest backward error over all solves. */
     double max_backward_error = 0;
+    /**
+     * Componentwise (Oettli-Prager) backward error of the last solve,
+     * max_i |A x - b|_i / (|A| |x| + |b|)_i over the rows where the
+     * denominator is nonzero: unlike the normwise one it stays meaningful
+     * when rows differ by many orders of magnitude (the unscaled RVE).
+     */
+    double last_componentwise_backward_error = 0;
+    /** Largest componentwise backward error over all solves. */
+    double max_componentwise_backward_error = 0;
     /** Delayed pivots of the last factorization (MUMPS INFOG(13); 0 for others). */
     long last_delayed_pivots = 0;
   };

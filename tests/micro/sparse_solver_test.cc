@@ -213,6 +213,8 @@ TEST_P(SparseSolverBackend, SolvesSaddlePointSystem)
       EXPECT_EQ(s.n_solves, 1u);
       EXPECT_LT(s.last_backward_error, 1e-13);
       EXPECT_EQ(s.max_backward_error, s.last_backward_error);
+      EXPECT_LT(s.last_componentwise_backward_error, 1e-11);
+      EXPECT_GE(s.last_componentwise_backward_error, s.last_backward_error);
       EXPECT_GE(s.last_delayed_pivots, 0);
       EXPECT_GT(s.analysis_seconds + s.factorization_seconds + s.solve_seconds, 0.);
       EXPECT_LT(relative_difference(x, reference), 1e-10);
@@ -240,6 +242,7 @@ TEST_P(SparseSolverBackend, BadlyScaledSystemGivesFiniteSolutionOrError)
           const Eigen::VectorXd x = solver.solve(rhs);
           EXPECT_TRUE(x.allFinite());
           EXPECT_TRUE(std::isfinite(solver.statistics().last_backward_error));
+          EXPECT_TRUE(std::isfinite(solver.statistics().last_componentwise_backward_error));
         }
       catch (const SolverError &e)
         {
