@@ -11,6 +11,7 @@ add_library(hottear_micro
   output/atomic_file.cc
   output/rve_pictures.cc
   output/network_tables.cc
+  output/curve_plot.cc
   channel/channel_element.cc
   solver/sparse_solver.cc
   solver/mumps_factorization.cc

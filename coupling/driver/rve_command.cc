@@ -5,6 +5,7 @@
 #include <micro/base/format.h>
 #include <micro/mechanics/load_cases.h>
 #include <micro/output/atomic_file.h>
+#include <micro/output/curve_plot.h>
 #include <micro/output/network_tables.h>
 #include <micro/output/rve_pictures.h>
 #include <micro/solid/solid_state.h>
@@ -181,6 +182,27 @@ end
         closures.commit();
       }
 
+      if (scene.pictures)
+      {
+        micro::PlotCurve stress, cavitation;
+        stress.label     = "stress_xx (reaction on the pulled side)";
+        cavitation.label = "p_c of the widest film";
+        for (const micro::TensionRecord &r : result.history)
+        {
+          stress.x.push_back(100 * r.strain);
+          stress.y.push_back(r.stress_xx);
+          cavitation.x.push_back(100 * r.strain);
+          cavitation.y.push_back(r.widest_cavitation_pressure / 1e3);
+        }
+        const std::string svg = output.file("stress_strain.svg");
+        micro::write_curve_svg({ stress }, "strain (%)", "stress (Pa)", "Tension test", svg);
+        try_png(svg, output.file("stress_strain.png"));
+        micro::write_curve_svg({ cavitation },
+                               "strain (%)",
+                               "cavitation pressure -I/h_max (kPa)",
+                               "Cavitation pressure of the widest liquid film",
+                               output.file("cavitation_pressure.svg"));
+      }
       const double final_strain = result.history.empty() ? 0 : result.history.back().strain;
       const double final_stress = result.history.empty() ? 0 : result.history.back().stress_xx;
       if (result.ended_early)

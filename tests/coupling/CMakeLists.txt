@@ -100,7 +100,7 @@ set_tests_properties(coupling.run.print_parameters PROPERTIES LABELS coupling
   PASS_REGULAR_EXPRESSION "Microstructure/Mean grain diameter = 100e-6\n *Mean grain diameter D_av in m")
 
 # Mechanics through the driver: a small tension run and its bad inputs.
-hottear_expect_summary(small_tension "summary.json;history.csv;closures.csv;parameters_used.prm"
+hottear_expect_summary(small_tension "summary.json;history.csv;closures.csv;stress_strain.svg;cavitation_pressure.svg;parameters_used.prm"
   "load_case=tension;final_strain=0.01=1e-12;ended_early=OFF;n_rejected_steps=0"
   rve ${SCENES}/small.prm --set "Load/Case=tension" --set "Load/Final strain=0.01")
 hottear_expect_summary(small_tension_adaptive "summary.json;history.csv"

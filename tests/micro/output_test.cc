@@ -1,4 +1,5 @@
 #include <micro/base/exceptions.h>
+#include <micro/output/curve_plot.h>
 #include <micro/output/rve_pictures.h>
 #include <micro/tessellation/tessellation.h>
 
@@ -86,4 +87,35 @@ TEST(Output, UnwritableDirectoryLeavesNoFile)
   EXPECT_EQ(message_of<InputError>([&] { write_svg(topology, state, "/nonexistent/dir/rve.svg"); }),
             "Output file '/nonexistent/dir/rve.svg' cannot be written (is the directory there and "
             "writable?).");
+}
+
+TEST(Output, CurvePlotDrawsEveryPointInsideThePlotArea)
+{
+  PlotCurve c;
+  c.label = "stress";
+  for (int k = 0; k <= 40; ++k)
+  {
+    c.x.push_back(0.1 * k);
+    c.y.push_back(0.5 * k * k);
+  }
+  const std::string file = ::testing::TempDir() + "curve.svg";
+  write_curve_svg({ c, PlotCurve() }, "strain (%)", "stress (Pa)", "Tension", file);
+  const std::string svg = read(file);
+  EXPECT_EQ(count(svg, "<polyline"), 1u) << "the empty curve is skipped";
+  const std::size_t begin = svg.find("points=\"") + 8;
+  std::istringstream points(svg.substr(begin, svg.find('"', begin) - begin));
+  unsigned n = 0;
+  std::string pair;
+  while (points >> pair)
+  {
+    const double x = std::stod(pair.substr(0, pair.find(','))), y = std::stod(pair.substr(pair.find(',') + 1));
+    EXPECT_GE(x, 90 - 1e-9);
+    EXPECT_LE(x, 620 + 1e-9);
+    EXPECT_GE(y, 40 - 1e-9);
+    EXPECT_LE(y, 360 + 1e-9);
+    ++n;
+  }
+  EXPECT_EQ(n, 41u);
+  EXPECT_NE(svg.find(">strain (%)<"), std::string::npos);
+  EXPECT_FALSE(exists(file + ".partial"));
 }

@@ -1,0 +1,111 @@
+#include <micro/output/atomic_file.h>
+#include <micro/output/curve_plot.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace hottear::micro
+{
+  namespace
+  {
+    /** About five round tick values covering [lo, hi]. */
+    std::vector<double>
+    ticks(const double lo, const double hi)
+    {
+      const double span = hi - lo;
+      const double raw  = span / 5;
+      const double mag  = std::pow(10., std::floor(std::log10(raw)));
+      double step       = mag;
+      for (const double m : { 1., 2., 5., 10. })
+        if (m * mag >= raw)
+        {
+          step = m * mag;
+          break;
+        }
+      std::vector<double> t;
+      for (double v = std::ceil(lo / step) * step; v <= hi + 1e-9 * span; v += step)
+        t.push_back(std::abs(v) < 1e-12 * span ? 0. : v);
+      return t;
+    }
+
+    std::string
+    label_of(const double v)
+    {
+      std::ostringstream s;
+      s.precision(4);
+      s << v;
+      return s.str();
+    }
+  } // namespace
+
+  void
+  write_curve_svg(const std::vector<PlotCurve> &curves,
+                  const std::string &x_label,
+                  const std::string &y_label,
+                  const std::string &title,
+                  const std::string &file_name)
+  {
+    double x_lo = std::numeric_limits<double>::infinity(), x_hi = -x_lo, y_lo = x_lo, y_hi = -x_lo;
+    for (const PlotCurve &c : curves)
+      for (std::size_t k = 0; k < std::min(c.x.size(), c.y.size()); ++k)
+        if (std::isfinite(c.x[k]) && std::isfinite(c.y[k]))
+        {
+          x_lo = std::min(x_lo, c.x[k]);
+          x_hi = std::max(x_hi, c.x[k]);
+          y_lo = std::min(y_lo, c.y[k]);
+          y_hi = std::max(y_hi, c.y[k]);
+        }
+    if (!(x_lo <= x_hi))
+      x_lo = 0, x_hi = 1, y_lo = 0, y_hi = 1;
+    y_lo = std::min(y_lo, 0.);
+    if (x_hi - x_lo <= 0)
+      x_hi = x_lo + 1;
+    if (y_hi - y_lo <= 0)
+      y_hi = y_lo + 1;
+    y_hi += 0.05 * (y_hi - y_lo);
+
+    const double W = 640, H = 420, left = 90, right = 20, top = 40, bottom = 60;
+    const double pw = W - left - right, ph = H - top - bottom;
+    const auto X = [&](const double x) { return left + pw * (x - x_lo) / (x_hi - x_lo); };
+    const auto Y = [&](const double y) { return top + ph * (1 - (y - y_lo) / (y_hi - y_lo)); };
+
+    AtomicFile file(file_name);
+    auto &out = file.stream();
+    out << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H
+        << "\" font-family=\"sans-serif\" font-size=\"12\">\n"
+        << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
+        << "<text x=\"" << W / 2 << "\" y=\"22\" text-anchor=\"middle\" font-size=\"14\">" << title << "</text>\n"
+        << "<rect x=\"" << left << "\" y=\"" << top << "\" width=\"" << pw << "\" height=\"" << ph
+        << "\" fill=\"none\" stroke=\"black\"/>\n";
+    for (const double t : ticks(x_lo, x_hi))
+      out << "<line x1=\"" << X(t) << "\" y1=\"" << top + ph << "\" x2=\"" << X(t) << "\" y2=\"" << top
+          << "\" stroke=\"#ddd\"/><text x=\"" << X(t) << "\" y=\"" << top + ph + 16
+          << "\" text-anchor=\"middle\">" << label_of(t) << "</text>\n";
+    for (const double t : ticks(y_lo, y_hi))
+      out << "<line x1=\"" << left << "\" y1=\"" << Y(t) << "\" x2=\"" << left + pw << "\" y2=\"" << Y(t)
+          << "\" stroke=\"#ddd\"/><text x=\"" << left - 6 << "\" y=\"" << Y(t) + 4
+          << "\" text-anchor=\"end\">" << label_of(t) << "</text>\n";
+    out << "<text x=\"" << left + pw / 2 << "\" y=\"" << H - 18 << "\" text-anchor=\"middle\">" << x_label
+        << "</text>\n<text transform=\"translate(18," << top + ph / 2
+        << ") rotate(-90)\" text-anchor=\"middle\">" << y_label << "</text>\n";
+    unsigned n_legend = 0;
+    for (const PlotCurve &c : curves)
+    {
+      if (c.x.empty())
+        continue;
+      out << "<polyline fill=\"none\" stroke=\"" << c.colour << "\" stroke-width=\"1.8\" points=\"";
+      for (std::size_t k = 0; k < std::min(c.x.size(), c.y.size()); ++k)
+        if (std::isfinite(c.x[k]) && std::isfinite(c.y[k]))
+          out << X(c.x[k]) << ',' << Y(c.y[k]) << ' ';
+      out << "\"/>\n";
+      const double ly = top + 16 + 16 * n_legend++;
+      out << "<line x1=\"" << left + 10 << "\" y1=\"" << ly - 4 << "\" x2=\"" << left + 30 << "\" y2=\"" << ly - 4
+          << "\" stroke=\"" << c.colour << "\" stroke-width=\"1.8\"/><text x=\"" << left + 36 << "\" y=\"" << ly
+          << "\">" << c.label << "</text>\n";
+    }
+    out << "</svg>\n";
+    file.commit();
+  }
+} // namespace hottear::micro
