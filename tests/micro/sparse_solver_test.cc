@@ -466,6 +466,30 @@ TEST(SparseSolver, KluNamesZeroPivotInMessage)
                        std::to_string(unknown));
 }
 
+TEST(SparseSolver, KluRefactorizationPivotsAgainWhenUnstable)
+{
+  // The first values pivot on the diagonal; the second, on the same
+  // pattern, make the old first pivot 1e-14: refactorizing with the old
+  // pivot sequence would grow U(1,1) to 1e14 and lose 14 digits.
+  auto matrix_with = [](const double a00) {
+    std::vector<Triplet> t = { { 0, 0, a00 }, { 0, 1, 1 }, { 1, 0, 1 }, { 1, 1, 1 }, { 2, 2, 1 } };
+    SparseMatrix         m(3, 3);
+    m.setFromTriplets(t.begin(), t.end());
+    return m;
+  };
+  SolverSettings settings;
+  settings.backend = SolverBackend::klu;
+  SparseSolver          solver(settings);
+  const Eigen::VectorXd rhs = Eigen::Vector3d(1, 2, 3);
+  solver.factorize(matrix_with(2));
+  EXPECT_LT(relative_difference(solver.solve(rhs), Eigen::Vector3d(-1, 3, 3)), 1e-15);
+  solver.factorize(matrix_with(1e-14));
+  const Eigen::VectorXd x = solver.solve(rhs);
+  EXPECT_LT(solver.statistics().last_componentwise_backward_error, 1e-15);
+  EXPECT_LT(relative_difference(x, reference_solution(matrix_with(1e-14), rhs)), 1e-14);
+  EXPECT_EQ(solver.statistics().n_analyses, 1u);
+}
+
 TEST(SparseSolver, ResolveBackendThresholds)
 {
   SolverSettings settings;
