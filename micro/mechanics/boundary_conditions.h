@@ -3,6 +3,7 @@
 #include <micro/base/box.h>
 
 #include <array>
+#include <vector>
 
 namespace hottear::micro
 {
@@ -51,6 +52,13 @@ namespace hottear::micro
     Point pressure_gradient = Point::Zero();
     /** Pressure of vertices with no other reference (sealed pockets, the periodic datum), Pa. */
     double reference_pressure = 0;
+    /**
+     * Natural conditions: liquid supplied to each vertex from outside,
+     * m^2/s per unit depth (empty: none). Ignored at imposed-pressure vertices.
+     */
+    std::vector<double> vertex_supply;
+    /** Natural conditions: external force on each grain, N/m (empty: none). */
+    std::vector<Point> grain_force;
 
     SideCondition &
     operator[](const Side s)

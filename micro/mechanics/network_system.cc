@@ -254,6 +254,7 @@ namespace hottear::micro
       }
     }
     sealed_vertex.assign(n_vertices, 0);
+    sealed_root.assign(n_vertices, invalid_index);
     n_sealed = 0;
     for (unsigned v = 0; v < n_vertices; ++v)
       if (is_liquid_vertex[v] && components.find(v) == v && !referenced[v])
@@ -271,6 +272,9 @@ namespace hottear::micro
             ++n_sealed;
         }
       }
+    for (unsigned v = 0; v < n_vertices; ++v)
+      if (is_liquid_vertex[v] && sealed_vertex[components.find(v)])
+        sealed_root[v] = components.find(v);
 
     // Rows of the matrix.
     const bool penalty = parameters.constraints == ConstraintMethod::penalty;
@@ -379,6 +383,47 @@ namespace hottear::micro
             known[v] = conditions[s].pressure;
     }
     Eigen::VectorXd applied = Eigen::VectorXd::Zero(n_extended);
+    if (!conditions.vertex_supply.empty())
+    {
+      if (conditions.vertex_supply.size() != n_vertices)
+        throw std::invalid_argument("NetworkSystem::solve: one vertex supply per vertex expected");
+      std::vector<double> pocket_supply(n_vertices, 0);
+      for (unsigned v = 0; v < n_vertices; ++v)
+      {
+        const double q = conditions.vertex_supply[v];
+        if (q == 0)
+          continue;
+        if (!is_liquid_vertex[v])
+        {
+          std::ostringstream m;
+          m << "vertex " << v << " is supplied " << q << " m^2/s of liquid but has no liquid channel";
+          throw MechanicsError(m.str());
+        }
+        applied[v] = q;
+        if (sealed_root[v] != invalid_index)
+          pocket_supply[sealed_root[v]] += q;
+      }
+      for (unsigned v = 0; v < n_vertices; ++v)
+        if (pocket_supply[v] != 0)
+        {
+          std::ostringstream m;
+          m << "the liquid pocket of vertex " << v << " is sealed (its pressure moves no grain) but is supplied "
+            << pocket_supply[v] << " m^2/s of liquid: no solution";
+          throw MechanicsError(m.str());
+        }
+    }
+    if (!conditions.grain_force.empty())
+    {
+      if (conditions.grain_force.size() != topo.n_grains())
+        throw std::invalid_argument("NetworkSystem::solve: one grain force per grain expected");
+      if (!conditions.fix_all_grains)
+        for (unsigned g = 0; g < topo.n_grains(); ++g)
+        {
+          const unsigned k = clusters.cluster_of[g];
+          applied[n_vertices + 2 * k] += conditions.grain_force[g].x();
+          applied[n_vertices + 2 * k + 1] += conditions.grain_force[g].y();
+        }
+    }
     if (!conditions.fix_all_grains)
       for (unsigned f = 0; f < topo.n_boundary_faces(); ++f)
       {

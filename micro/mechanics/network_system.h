@@ -232,6 +232,8 @@ namespace hottear::micro
     unsigned n_rows = 0;
     unsigned n_sealed = 0;
     std::vector<char> sealed_vertex;
+    /** Per vertex: the smallest vertex of its sealed pocket, invalid_index outside sealed pockets. */
+    std::vector<unsigned> sealed_root;
     Eigen::SparseMatrix<double> matrix;
     /** Per liquid channel, 36 positions in matrix.valuePtr() (-1 where row or column is imposed). */
     std::vector<std::array<int, 36>> slots;

@@ -366,3 +366,57 @@ TEST(Mechanics, SealedPocketsArePinnedNotSingular)
   for (const double p : rest.vertex_pressure)
     EXPECT_EQ(p, 0.0);
 }
+
+TEST(Mechanics, ImposedVertexFluxLeavesThroughTheFedSide)
+{
+  const Topology topology = random_rve(100);
+  const SolidState solid  = uniform_solid_state(topology, 0.9);
+  NetworkSystem system(topology, solid, MechanicsParameters());
+  BoundaryConditions c;
+  c.fix_all_grains          = true;
+  c[Side::top].fix_pressure = true;
+  c.vertex_supply.assign(topology.n_vertices(), 0);
+  unsigned inner = 0;
+  while (topology.vertices[inner].sides != 0)
+    ++inner;
+  c.vertex_supply[inner] = 1e-9;
+  const NetworkSolution s = system.solve(reference_state(topology), c);
+  double out = 0;
+  for (const double q : s.vertex_supply)
+    out += q;
+  EXPECT_NEAR(out, -1e-9, 1e-12 * 1e-9) << "what is injected leaves through the top";
+  EXPECT_LT(s.mass_imbalance, 1e-10);
+  for (unsigned v = 0; v < topology.n_vertices(); ++v)
+    if (s.vertex_is_liquid[v])
+    {
+      EXPECT_LE(s.vertex_pressure[v], s.vertex_pressure[inner] * (1 + 1e-12)) << "the source is the maximum";
+    }
+
+  // A sealed network cannot take any liquid.
+  BoundaryConditions sealed = c;
+  sealed[Side::top].fix_pressure = false;
+  EXPECT_EQ(message_of<MechanicsError>([&] { system.solve(reference_state(topology), sealed); }),
+            "the liquid pocket of vertex 0 is sealed (its pressure moves no grain) but is supplied 1e-09 m^2/s of "
+            "liquid: no solution");
+}
+
+TEST(Mechanics, ImposedGrainForceActsLinearly)
+{
+  const Topology topology = random_rve(100);
+  const SolidState solid  = uniform_solid_state(topology, 0.92);
+  NetworkSystem system(topology, solid, MechanicsParameters());
+  TensionParameters t = tension(false);
+  t.strain_rate       = 0; // nothing pulled: only the force loads the RVE
+  BoundaryConditions c = tension_conditions(topology.box, t);
+  const NetworkSolution rest = system.solve(reference_state(topology), c);
+  c.grain_force.assign(topology.n_grains(), Point::Zero());
+  c.grain_force[topology.n_grains() / 2] = Point(1e-3, -2e-3);
+  const NetworkSolution one = system.solve(reference_state(topology), c);
+  c.grain_force[topology.n_grains() / 2] *= 2;
+  const NetworkSolution two = system.solve(reference_state(topology), c);
+  EXPECT_LT(one.force_imbalance, 1e-10);
+  EXPECT_GT(two.grain_velocity[topology.n_grains() / 2].norm(), 0);
+  for (unsigned s = 0; s < 4; ++s)
+    EXPECT_NEAR(two.side_reaction[s] - rest.side_reaction[s], 2 * (one.side_reaction[s] - rest.side_reaction[s]),
+                1e-9 * std::abs(one.side_reaction[s]) + 1e-18);
+}
