@@ -50,10 +50,12 @@ test: build
 	$(MAKE) --no-print-directory test-asan
 
 # Benchmark programs (Release): tessellation up to 10^6 grains (~1 min), then
-# the thermal model's work-precision runs (~4 min). Tables: docs/benchmarks.md, docs/macro.md.
+# the thermal model's work-precision runs (~4 min), then the RVE mechanics (~8 min).
+# Tables: docs/benchmarks.md, docs/macro.md.
 bench: build
 	$(BUILD_DIR)/bin/bench_tessellation 1000 10000 100000 1000000 --repeat 3
 	$(BUILD_DIR)/bin/bench_thermal bench-thermal-output
+	$(BUILD_DIR)/bin/bench_mechanics --csv $(BUILD_DIR)/bench-mechanics-output
 
 clean:
 	rm -rf $(BUILD_DIR) $(ASAN_DIR)

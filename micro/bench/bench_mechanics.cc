@@ -652,7 +652,9 @@ namespace
     const double analysis               = system.solver_statistics().analysis_seconds;
     const double first_factorization    = system.solver_statistics().factorization_seconds;
     std::vector<double> wall, factorization, solve, assembly, analysis_after;
-    for (unsigned r = 0; r < repeat; ++r)
+    // A configuration whose first solve took more than 20 s is timed once.
+    const unsigned n_runs = first > 20 ? 1 : repeat;
+    for (unsigned r = 0; r < n_runs; ++r)
     {
       const SolverStatistics before = system.solver_statistics();
       const double assembly_before  = system.assembly_seconds();
@@ -683,7 +685,7 @@ namespace
                 median(assembly),
                 median(analysis_after),
                 system.solver_statistics().n_analyses,
-                repeat,
+                n_runs,
                 solution.backward_error,
                 peak_rss_mib());
     std::fflush(stdout);
@@ -743,7 +745,7 @@ namespace
   {
     const double wall          = value(v, "wall");
     const double factorization = value(v, "factorization");
-    std::printf("| %s | %s | %s | %s | %s | %.3f | %.3f | %.3f | %.3f | %.3f | %.0f %% | %.0f | %.1e |\n",
+    std::printf("| %s | %s | %s | %s | %s | %.3f | %.3f | %.3f | %.3f | %.3f | %s | %.0f %% | %.0f | %.1e |\n",
                 v.at("n").c_str(),
                 v.at("backend").c_str(),
                 v.at("symmetry").c_str(),
@@ -754,6 +756,7 @@ namespace
                 value(v, "solve"),
                 value(v, "assembly"),
                 wall,
+                v.at("repeats").c_str(),
                 100 * (wall - factorization) / wall,
                 value(v, "rss_mib"),
                 value(v, "backward_error"));
@@ -768,8 +771,8 @@ namespace
 
   const char *step_header =
     "| grains | backend | symmetry | unknowns | nnz | analysis (s) | factorization (s) | solve (s) | "
-    "assembly + geometry (s) | step (s) | outside factorization | peak RSS (MiB) | backward error |\n"
-    "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    "assembly + geometry (s) | step (s) | runs | outside factorization | peak RSS (MiB) | backward error |\n"
+    "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
 
   const char *step_csv_header = "grains,backend,symmetry,unknowns,nnz,tessellation_s,first_solve_s,analysis_s,"
                                 "first_factorization_s,factorization_s,solve_s,assembly_s,step_s,repeats,"
