@@ -74,12 +74,13 @@ namespace hottear::micro
     }
 
     /**
-     * Throws if a row or a column of @p matrix holds no nonzero value: the
-     * matrix is singular whatever the backend, and the unknown is known
-     * exactly (backends would name some pivot of their own ordering).
+     * Throws if an entry of @p matrix is not finite, or if a row or a column
+     * holds no nonzero value: the matrix is singular whatever the backend,
+     * and the unknown is known exactly (backends would name some pivot of
+     * their own ordering).
      */
     void
-    check_no_zero_row_or_column(const SparseMatrixCSC &matrix)
+    check_matrix_values(const SparseMatrixCSC &matrix)
     {
       const int         n = static_cast<int>(matrix.cols());
       std::vector<char> row_has_value(n, 0);
@@ -87,11 +88,18 @@ namespace hottear::micro
         {
           bool column_has_value = false;
           for (SparseMatrixCSC::InnerIterator entry(matrix, j); entry; ++entry)
-            if (entry.value() != 0)
-              {
-                column_has_value            = true;
-                row_has_value[entry.row()] = 1;
-              }
+            {
+              if (!std::isfinite(entry.value()))
+                throw SolverError("sparse solver: non-finite matrix entry (" +
+                                    std::to_string(entry.row()) + ", " + std::to_string(j) +
+                                    ") = " + format_number(entry.value()),
+                                  static_cast<unsigned>(j));
+              if (entry.value() != 0)
+                {
+                  column_has_value           = true;
+                  row_has_value[entry.row()] = 1;
+                }
+            }
           if (!column_has_value)
             throw SolverError("sparse solver: singular matrix, column " + std::to_string(j) +
                                 " has no nonzero entry (unknown " + std::to_string(j) +
@@ -124,7 +132,8 @@ namespace hottear::micro
     bool
     is_symmetric(const SparseMatrixCSC &matrix)
     {
-      if (matrix.nonZeros() == 0)
+      // Non-finite entries are reported by check_matrix_values.
+      if (matrix.nonZeros() == 0 || !matrix.coeffs().allFinite())
         return true;
       const SparseMatrixCSC transpose  = matrix.transpose();
       const SparseMatrixCSC difference = matrix - transpose;
@@ -195,7 +204,7 @@ namespace hottear::micro
       analysed = false;
     matrix = std::move(copy);
 
-    check_no_zero_row_or_column(matrix);
+    check_matrix_values(matrix);
     if (!analysed)
       {
         {
@@ -224,6 +233,12 @@ namespace hottear::micro
     if (rhs.size() != matrix.rows())
       throw SolverError("sparse solver: the right-hand side has " + std::to_string(rhs.size()) +
                         " entries, the matrix " + std::to_string(matrix.rows()) + " rows");
+
+    for (Eigen::Index i = 0; i < rhs.size(); ++i)
+      if (!std::isfinite(rhs[i]))
+        throw SolverError("sparse solver: non-finite right-hand side entry " + std::to_string(i) +
+                            " (" + format_number(rhs[i]) + ")",
+                          static_cast<unsigned>(i));
 
     Eigen::VectorXd x = rhs;
     {

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 #include <string>
 #include <vector>
@@ -382,6 +383,37 @@ TEST_P(SparseSolverBackend, SingularValuesOnAnalysedPatternThrowAndRecover)
   EXPECT_LT(relative_difference(solver.solve(rhs), reference), 1e-9);
   EXPECT_EQ(solver.statistics().n_analyses, 1u);
   EXPECT_EQ(solver.statistics().n_factorizations, 2u);
+}
+
+TEST_P(SparseSolverBackend, NonFiniteInputIsNamed)
+{
+  SparseMatrix matrix = test_matrix();
+  const double nan    = std::numeric_limits<double>::quiet_NaN();
+  SparseSolver solver(settings_for(GetParam()));
+  solver.factorize(matrix);
+  Eigen::VectorXd rhs = random_vector(matrix.rows(), 20);
+  rhs[33]             = nan;
+  try
+    {
+      solver.solve(rhs);
+      ADD_FAILURE() << "no SolverError";
+    }
+  catch (const SolverError &e)
+    {
+      EXPECT_EQ(e.unknown(), 33u);
+      EXPECT_NE(std::string(e.what()).find("non-finite right-hand side entry 33"), std::string::npos)
+        << e.what();
+    }
+
+  // A symmetric pair of entries, so that the debug symmetry check passes.
+  const int column = 7;
+  const int row    = matrix.innerIndexPtr()[matrix.outerIndexPtr()[column]];
+  matrix.coeffRef(row, column) = std::numeric_limits<double>::infinity();
+  matrix.coeffRef(column, row) = std::numeric_limits<double>::infinity();
+  const unsigned first_column  = std::min(row, column);
+  std::string    message;
+  EXPECT_EQ(failing_unknown(solver, matrix, &message), first_column);
+  EXPECT_NE(message.find("non-finite matrix entry"), std::string::npos) << message;
 }
 
 TEST_P(SparseSolverBackend, NonSquareMatrixThrows)
