@@ -20,6 +20,7 @@ add_library(hottear_micro
   solver/mpi_session.cc
   mechanics/network_system.cc
   mechanics/load_cases.cc
+  coalescence/coalescence.cc
 )
 target_include_directories(hottear_micro PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hottear_micro PUBLIC Eigen3::Eigen CGAL::CGAL)
