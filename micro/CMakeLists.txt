@@ -8,6 +8,9 @@ add_library(hottear_micro
   tessellation/periodic_tessellation.cc
   topology/topology.cc
   solid/solid_state.cc
+  solidification/alloy.cc
+  solidification/wedge_grid.cc
+  solidification/wedge_solidification.cc
   output/atomic_file.cc
   output/rve_pictures.cc
   output/network_tables.cc
@@ -48,4 +51,6 @@ if(HOTTEAR_BUILD_BENCHMARKS)
   target_link_libraries(bench_solver PRIVATE hottear_micro)
   add_executable(bench_mechanics bench/bench_mechanics.cc)
   target_link_libraries(bench_mechanics PRIVATE hottear_micro)
+  add_executable(bench_solidification bench/bench_solidification.cc)
+  target_link_libraries(bench_solidification PRIVATE hottear_micro)
 endif()
