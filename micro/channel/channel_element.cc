@@ -1,5 +1,6 @@
 #include <micro/channel/channel_element.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace hottear::micro
@@ -14,6 +15,25 @@ namespace hottear::micro
     o.L_ia = interface_length - o.L_ja;
     o.L_jb = 0.5 * interface_length + 0.5 * delta_t;
     o.L_ib = interface_length - o.L_jb;
+    o.L_a = o.L_b = interface_length;
+    return o;
+  }
+
+  ChannelOverlap
+  channel_overlap(const FaceExtent &a, const FaceExtent &b, const double delta_t)
+  {
+    const double b_begin = b.begin + delta_t, b_end = b.end + delta_t;
+    const double lo = std::max(a.begin, b_begin), hi = std::min(a.end, b_end);
+    const double centre = 0.5 * (lo + hi);
+    ChannelOverlap o;
+    o.L_a  = a.length();
+    o.L_b  = b.length();
+    o.L    = std::max(o.L_a, o.L_b);
+    o.L_c  = std::max(0., hi - lo);
+    o.L_ia = centre - a.begin;
+    o.L_ja = a.end - centre;
+    o.L_ib = centre - b_begin;
+    o.L_jb = b_end - centre;
     return o;
   }
 

@@ -27,14 +27,40 @@ namespace hottear::micro
    */
   struct ChannelOverlap
   {
-    double L    = 0; ///< interface length
+    double L    = 0; ///< interface length (the longer face)
     double L_c  = 0; ///< overlap L - |delta_t| (>= 0)
     double L_ia = 0, L_ja = 0, L_ib = 0, L_jb = 0;
+    /** Face lengths of grains a and b (L_ia + L_ja, L_ib + L_jb). */
+    double L_a = 0, L_b = 0;
   };
 
   /** L_c = L - |d|, L_ja = L/2 - d/2, L_ia = L - L_ja, L_jb = L/2 + d/2, L_ib = L - L_jb. */
   ChannelOverlap
   channel_overlap(double interface_length, double delta_t);
+
+  /**
+   * Where a solid face lies along its channel: the interval [begin, end]
+   * of its projection on the tangent t, measured from vertex i, metres.
+   */
+  struct FaceExtent
+  {
+    double begin = 0, end = 0;
+    double
+    length() const
+    {
+      return end - begin;
+    }
+  };
+
+  /**
+   * The overlap of faces that need not be equal or centred (non-uniform
+   * solid fractions): face b shifted by delta_t along t; L_c is the length
+   * of the intersection, the channel centre its middle, and each face is
+   * split there into its parts towards i and j. Equal centred faces give
+   * channel_overlap(L, delta_t).
+   */
+  ChannelOverlap
+  channel_overlap(const FaceExtent &a, const FaceExtent &b, double delta_t);
 
   /** The three channel coefficients (SI units). */
   struct ChannelCoefficients

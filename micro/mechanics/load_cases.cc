@@ -35,6 +35,7 @@ namespace hottear::micro
     TensionRecord
     make_record(const Topology &topology,
                 const SolidState &solid,
+                const SolidFaces &faces,
                 const MechanicsParameters &mechanics,
                 const BoundaryConditions &conditions,
                 const NetworkState &state,
@@ -61,7 +62,7 @@ namespace hottear::micro
       {
         const BoundaryFace &face = topology.boundary_faces[f];
         const SideCondition &side = conditions[face.side];
-        const double L            = interface_length(face.length, solid.face_solid_fraction[f]);
+        const double L            = faces.boundary_length[f];
         const unsigned d          = (face.side == Side::left || face.side == Side::right) ? 0 : 1;
         force[face.grain] -= side.grain_pressure * L * outward_normal(face.side);
         if (side.fix_velocity && !carries[face.grain][d])
@@ -102,7 +103,7 @@ namespace hottear::micro
         const Channel &ch = topology.channels[c];
         const double h    = solution.channel_half_width[c];
         widest            = std::max(widest, h);
-        r.liquid_area += 2 * h * interface_length(ch.length, solid.channel_solid_fraction[c]);
+        r.liquid_area += h * (faces.channel[c][0].length() + faces.channel[c][1].length());
         const double p = 0.5 * (solution.vertex_pressure[ch.vertices[0]] + solution.vertex_pressure[ch.vertices[1]]);
         if (p < -mechanics.impregnation_factor / h)
           ++r.n_cavitating;
@@ -197,7 +198,7 @@ namespace hottear::micro
       return finish();
     }
     result.history.push_back(
-      make_record(topology, solid, mechanics, conditions, state, solution, t, tension.strain_rate, 0));
+      make_record(topology, solid, system.faces(), mechanics, conditions, state, solution, t, tension.strain_rate, 0));
     if (on_step)
       on_step(result.history.back());
 
@@ -264,7 +265,7 @@ namespace hottear::micro
       for (unsigned c = 0; c < topology.n_channels() && accepted; ++c)
         if (!state.bridged[c])
         {
-          const double h = channel_geometry(topology, solid, next, c).h;
+          const double h = channel_geometry(topology, solid, system.faces(), next, c).h;
           if (h <= 0)
             accepted = false;
           else if (h <= closed * (1 + 1e-9))
@@ -297,7 +298,7 @@ namespace hottear::micro
       for (unsigned c = 0; c < topology.n_channels() && !result.ended_early; ++c)
         if (!state.bridged[c])
         {
-          const ChannelGeometry g = channel_geometry(topology, solid, state, c);
+          const ChannelGeometry g = channel_geometry(topology, solid, system.faces(), state, c);
           const double slip = std::abs(g.relative_displacement.dot(topology.channels[c].tangent));
           if (slip > std::max(g.overlap.L, 0.25 * mechanics.material.mean_grain_diameter))
           {
@@ -325,7 +326,7 @@ namespace hottear::micro
         break;
       }
       result.history.push_back(make_record(
-        topology, solid, mechanics, conditions, state, solution, t, tension.strain_rate, result.n_steps));
+        topology, solid, system.faces(), mechanics, conditions, state, solution, t, tension.strain_rate, result.n_steps));
       if (on_step)
         on_step(result.history.back());
     }

@@ -70,6 +70,7 @@ namespace hottear::micro
   ChannelGeometry
   channel_geometry(const Topology &topology,
                    const SolidState &solid,
+                   const SolidFaces &faces,
                    const NetworkState &state,
                    const unsigned channel)
   {
@@ -79,8 +80,12 @@ namespace hottear::micro
     geometry.relative_displacement =
       state.displacement[c.grains[1]] - state.displacement[c.grains[0]] + state.displacement_gradient * c.offset;
     geometry.h = half_width(c.height, g) + 0.5 * geometry.relative_displacement.dot(c.normal);
-    geometry.overlap =
-      channel_overlap(interface_length(c.length, g), geometry.relative_displacement.dot(c.tangent));
+    geometry.overlap = channel_overlap(
+      faces.channel[channel][0], faces.channel[channel][1], geometry.relative_displacement.dot(c.tangent));
+    // Both faces vanished (strongly non-uniform g): the minimum overlap of
+    // the L_c -> 0 rule is taken from the edge instead.
+    if (geometry.overlap.L <= 0)
+      geometry.overlap.L = c.length;
     return geometry;
   }
 
@@ -117,6 +122,7 @@ namespace hottear::micro
     if (solid.channel_solid_fraction.size() != topology.n_channels() ||
         solid.face_solid_fraction.size() != topology.n_boundary_faces())
       throw std::invalid_argument("NetworkSystem: the solid state does not belong to this topology");
+    solid_faces_ = solid_faces(topology, solid);
   }
 
   const SolverStatistics &
@@ -159,7 +165,7 @@ namespace hottear::micro
       {
         const BoundaryFace &face = topo.boundary_faces[f];
         if ((conditions.fix_all_grains || conditions[face.side].fix_velocity) &&
-            half_width(face.height, solid.face_solid_fraction[f]) > 0)
+            half_width(face.height, solid.face_solid_fraction[f]) > 0 && solid_faces_.boundary_length[f] > 0)
         {
           boundary_films.push_back(f);
           for (const unsigned v : face.vertices)
@@ -239,11 +245,11 @@ namespace hottear::micro
       std::vector<double> &p = push[root];
       if (p.empty())
         p.assign(n_free_velocities, 0);
-      const double L = interface_length(ch.length, solid.channel_solid_fraction[c]);
-      face_total[root] += 2 * L;
+      face_total[root] += solid_faces_.channel[c][0].length() + solid_faces_.channel[c][1].length();
       for (unsigned side = 0; side < 2; ++side)
       {
         const unsigned k  = clusters.cluster_of[ch.grains[side]];
+        const double L    = solid_faces_.channel[c][side].length();
         const double sign = side == 0 ? 1 : -1;
         for (unsigned d = 0; d < 2; ++d)
         {
@@ -372,15 +378,20 @@ namespace hottear::micro
     const bool symmetric      = parameters.solver.symmetry == MatrixSymmetry::symmetric_indefinite;
     const bool penalty        = parameters.constraints == ConstraintMethod::penalty;
 
-    // Known values of imposed unknowns, and externally applied forces.
+    // Known values of imposed unknowns, and externally applied forces. The
+    // pressures are solved for relative to the reference pressure P_ref
+    // (P_0 in the tension test): a uniform pressure moves no grain, so
+    // taking it out keeps large P_0 from swamping the viscous pressures in
+    // rounding (exact Terzaghi invariance).
+    const double reference = conditions.reference_pressure;
     Eigen::VectorXd known = Eigen::VectorXd::Zero(n_extended);
     for (unsigned v = 0; v < n_vertices; ++v)
     {
-      known[v] = conditions.reference_pressure;
+      known[v] = 0; // the reference pressure, in the gauge below
       if (topo.boundary != BoundaryKind::periodic)
         for (const Side s : all_sides)
           if ((topo.vertices[v].sides & side_bit(s)) && conditions[s].fix_pressure)
-            known[v] = conditions[s].pressure;
+            known[v] = conditions[s].pressure - reference;
     }
     Eigen::VectorXd applied = Eigen::VectorXd::Zero(n_extended);
     if (!conditions.vertex_supply.empty())
@@ -432,9 +443,10 @@ namespace hottear::micro
         const unsigned k          = clusters.cluster_of[face.grain];
         if (side.fix_velocity)
           known[n_vertices + 2 * k + normal_component(face.side)] = side.velocity;
-        const Point force = -side.grain_pressure *
-                            interface_length(face.length, solid.face_solid_fraction[f]) *
-                            outward_normal(face.side);
+        // In the gauge p - P_ref every boundary face also carries +P_ref L_b n
+        // (the closed contour moves the uniform part to the boundary).
+        const Point force =
+          -(side.grain_pressure - reference) * solid_faces_.boundary_length[f] * outward_normal(face.side);
         applied[n_vertices + 2 * k] += force.x();
         applied[n_vertices + 2 * k + 1] += force.y();
       }
@@ -452,12 +464,12 @@ namespace hottear::micro
     std::vector<std::array<unsigned, 6>> extended(n_elements);
     std::vector<double> half_widths(topo.n_channels(), 0);
     for (unsigned c = 0; c < topo.n_channels(); ++c)
-      half_widths[c] = channel_geometry(topo, solid, state, c).h;
+      half_widths[c] = channel_geometry(topo, solid, solid_faces_, state, c).h;
     for (std::size_t e = 0; e < n_elements; ++e)
     {
       const unsigned c_index = liquid_channels[e];
       const Channel &c       = topo.channels[c_index];
-      const ChannelGeometry geometry = channel_geometry(topo, solid, state, c_index);
+      const ChannelGeometry geometry = channel_geometry(topo, solid, solid_faces_, state, c_index);
       if (!(geometry.h > 0))
       {
         std::ostringstream m;
@@ -510,7 +522,7 @@ namespace hottear::micro
       const BoundaryFace &face = topo.boundary_faces[f];
       const double g           = solid.face_solid_fraction[f];
       const double h           = half_width(face.height, g);
-      film_conductance[e]      = h * h * h / (3 * parameters.material.viscosity * interface_length(face.length, g));
+      film_conductance[e]      = h * h * h / (3 * parameters.material.viscosity * solid_faces_.boundary_length[f]);
       const double sign        = symmetric ? -1 : 1;
       for (unsigned r = 0; r < 2; ++r)
       {
@@ -615,7 +627,12 @@ namespace hottear::micro
         magnitude[extended[e][r]] += terms[r];
       }
       solution.channel_flux[c_index]  = { w[0], w[1] };
-      solution.channel_force[c_index] = { Point(w[2], w[3]), Point(w[4], w[5]) };
+      // Back from the gauge: the reference pressure on both faces.
+      const Channel &c = topo.channels[c_index];
+      solution.channel_force[c_index] = {
+        Point(w[2], w[3]) + reference * solid_faces_.channel[c_index][0].length() * c.normal,
+        Point(w[4], w[5]) - reference * solid_faces_.channel[c_index][1].length() * c.normal
+      };
       solution.dissipation += local.dot(w); // U^T E U = U^T S U (A is antisymmetric)
     }
 
@@ -638,7 +655,7 @@ namespace hottear::micro
     const Point gradient      = conditions.pressure_gradient;
     for (unsigned v = 0; v < n_vertices; ++v)
     {
-      solution.vertex_pressure[v] = value[v] + gradient.dot(topo.vertices[v].position);
+      solution.vertex_pressure[v] = reference + value[v] + gradient.dot(topo.vertices[v].position);
       if (!is_liquid_vertex[v])
         continue;
       if (is_imposed[v] && !sealed_vertex[v])

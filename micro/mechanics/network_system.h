@@ -59,12 +59,14 @@ namespace hottear::micro
   };
 
   /**
-   * h = H (1 - sqrt g) + (Delta . n) / 2 and the overlap after Delta . t,
-   * with Delta = u_b - u_a (+ the macroscopic part across periodic sides).
+   * h = H (1 - sqrt g) + (Delta . n) / 2 and the overlap of the solid faces
+   * @p faces after Delta . t, with Delta = u_b - u_a (+ the macroscopic part
+   * across periodic sides).
    */
   ChannelGeometry
   channel_geometry(const Topology &topology,
                    const SolidState &solid,
+                   const SolidFaces &faces,
                    const NetworkState &state,
                    unsigned channel);
 
@@ -205,6 +207,13 @@ namespace hottear::micro
       return topo;
     }
 
+    /** The solid faces the elements use (from the solid state). */
+    const SolidFaces &
+    faces() const
+    {
+      return solid_faces_;
+    }
+
   private:
     struct Layout;
     void
@@ -212,8 +221,9 @@ namespace hottear::micro
 
     /** The network (not copied: it must outlive this object). */
     const Topology &topo;
-    /** A copy of the solid fractions. */
+    /** A copy of the solid fractions, and the solid faces they give. */
     SolidState solid;
+    SolidFaces solid_faces_;
     MechanicsParameters parameters;
     SparseSolver solver;
 

@@ -87,4 +87,113 @@ namespace hottear::micro
     }
     return polygon;
   }
+
+  namespace
+  {
+    /** A convex polygon whose edge k (from point k to k+1) carries a face label. */
+    struct LabelledPolygon
+    {
+      std::vector<Point> points;
+      std::vector<unsigned> labels;
+    };
+
+    /**
+     * Keeps the part of @p polygon with n.(p - origin) <= offset; the new
+     * edge along the clip line gets @p label.
+     */
+    LabelledPolygon
+    clip(const LabelledPolygon &polygon, const Point &origin, const Point &n, const double offset, const unsigned label)
+    {
+      LabelledPolygon out;
+      const std::size_t m = polygon.points.size();
+      for (std::size_t k = 0; k < m; ++k)
+      {
+        const Point &p = polygon.points[k], &q = polygon.points[(k + 1) % m];
+        const double dp = n.dot(p - origin) - offset, dq = n.dot(q - origin) - offset;
+        if (dp <= 0)
+        {
+          out.points.push_back(p);
+          out.labels.push_back(polygon.labels[k]);
+        }
+        if ((dp <= 0) != (dq <= 0))
+        {
+          const Point x = p + (dp / (dp - dq)) * (q - p);
+          out.points.push_back(x);
+          // Entering the kept side continues the old edge; leaving starts the clip edge.
+          out.labels.push_back(dp <= 0 ? label : polygon.labels[k]);
+        }
+      }
+      return out;
+    }
+  } // namespace
+
+  SolidFaces
+  solid_faces(const Topology &topology, const SolidState &state)
+  {
+    assert(state.channel_solid_fraction.size() == topology.n_channels() &&
+           state.face_solid_fraction.size() == topology.n_boundary_faces());
+    SolidFaces faces;
+    faces.channel.assign(topology.n_channels(), {});
+    faces.boundary_length.assign(topology.n_boundary_faces(), 0);
+    for (unsigned gi = 0; gi < topology.n_grains(); ++gi)
+    {
+      const Grain &grain  = topology.grains[gi];
+      const std::size_t m = grain.corners.size();
+      LabelledPolygon solid;
+      solid.points = grain.corners;
+      solid.labels.resize(m);
+      for (std::size_t k = 0; k < m; ++k)
+        solid.labels[k] = static_cast<unsigned>(k); // a face at g = 1 (or H = 0) is its cell edge
+      for (std::size_t k = 0; k < m; ++k)
+      {
+        const Point d    = grain.corners[(k + 1) % m] - grain.corners[k];
+        const Point n    = Point(d.y(), -d.x()).normalized();
+        const auto &edge = grain.edges[k];
+        const double g   = edge.is_boundary ? state.face_solid_fraction[edge.index] : state.channel_solid_fraction[edge.index];
+        const double H   = n.dot(grain.corners[k] - grain.nucleus);
+        solid = clip(solid, grain.nucleus, n, std::sqrt(g) * H, static_cast<unsigned>(k));
+      }
+      // Each face k is at most one edge of the convex solid.
+      std::vector<std::array<Point, 2>> segment(m);
+      std::vector<char> present(m, 0);
+      const std::size_t s = solid.points.size();
+      for (std::size_t e = 0; e < s; ++e)
+        if (solid.labels[e] != invalid_index)
+        {
+          segment[solid.labels[e]] = { solid.points[e], solid.points[(e + 1) % s] };
+          present[solid.labels[e]] = 1;
+        }
+      for (std::size_t k = 0; k < m; ++k)
+      {
+        const auto &edge = grain.edges[k];
+        if (edge.is_boundary)
+        {
+          faces.boundary_length[edge.index] = present[k] ? (segment[k][1] - segment[k][0]).norm() : 0.;
+          continue;
+        }
+        const Channel &c = topology.channels[edge.index];
+        // Grain a walks i -> j in its own frame; grain b walks j -> i and
+        // sits at its nucleus + offset in a's frame.
+        const bool is_a = c.grains[0] != c.grains[1]
+                            ? c.grains[0] == gi
+                            : (grain.corners[k] - c.end_points[0]).norm() <= 1e-9 * c.length;
+        const Point shift = is_a ? Point::Zero() : c.offset;
+        FaceExtent extent;
+        if (present[k])
+        {
+          const double s0 = (segment[k][0] + shift - c.end_points[0]).dot(c.tangent);
+          const double s1 = (segment[k][1] + shift - c.end_points[0]).dot(c.tangent);
+          extent          = { std::min(s0, s1), std::max(s0, s1) };
+        }
+        else
+        {
+          // Vanished: an empty face at the foot of the nucleus on the edge.
+          const double foot = (grain.nucleus + shift - c.end_points[0]).dot(c.tangent);
+          extent            = { foot, foot };
+        }
+        faces.channel[edge.index][is_a ? 0 : 1] = extent;
+      }
+    }
+    return faces;
+  }
 } // namespace hottear::micro

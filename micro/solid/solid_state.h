@@ -1,6 +1,9 @@
 #pragma once
 
+#include <micro/channel/channel_element.h>
 #include <micro/topology/topology.h>
+
+#include <array>
 
 #include <vector>
 
@@ -44,4 +47,24 @@ namespace hottear::micro
    */
   std::vector<Point>
   solid_polygon(const Topology &topology, const SolidState &state, unsigned grain);
+
+  /**
+   * The solid faces of every channel and boundary face: the sides of each
+   * grain's solid, the intersection of its cell with the half-planes at
+   * distance sqrt(g_k) H_k from the nucleus parallel to each edge. Their
+   * lengths close every grain's solid contour (sum L_k n_k = 0) for any
+   * solid fractions; a face whose offset line lies beyond its neighbours'
+   * intersection has vanished (length 0).
+   */
+  struct SolidFaces
+  {
+    /** Per channel: where the faces of grain a and of grain b lie along it (from vertex i). */
+    std::vector<std::array<FaceExtent, 2>> channel;
+    /** Per boundary face: the length of the solid face on the side, metres. */
+    std::vector<double> boundary_length;
+  };
+
+  /** The solid faces of @p state (half-plane clipping of every cell). */
+  SolidFaces
+  solid_faces(const Topology &topology, const SolidState &state);
 } // namespace hottear::micro

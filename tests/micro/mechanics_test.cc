@@ -10,6 +10,7 @@
 #include "lattices.h"
 
 #include <cmath>
+#include <random>
 
 using namespace hottear::micro;
 using hottear::micro::testing::hexagonal_lattice;
@@ -96,8 +97,12 @@ TEST(Mechanics, TerzaghiUniformPressureShiftMovesNoGrain)
   {
     NetworkSystem system(topology, solid, mechanics);
     const NetworkState state = reference_state(topology);
-    const NetworkSolution a  = system.solve(state, tension_conditions(topology.box, tension(feeding, 0)));
-    const NetworkSolution b  = system.solve(state, tension_conditions(topology.box, tension(feeding, 1e5)));
+    // Solved in absolute pressures (no gauge shift), so that the invariance
+    // rests on the closed contours and the element alone.
+    BoundaryConditions shifted = tension_conditions(topology.box, tension(feeding, 1e5));
+    shifted.reference_pressure = 0;
+    const NetworkSolution a    = system.solve(state, tension_conditions(topology.box, tension(feeding, 0)));
+    const NetworkSolution b    = system.solve(state, shifted);
     EXPECT_LT(relative_difference(a.grain_velocity, b.grain_velocity), 1e-8);
     double pressure_scale = 0;
     for (const double p : a.vertex_pressure)
@@ -105,6 +110,34 @@ TEST(Mechanics, TerzaghiUniformPressureShiftMovesNoGrain)
     for (unsigned v = 0; v < topology.n_vertices(); ++v)
       EXPECT_NEAR(b.vertex_pressure[v] - a.vertex_pressure[v], 1e5, 1e-9 * (pressure_scale + 1e5))
         << "vertex " << v;
+  }
+}
+
+TEST(Mechanics, TerzaghiHoldsForNonUniformSolidFractions)
+{
+  // The faces come from each grain's solid polygon, so contours close for
+  // any solid fractions and a uniform pressure still pushes no grain.
+  const Topology topology = random_rve(200);
+  SolidState solid        = uniform_solid_state(topology, 0.9);
+  std::mt19937 random(5);
+  std::uniform_real_distribution<double> g(0.85, 0.97);
+  for (double &x : solid.channel_solid_fraction)
+    x = g(random);
+  for (double &x : solid.face_solid_fraction)
+    x = g(random);
+  NetworkSystem system(topology, solid, MechanicsParameters());
+  const NetworkState state = reference_state(topology);
+  for (const bool feeding : { true, false })
+  {
+    const NetworkSolution a = system.solve(state, tension_conditions(topology.box, tension(feeding, 0)));
+    const NetworkSolution b = system.solve(state, tension_conditions(topology.box, tension(feeding, 1e5)));
+    EXPECT_LT(relative_difference(a.grain_velocity, b.grain_velocity), 1e-12) << "in the gauge p - P_0";
+    EXPECT_LT(b.force_imbalance, 1e-10);
+    // In absolute pressures the invariance holds to the rounding of 1e5 Pa
+    // against viscous pressures of ~1 Pa (measured 2e-7).
+    BoundaryConditions absolute = tension_conditions(topology.box, tension(feeding, 1e5));
+    absolute.reference_pressure = 0;
+    EXPECT_LT(relative_difference(a.grain_velocity, system.solve(state, absolute).grain_velocity), 1e-5);
   }
 }
 

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include "lattices.h"
 
 using namespace hottear::micro;
@@ -118,4 +120,96 @@ TEST(SolidState, SolidFractionOutsideRangeIsAnError)
             "Solid fraction = 1.2: it must lie in (0, 1].");
   EXPECT_EQ(message_of<InputError>([&] { uniform_solid_state(topology, 0); }),
             "Solid fraction = 0: it must lie in (0, 1].");
+}
+
+namespace
+{
+  /** Solid fractions drawn per channel and face in [lo, hi]. */
+  SolidState
+  random_solid(const Topology &topology, const double lo, const double hi, const unsigned seed)
+  {
+    std::mt19937 random(seed);
+    std::uniform_real_distribution<double> g(lo, hi);
+    SolidState s = uniform_solid_state(topology, 0.5);
+    for (double &x : s.channel_solid_fraction)
+      x = g(random);
+    for (double &x : s.face_solid_fraction)
+      x = g(random);
+    return s;
+  }
+
+  /** sum_k L_k n_k over the solid faces of grain @p g (outward normals). */
+  Point
+  contour_sum(const Topology &topology, const SolidFaces &faces, const unsigned g)
+  {
+    const Grain &grain = topology.grains[g];
+    Point sum          = Point::Zero();
+    for (std::size_t k = 0; k < grain.edges.size(); ++k)
+    {
+      const auto &e = grain.edges[k];
+      if (e.is_boundary)
+      {
+        sum += faces.boundary_length[e.index] * outward_normal(topology.boundary_faces[e.index].side);
+        continue;
+      }
+      const Channel &c = topology.channels[e.index];
+      const bool is_a  = c.grains[0] != c.grains[1] ? c.grains[0] == g
+                                                    : (grain.corners[k] - c.end_points[0]).norm() < 1e-9 * c.length;
+      sum += is_a ? faces.channel[e.index][0].length() * c.normal : -faces.channel[e.index][1].length() * c.normal;
+    }
+    return sum;
+  }
+} // namespace
+
+TEST(SolidState, UniformSolidFacesAreEqualCentredAndScaled)
+{
+  for (const auto kind : { BoundaryKind::box, BoundaryKind::periodic })
+  {
+    const auto topology = random_rve(kind);
+    const double g      = 0.9;
+    const SolidFaces f  = solid_faces(topology, uniform_solid_state(topology, g));
+    for (unsigned c = 0; c < topology.n_channels(); ++c)
+    {
+      const double L = interface_length(topology.channels[c].length, g);
+      EXPECT_NEAR(f.channel[c][0].length(), L, 1e-12 * topology.channels[c].length + 1e-18);
+      EXPECT_NEAR(f.channel[c][0].begin, f.channel[c][1].begin, 1e-12 * topology.channels[c].length + 1e-18);
+      EXPECT_NEAR(f.channel[c][0].end, f.channel[c][1].end, 1e-12 * topology.channels[c].length + 1e-18);
+    }
+    for (unsigned b = 0; b < topology.n_boundary_faces(); ++b)
+      EXPECT_NEAR(f.boundary_length[b], interface_length(topology.boundary_faces[b].length, g), 1e-12 * 1e-4);
+    // The general overlap of equal centred faces is the spec's.
+    const ChannelOverlap general = channel_overlap(f.channel[0][0], f.channel[0][1], 1e-6);
+    const ChannelOverlap spec    = channel_overlap(f.channel[0][0].length(), 1e-6);
+    EXPECT_NEAR(general.L_c, spec.L_c, 1e-15);
+    EXPECT_NEAR(general.L_ia, spec.L_ia, 1e-15);
+    EXPECT_NEAR(general.L_ja, spec.L_ja, 1e-15);
+    EXPECT_NEAR(general.L_ib, spec.L_ib, 1e-15);
+    EXPECT_NEAR(general.L_jb, spec.L_jb, 1e-15);
+  }
+}
+
+TEST(SolidState, NonUniformSolidContoursClose)
+{
+  for (const auto kind : { BoundaryKind::box, BoundaryKind::periodic })
+  {
+    const auto topology = random_rve(kind);
+    // Mild and strong contrasts (the latter makes short faces vanish).
+    for (const auto &[lo, hi] : { std::pair{ 0.85, 0.95 }, std::pair{ 0.3, 0.999 } })
+    {
+      const SolidFaces f = solid_faces(topology, random_solid(topology, lo, hi, 7));
+      unsigned vanished  = 0;
+      for (unsigned g = 0; g < topology.n_grains(); ++g)
+        EXPECT_LT(contour_sum(topology, f, g).norm(), 1e-12 * 1e-4) << "grain " << g;
+      for (const auto &c : f.channel)
+        for (const auto &face : c)
+        {
+          EXPECT_GE(face.length(), 0);
+          vanished += face.length() == 0;
+        }
+      if (lo < 0.5)
+      {
+        EXPECT_GT(vanished, 0u) << "strong contrast removes some faces";
+      }
+    }
+  }
 }
