@@ -136,8 +136,14 @@ namespace hottear::micro
   double
   WedgeSolidificationBatch::closed_form_fraction(const double temperature) const
   {
-    return model_ == SolidificationModel::scheil ? scheil_solid_fraction(alloy_, temperature)
-                                                 : lever_solid_fraction(alloy_, temperature);
+    // From the composition rather than scheil/lever_solid_fraction(T), which
+    // count T_E itself as solid: here T_E is approached from above.
+    const double c_0 = alloy_.nominal_composition, k = alloy_.partition_coefficient;
+    const double c_l = std::clamp(
+        micro::liquid_composition(alloy_, temperature), c_0, eutectic_composition(alloy_));
+    if (model_ == SolidificationModel::scheil)
+      return 1 - std::pow(c_l / c_0, 1 / (k - 1));
+    return std::min(1., (1 - c_0 / c_l) / (1 - k));
   }
 
   void
@@ -172,25 +178,18 @@ namespace hottear::micro
           advance_triangle(t, start, end, step);
       else
       {
+        // State functions of T: heating remelts even a fully solid triangle.
         const double g = closed_form_fraction(end);
-        for (unsigned t = 0; t < n; ++t)
-          if (!fully_solid(t))
-          {
-            solid_fractions_[t] = g;
-            if (g >= 1)
-              flags[t] |= complete_flag;
-          }
+        std::fill(solid_fractions_.begin(), solid_fractions_.end(), g);
+        std::fill(flags.begin(), flags.end(), g >= 1 ? complete_flag : std::uint8_t(0));
       }
     }
     if (to_eutectic)
     {
-      // The liquid left at T_E: for Scheil, its closed form just above T_E.
-      const double g_scheil = 1 - std::pow(eutectic_composition(alloy_) / alloy_.nominal_composition,
-                                           1 / (alloy_.partition_coefficient - 1));
+      // The liquid left at T_E turns eutectic.
       for (unsigned t = 0; t < n; ++t)
       {
-        const double g = model_ == SolidificationModel::scheil ? g_scheil : solid_fractions_[t];
-        eutectic_fractions_[t] = fully_solid(t) ? 0. : 1 - g;
+        eutectic_fractions_[t] = fully_solid(t) ? 0. : 1 - solid_fractions_[t];
         solid_fractions_[t]    = 1;
       }
       eutectic_ = true;

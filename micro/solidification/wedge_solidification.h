@@ -58,8 +58,9 @@ namespace hottear::micro
     /**
      * Advances every triangle over @p time_step (s, > 0) to @p temperature
      * (K); the temperature varies linearly over the step. Heating remelts
-     * (above the liquidus the triangles are liquid again) until T_E is
-     * reached; after that nothing changes.
+     * (above the liquidus the triangles are liquid again), except that a
+     * back-diffusion triangle that became fully solid stays solid. Once
+     * T_E is reached nothing changes any more.
      */
     void
     advance(double temperature, double time_step);

@@ -4,6 +4,7 @@ hottear_add_gtest(micro_tests micro
   tessellation_periodic_test.cc
   degenerate_test.cc
   solid_state_test.cc
+  solidification_test.cc
   output_test.cc
   sparse_solver_test.cc
   channel_element_test.cc
