@@ -19,10 +19,11 @@ if(HOTTEAR_WITH_DEALII AND HOTTEAR_BUILD_TESTS)
     "n_grains=137;boundary=box;euler_characteristic=2;solid_fraction=0.95=1e-12;K_xx_m2=1.387960653605635e-14=1e-8;K_yy_m2=1.387960653605635e-14=1e-8;K_xx_from_boundary_flux_m2=1.387960653605635e-14=1e-8"
     permeability.csv)
   # The reference tension test reaches 4 % strain; stress from this code's first run (regression, 1e-6).
+  # Without feeding it locks at 3.4864 % (converged value 3.4860 %, docs/benchmarks.md).
   hottear_example(rve_tension_200
-    "n_grains=200;load_case=tension;final_strain=0.04=1e-12;ended_early=OFF;n_steps=125;final_stress_xx_Pa=0.532216182143832=1e-6"
+    "n_grains=200;load_case=tension;final_strain=0.04=1e-12;ended_early=OFF;n_steps=92;final_stress_xx_Pa=0.526618975028302=1e-6"
     history.csv closures.csv)
   hottear_example(rve_tension_no_feeding
-    "load_case=tension;ended_early=ON;final_strain=0.0357283=1e-3"
+    "load_case=tension;ended_early=ON;final_strain=0.0348644=1e-4"
     history.csv closures.csv)
 endif()

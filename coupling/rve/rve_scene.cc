@@ -133,7 +133,7 @@ namespace hottear::coupling
 
     prm.enter_subsection("Time stepping");
     prm.declare_entry("Scheme",
-                      "euler",
+                      "heun",
                       Selection("euler|heun"),
                       "euler: forward Euler, one solve per step; heun: Heun's second-order rule, two.");
     prm.declare_entry("Step control",
@@ -143,7 +143,7 @@ namespace hottear::coupling
                       "closure fraction per step; adaptive: error control (needs heun).");
     prm.declare_entry("Maximum strain increment", "1e-3", Double(0), "Largest strain increment per step (> 0).");
     prm.declare_entry("Closure fraction",
-                      "0.2",
+                      "0.3",
                       Double(0, 1),
                       "Largest relative closure of a film per step, in (0, 1).");
     prm.declare_entry("Tolerance",

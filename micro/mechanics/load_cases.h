@@ -44,12 +44,13 @@ namespace hottear::micro
 
   struct StepParameters
   {
-    TimeScheme scheme   = TimeScheme::forward_euler;
+    /** Heun + closure 0.3: the best error per run time measured (docs/benchmarks.md). */
+    TimeScheme scheme   = TimeScheme::heun;
     StepControl control = StepControl::closure;
     /** Largest strain increment per step (the step of `fixed`). */
     double max_strain_increment = 1e-3;
     /** Largest relative closure of a film per step (closure; guard of adaptive). */
-    double closure_fraction = 0.2;
+    double closure_fraction = 0.3;
     /** Relative local error per step of the film half-widths (adaptive). */
     double tolerance = 1e-2;
     /** Give up after this many steps. */

@@ -296,7 +296,10 @@ namespace hottear::micro
     // Pattern and the slot of every element entry.
     std::vector<Eigen::Triplet<double>> entries;
     entries.reserve(36 * liquid_channels.size() + n_rows);
-    std::vector<std::array<unsigned, 6>> extended(liquid_channels.size());
+    element_unknowns.resize(liquid_channels.size());
+    element_matrix.resize(liquid_channels.size());
+    element_offset.resize(liquid_channels.size());
+    auto &extended = element_unknowns;
     for (std::size_t e = 0; e < liquid_channels.size(); ++e)
     {
       const Channel &c = topo.channels[liquid_channels[e]];
@@ -458,18 +461,21 @@ namespace hottear::micro
       if (row_of[u] >= 0)
         rhs[row_of[u]] = (symmetric && u < n_vertices ? -1 : 1) * applied[u];
 
+    // Element buffers live as long as the layout: no allocation per solve.
     const std::size_t n_elements = liquid_channels.size();
-    std::vector<Eigen::Matrix<double, 6, 6>> element(n_elements);
-    std::vector<Eigen::Matrix<double, 6, 1>> offset(n_elements);
-    std::vector<std::array<unsigned, 6>> extended(n_elements);
+    auto &element                = element_matrix;
+    auto &offset                 = element_offset;
+    const auto &extended         = element_unknowns;
     std::vector<double> half_widths(topo.n_channels(), 0);
     for (unsigned c = 0; c < topo.n_channels(); ++c)
-      half_widths[c] = channel_geometry(topo, solid, solid_faces_, state, c).h;
+      if (state.bridged[c])
+        half_widths[c] = channel_geometry(topo, solid, solid_faces_, state, c).h;
     for (std::size_t e = 0; e < n_elements; ++e)
     {
       const unsigned c_index = liquid_channels[e];
       const Channel &c       = topo.channels[c_index];
       const ChannelGeometry geometry = channel_geometry(topo, solid, solid_faces_, state, c_index);
+      half_widths[c_index]           = geometry.h;
       if (!(geometry.h > 0))
       {
         std::ostringstream m;
@@ -492,9 +498,6 @@ namespace hottear::micro
       s[1]      = conditions.pressure_gradient.dot(c.end_points[1]);
       offset[e] = T.transpose() * (E * s);
 
-      const unsigned ka = clusters.cluster_of[c.grains[0]], kb = clusters.cluster_of[c.grains[1]];
-      extended[e] = { c.vertices[0], c.vertices[1], n_vertices + 2 * ka, n_vertices + 2 * ka + 1,
-                      n_vertices + 2 * kb, n_vertices + 2 * kb + 1 };
       double *values = matrix.valuePtr();
       for (unsigned r = 0; r < 6; ++r)
       {

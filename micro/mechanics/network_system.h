@@ -247,6 +247,10 @@ namespace hottear::micro
     Eigen::SparseMatrix<double> matrix;
     /** Per liquid channel, 36 positions in matrix.valuePtr() (-1 where row or column is imposed). */
     std::vector<std::array<int, 36>> slots;
+    /** Per liquid channel: its 6 extended unknowns, rotated element matrix and known offset. */
+    std::vector<std::array<unsigned, 6>> element_unknowns;
+    std::vector<Eigen::Matrix<double, 6, 6>> element_matrix;
+    std::vector<Eigen::Matrix<double, 6, 1>> element_offset;
     /** Per row, position of its diagonal. */
     std::vector<int> diagonal_slot;
     std::vector<unsigned> layout_signature;

@@ -106,7 +106,7 @@ hottear_expect_summary(small_tension "summary.json;history.csv;closures.csv;stre
 hottear_expect_summary(small_tension_adaptive "summary.json;history.csv"
   "load_case=tension;final_strain=0.01=1e-12;ended_early=OFF"
   rve ${SCENES}/small.prm --set "Load/Case=tension" --set "Load/Final strain=0.01"
-  --set "Time stepping/Scheme=heun" --set "Time stepping/Step control=adaptive")
+  --set "Time stepping/Step control=adaptive")
 hottear_expect_summary(small_permeability_periodic "summary.json;permeability.csv"
   "load_case=permeability;n_sealed_pockets=0"
   rve ${SCENES}/small.prm --set "Load/Case=permeability" --set "Microstructure/Boundary=periodic")
@@ -115,7 +115,7 @@ hottear_expect_failure(tension_periodic
   rve ${SCENES}/small.prm --set "Load/Case=tension" --set "Microstructure/Boundary=periodic" --output ${RUNS}/tension_periodic)
 hottear_expect_failure(adaptive_needs_heun
   "Time stepping/Step control = adaptive estimates its error with Heun's scheme: set Time stepping/Scheme = heun"
-  rve ${SCENES}/small.prm --set "Load/Case=tension" --set "Time stepping/Step control=adaptive" --output ${RUNS}/adaptive_needs_heun)
+  rve ${SCENES}/small.prm --set "Load/Case=tension" --set "Time stepping/Scheme=euler" --set "Time stepping/Step control=adaptive" --output ${RUNS}/adaptive_needs_heun)
 hottear_expect_failure(zero_strain_rate
   "Scene '.*small.prm': Load/Strain rate = 0: it must be positive \\(1/s\\)"
   rve ${SCENES}/small.prm --set "Load/Case=tension" --set "Load/Strain rate=0" --output ${RUNS}/zero_strain_rate)
