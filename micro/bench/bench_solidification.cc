@@ -2,7 +2,7 @@
 //
 //   bench_solidification [--grains N] [--seed S] [--dt DT] [--target G]
 //                        [--cells n] [--grading Q] [--theta T] [--scheme be|bdf2]
-//                        [--copies C] [--repeat R] [--no-reference]
+//                        [--copies C] [--repeat R] [--no-reference] [--path]
 //
 // Tessellates N random grains (D_av = 100 um, box), takes one triangle per
 // channel (its two mirror triangles share one solution) and one per boundary
@@ -13,7 +13,9 @@
 // memory per triangle, and the error of every triangle's liquid fraction
 // 1 - g against a fine back-diffusion reference (80 cells, max liquid change
 // 0.01) driven through the same temperatures. --copies C repeats the
-// triangles C times (timing of large batches). Build in Release.
+// triangles C times (timing of large batches). --path prints instead the
+// solidification path of the RVE (gs against T, every 5 K, for the three
+// models, and the fraction of triangles fully solid). Build in Release.
 
 #include <micro/microstructure/nuclei.h>
 #include <micro/solidification/wedge_solidification.h>
@@ -110,6 +112,43 @@ namespace
     return run;
   }
 
+  /** gs against T every 5 K for the three models, cooling at -1 K/s in 1 s steps. */
+  void
+  print_path(const std::vector<double> &heights,
+             const std::vector<double> &areas,
+             const WedgeGrid &grid)
+  {
+    const AlloyParameters alloy;
+    std::vector<WedgeSolidificationBatch> batches;
+    for (const auto model : { SolidificationModel::scheil,
+                              SolidificationModel::lever,
+                              SolidificationModel::back_diffusion })
+      batches.emplace_back(heights, alloy, model, grid);
+    std::printf("| T (K) | gs Scheil | gs lever | gs back-diffusion | triangles fully solid |\n"
+                "|---|---|---|---|---|\n");
+    double temperature = liquidus_temperature(alloy);
+    for (unsigned step = 1; temperature > alloy.eutectic_temperature - 1; ++step)
+    {
+      temperature -= 1;
+      for (auto &b : batches)
+        b.advance(temperature, 1);
+      if (step % 5 == 0 || batches[2].eutectic_reached())
+      {
+        unsigned n_solid = 0;
+        for (unsigned t = 0; t < heights.size(); ++t)
+          n_solid += batches[2].fully_solid(t);
+        std::printf("| %.1f | %.4f | %.4f | %.4f | %.3f |\n",
+                    temperature,
+                    rve_solid_fraction(batches[0], areas),
+                    rve_solid_fraction(batches[1], areas),
+                    rve_solid_fraction(batches[2], areas),
+                    double(n_solid) / heights.size());
+      }
+      if (batches[2].eutectic_reached())
+        break;
+    }
+  }
+
   const char *
   name(const SolidificationModel model)
   {
@@ -131,7 +170,7 @@ main(int argc, char **argv)
   RandomNucleiParameters nuclei_parameters;
   double dt = 1, target = 0.98;
   unsigned copies = 1, repeat = 3;
-  bool reference  = true;
+  bool reference  = true, path = false;
   WedgeGrid grid;
   for (int k = 1; k < argc; ++k)
   {
@@ -159,6 +198,8 @@ main(int argc, char **argv)
       repeat = std::stoul(next());
     else if (a == "--no-reference")
       reference = false;
+    else if (a == "--path")
+      path = true;
     else
     {
       std::fprintf(stderr, "bench_solidification: unknown argument %s\n", a.c_str());
@@ -202,6 +243,11 @@ main(int argc, char **argv)
               grid.max_liquid_change,
               dt,
               target);
+  if (path)
+  {
+    print_path(heights, areas, grid);
+    return 0;
+  }
   std::printf("| model | triangles | T at gs (K) | gs | sub-steps / triangle | most sub-steps "
               "in one step | Newton / sub-step | wall (s) | CPU (s) | bytes / triangle | max "
               "error of g | max rel. error of 1 - g (1 - g >= 0.01) | rel. error of 1 - gs |\n"
