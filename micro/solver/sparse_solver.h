@@ -38,8 +38,15 @@ namespace hottear::micro
     MatrixSymmetry symmetry = MatrixSymmetry::symmetric_indefinite;
     /** Let the backend scale the matrix too (MUMPS ICNTL(8) = 77, KLU/UMFPACK scaling). */
     bool backend_scaling = true;
-    /** Number of unknowns from which `automatic` picks MUMPS instead of KLU (measured default). */
-    unsigned automatic_threshold = 20000;
+    /**
+     * Number of unknowns from which `automatic` picks MUMPS instead of KLU.
+     * Measured with bench_solver on RVE-shaped saddle-point systems: a KLU
+     * refactorization and solve cost about as much as MUMPS's at 1000
+     * unknowns, MUMPS SYM = 2 is 1.4x faster at 2000 and 3x at 10^4;
+     * KLU's solves are 5-7x cheaper, which matters when one factorization
+     * serves several load cases.
+     */
+    unsigned automatic_threshold = 2000;
   };
 
   /** Cumulative counters and timings of one SparseSolver (wall seconds). */
