@@ -85,9 +85,9 @@ namespace
   {
     const AlloyParameters alloy;
     Run run;
-    const auto wall0  = Clock::now();
-    const auto cpu0   = std::clock();
-    auto batch        = WedgeSolidificationBatch(heights, alloy, model, grid);
+    const auto wall0   = Clock::now();
+    const auto cpu0    = std::clock();
+    auto batch         = WedgeSolidificationBatch(heights, alloy, model, grid);
     double temperature = liquidus_temperature(alloy);
     for (unsigned step = 1;; ++step)
     {
@@ -96,7 +96,7 @@ namespace
       run.substeps += batch.n_substeps();
       run.newton += batch.n_newton_iterations();
       run.max_substeps = std::max(run.max_substeps, batch.max_substeps());
-      run.n_steps = step;
+      run.n_steps      = step;
       if (n_steps ? step == n_steps
                   : rve_solid_fraction(batch, areas) >= target || batch.eutectic_reached())
         break;
@@ -154,12 +154,12 @@ namespace
   {
     switch (model)
     {
-      case SolidificationModel::scheil:
-        return "scheil";
-      case SolidificationModel::lever:
-        return "lever";
-      default:
-        return "back-diffusion";
+    case SolidificationModel::scheil:
+      return "scheil";
+    case SolidificationModel::lever:
+      return "lever";
+    default:
+      return "back-diffusion";
     }
   }
 } // namespace
@@ -170,7 +170,7 @@ main(int argc, char **argv)
   RandomNucleiParameters nuclei_parameters;
   double dt = 1, target = 0.98;
   unsigned copies = 1, repeat = 3;
-  bool reference  = true, path = false;
+  bool reference = true, path = false;
   WedgeGrid grid;
   for (int k = 1; k < argc; ++k)
   {
@@ -207,7 +207,8 @@ main(int argc, char **argv)
     }
   }
 
-  const Topology topology = tessellate(generate_random_nuclei(nuclei_parameters), BoundaryKind::box);
+  const Topology topology =
+      tessellate(generate_random_nuclei(nuclei_parameters), BoundaryKind::box);
   std::vector<double> heights, areas;
   for (unsigned c = 0; c < copies; ++c)
   {
@@ -260,15 +261,15 @@ main(int argc, char **argv)
     for (unsigned r = 0; r < repeat; ++r)
       runs.push_back(cool(heights, areas, model, grid, dt, target, 0));
     std::sort(runs.begin(), runs.end(), [](const Run &a, const Run &b) { return a.wall < b.wall; });
-    const Run &run = runs[runs.size() / 2];
+    const Run &run     = runs[runs.size() / 2];
     std::string errors = "| - | - | - |";
     if (model == SolidificationModel::back_diffusion && reference)
     {
-      WedgeGrid fine          = grid;
-      fine.n_cells            = 80;
-      fine.max_liquid_change  = 0.01;
-      fine.time_scheme        = TimeScheme::bdf2;
-      const Run ref           = cool(heights, areas, model, fine, dt, target, run.n_steps);
+      WedgeGrid fine         = grid;
+      fine.n_cells           = 80;
+      fine.max_liquid_change = 0.01;
+      fine.time_scheme       = TimeScheme::bdf2;
+      const Run ref          = cool(heights, areas, model, fine, dt, target, run.n_steps);
       double worst_absolute = 0, worst_relative = 0;
       for (std::size_t t = 0; t < heights.size(); ++t)
       {

@@ -38,9 +38,11 @@ namespace hottear::micro
             a.liquidus_slope,
             "K/wt%",
             "be negative (the solute lowers the liquidus)");
-    require(a.nominal_composition > 0, "Nominal composition", a.nominal_composition, "wt%", "be > 0");
+    require(
+        a.nominal_composition > 0, "Nominal composition", a.nominal_composition, "wt%", "be > 0");
     require(a.melting_temperature > 0, "Melting temperature", a.melting_temperature, "K", "be > 0");
-    require(a.eutectic_temperature > 0, "Eutectic temperature", a.eutectic_temperature, "K", "be > 0");
+    require(
+        a.eutectic_temperature > 0, "Eutectic temperature", a.eutectic_temperature, "K", "be > 0");
     require(a.solid_diffusivity >= 0,
             "Solid diffusivity",
             a.solid_diffusivity,
@@ -51,8 +53,10 @@ namespace hottear::micro
             a.gibbs_thomson_coefficient,
             "K m",
             "be > 0");
-    require(a.solid_liquid_energy > 0, "Solid-liquid energy", a.solid_liquid_energy, "J/m^2", "be > 0");
-    require(a.entropy_of_fusion > 0, "Entropy of fusion", a.entropy_of_fusion, "J/(m^3 K)", "be > 0");
+    require(
+        a.solid_liquid_energy > 0, "Solid-liquid energy", a.solid_liquid_energy, "J/m^2", "be > 0");
+    require(
+        a.entropy_of_fusion > 0, "Entropy of fusion", a.entropy_of_fusion, "J/(m^3 K)", "be > 0");
     require(a.liquid_density > 0, "Liquid density", a.liquid_density, "kg/m^3", "be > 0");
     require(a.shrinkage >= 0 && a.shrinkage < 1, "Shrinkage", a.shrinkage, "", "lie in [0, 1)");
     const double liquidus = liquidus_temperature(a);

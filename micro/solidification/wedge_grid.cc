@@ -35,7 +35,7 @@ namespace hottear::micro
       check_wedge_grid(grid);
       const unsigned n = n_cells;
       // Widths w_j = w_0 r^j from the apex (j = 0) to the front, r^(n-1) = 1 / grading.
-      const double r = std::pow(grid.grading, -1. / (n - 1));
+      const double r  = std::pow(grid.grading, -1. / (n - 1));
       const double w0 = grid.grading == 1 ? 1. / n : (1 - r) / (1 - std::pow(r, n));
       faces[0]        = 0;
       double w        = w0;
@@ -45,8 +45,8 @@ namespace hottear::micro
       for (unsigned i = 0; i < n; ++i)
       {
         const double a = faces[i], b = faces[i + 1];
-        weights[i]     = b * b - a * a;
-        nodes[i]       = (2. / 3.) * (b * b * b - a * a * a) / weights[i];
+        weights[i] = b * b - a * a;
+        nodes[i]   = (2. / 3.) * (b * b * b - a * a * a) / weights[i];
       }
       for (unsigned f = 1; f < n; ++f)
         spacings[f] = nodes[f] - nodes[f - 1];
@@ -65,8 +65,15 @@ namespace hottear::micro
     void
     WedgeWorkspace::resize(const unsigned n)
     {
-      for (auto *v :
-           { &lower, &diagonal, &upper, &d_lower, &d_diagonal, &d_upper, &rhs, &factor, &inverse_pivot })
+      for (auto *v : { &lower,
+                       &diagonal,
+                       &upper,
+                       &d_lower,
+                       &d_diagonal,
+                       &d_upper,
+                       &rhs,
+                       &factor,
+                       &inverse_pivot })
         v->resize(n);
     }
 
@@ -84,11 +91,8 @@ namespace hottear::micro
        * right when a > 0 as d -> 0). Returns alpha and d alpha / d a.
        */
       void
-      face_coefficient(const double a,
-                       const double d,
-                       const double z,
-                       double &alpha,
-                       double &d_alpha)
+      face_coefficient(
+          const double a, const double d, const double z, double &alpha, double &d_alpha)
       {
         if (!(d > 0))
         {
@@ -202,7 +206,8 @@ namespace hottear::micro
       const double c_l = step.liquid_composition, c_0 = step.nominal_composition;
 
       // Assembles A(g), dA/dg, b(g) and returns db_{n-1}/dg (b depends on g only there).
-      auto assemble = [&](const double g) {
+      auto assemble = [&](const double g)
+      {
         const double g_dot = (q0 * g - q1 * g_n + q2 * g_nm1) / dt, d_g_dot = q0 / dt;
         // Face Peclet numbers z = -a / d = -(g_dot / 2 D) xi spacing.
         const double peclet = D > 0 ? -0.5 * g_dot / D : 0.;
@@ -250,16 +255,16 @@ namespace hottear::micro
       const double tolerance = 1e-13 * std::max(c_0, c_l);
       WedgeStepResult result;
       double lower_bound = 0, upper_bound = 1;
-      bool upper_tried   = false;
-      double g           = std::clamp(guess, 1e-12, 1.);
+      bool upper_tried = false;
+      double g         = std::clamp(guess, 1e-12, 1.);
       for (unsigned iteration = 1;; ++iteration)
       {
         if (iteration > 200)
           throw std::runtime_error(
               "solve_wedge_step: the solute balance did not converge (g = " + format_number(g) +
               ", residual " + format_number(result.residual) + " wt%)");
-        result.iterations     = iteration;
-        const double d_rhs    = assemble(g);
+        result.iterations  = iteration;
+        const double d_rhs = assemble(g);
         factor_and_solve(w, n, profile);
         double mean = 0;
         for (unsigned i = 0; i < n; ++i)

@@ -77,7 +77,8 @@ namespace hottear::micro
       std::vector<double> half_squares, conductances, peclet_lengths;
     };
 
-    /** One implicit step of the solid diffusion with the front position closed by solute balance. */
+    /** One implicit step of the solid diffusion with the front position closed by solute balance.
+     */
     struct WedgeStep
     {
       /** g and the cell concentrations at the start of the step. */
@@ -86,7 +87,7 @@ namespace hottear::micro
       /** The step before (BDF2 only): its start g, profile and length; nullptr = backward Euler. */
       double previous_solid_fraction = 0;
       const double *previous_profile = nullptr;
-      double previous_step            = 0;
+      double previous_step           = 0;
       /** Step length, s. */
       double step = 0;
       /** c_l at the end of the step (set by the temperature), wt%. */
@@ -124,11 +125,13 @@ namespace hottear::micro
     };
 
     /**
-     * Solves one step: the finite-volume equations of the wedge (docs
-     * §3) for the new profile, written to @p new_profile, and the new g by
-     * a safeguarded Newton iteration on the triangle's solute balance, to
-     * |residual| <= 1e-13 max(c_0, c_l). @p guess is the first Newton
-     * iterate.
+     * Solves one step: the finite-volume equations of the wedge
+     * (docs/solidification.md §3-4) for the new profile, written to
+     * @p new_profile, and the new g by a safeguarded Newton iteration on the
+     * triangle's solute balance, to |residual| <= 1e-13 max(c_0, c_l) (a last
+     * correction below 1e-5 of the step's change of g is applied linearly).
+     * @p guess is the first Newton iterate. Throws std::runtime_error if the
+     * iteration fails (not seen: bisection backs it up).
      */
     WedgeStepResult
     solve_wedge_step(const WedgeGeometry &geometry,

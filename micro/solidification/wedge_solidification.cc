@@ -9,7 +9,8 @@ namespace hottear::micro
 {
   namespace
   {
-    /** Smallest liquid fraction the sub-step control scales with (the lever limit reaches g = 1). */
+    /** Smallest liquid fraction the sub-step control scales with (the lever limit reaches g = 1).
+     */
     constexpr double liquid_floor = 1e-3;
     /** Largest ratio of two consecutive BDF2 steps (zero-stable below 1 + sqrt 2). */
     constexpr double bdf2_growth = 2.;
@@ -80,25 +81,25 @@ namespace hottear::micro
     const double c_0 = alloy_.nominal_composition, k = alloy_.partition_coefficient;
     switch (model_)
     {
-      case SolidificationModel::back_diffusion:
-      {
-        const double *c = profile(t);
-        double mean     = 0;
-        for (unsigned i = 0; i < geometry.n_cells; ++i)
-          mean += geometry.weights[i] * c[i];
-        return mean;
-      }
-      case SolidificationModel::lever:
-        return fully_solid(t) ? c_0 : k * liquid_composition();
-      case SolidificationModel::scheil:
-      default:
-      {
-        const double f_e = eutectic_fractions_[t];
-        if (eutectic_)
-          return (c_0 - f_e * eutectic_composition(alloy_)) / (1 - f_e);
-        const double g = solid_fractions_[t];
-        return g > 0 ? (c_0 - liquid_composition() * (1 - g)) / g : k * c_0;
-      }
+    case SolidificationModel::back_diffusion:
+    {
+      const double *c = profile(t);
+      double mean     = 0;
+      for (unsigned i = 0; i < geometry.n_cells; ++i)
+        mean += geometry.weights[i] * c[i];
+      return mean;
+    }
+    case SolidificationModel::lever:
+      return fully_solid(t) ? c_0 : k * liquid_composition();
+    case SolidificationModel::scheil:
+    default:
+    {
+      const double f_e = eutectic_fractions_[t];
+      if (eutectic_)
+        return (c_0 - f_e * eutectic_composition(alloy_)) / (1 - f_e);
+      const double g = solid_fractions_[t];
+      return g > 0 ? (c_0 - liquid_composition() * (1 - g)) / g : k * c_0;
+    }
     }
   }
 
@@ -169,8 +170,7 @@ namespace hottear::micro
     const double start = temperature_, t_e = alloy_.eutectic_temperature;
     const bool to_eutectic = temperature <= t_e;
     const double end       = to_eutectic ? t_e : temperature;
-    const double step      = to_eutectic ? time_step * (start - t_e) / (start - temperature)
-                                         : time_step;
+    const double step = to_eutectic ? time_step * (start - t_e) / (start - temperature) : time_step;
     if (step > 0)
     {
       if (model_ == SolidificationModel::back_diffusion)
@@ -202,9 +202,9 @@ namespace hottear::micro
   void
   WedgeSolidificationBatch::set_lever_state(const unsigned t, const double temperature)
   {
-    const double g      = lever_solid_fraction(alloy_, temperature);
-    const double c_l    = std::max(alloy_.nominal_composition,
-                                micro::liquid_composition(alloy_, temperature));
+    const double g = lever_solid_fraction(alloy_, temperature);
+    const double c_l =
+        std::max(alloy_.nominal_composition, micro::liquid_composition(alloy_, temperature));
     solid_fractions_[t] = g;
     previous_steps[t]   = 0;
     std::fill(profile(t), profile(t) + geometry.n_cells, alloy_.partition_coefficient * c_l);
@@ -223,9 +223,8 @@ namespace hottear::micro
     const unsigned n_cells = geometry.n_cells;
     const bool bdf2        = grid.time_scheme == TimeScheme::bdf2;
     const double cooling   = (end - start) / step; // K/s
-    auto temperature_at    = [&](const double s) {
-      return s >= step ? end : start + (end - start) * (s / step);
-    };
+    auto temperature_at    = [&](const double s)
+    { return s >= step ? end : start + (end - start) * (s / step); };
     double &g          = solid_fractions_[t];
     double time        = 0;
     unsigned n_substep = 0;
@@ -242,11 +241,10 @@ namespace hottear::micro
         }
         // Start the diffusion problem where the lever rule reaches the nucleus fraction.
         const double c_nucleus = c_0 / (1 - g_nucleus * (1 - k));
-        const double t_nucleus =
-            alloy_.melting_temperature + alloy_.liquidus_slope * c_nucleus;
-        const double s = start == end ? time : step * (start - t_nucleus) / (start - end);
-        time           = std::clamp(s, time, step);
-        g              = g_nucleus;
+        const double t_nucleus = alloy_.melting_temperature + alloy_.liquidus_slope * c_nucleus;
+        const double s         = start == end ? time : step * (start - t_nucleus) / (start - end);
+        time                   = std::clamp(s, time, step);
+        g                      = g_nucleus;
         std::fill(profile(t), profile(t) + n_cells, k * c_nucleus);
         previous_steps[t] = 0;
         // dg/dT of the lever rule times the cooling rate.
@@ -264,10 +262,10 @@ namespace hottear::micro
       internal::WedgeStepResult result;
       for (unsigned attempt = 0;; ++attempt)
       {
-        const bool last   = h >= 0.999 * remaining;
-        const double s    = last ? step : time + h;
-        h                 = s - time;
-        const double c_l  = micro::liquid_composition(alloy_, temperature_at(s));
+        const bool last    = h >= 0.999 * remaining;
+        const double s     = last ? step : time + h;
+        h                  = s - time;
+        const double c_l   = micro::liquid_composition(alloy_, temperature_at(s));
         const bool history = bdf2 && previous_steps[t] > 0;
         internal::WedgeStep problem;
         problem.solid_fraction          = g;
@@ -281,7 +279,7 @@ namespace hottear::micro
         problem.interface_composition = k * c_l;
         problem.nominal_composition   = c_0;
         problem.reduced_diffusivity   = alloy_.solid_diffusivity / (heights[t] * heights[t]);
-        result = internal::solve_wedge_step(
+        result                        = internal::solve_wedge_step(
             geometry, problem, g + rates[t] * h, trial_profile.data(), workspace);
         n_newton_iterations_ += result.iterations;
         const double change = result.solid_fraction - g;
@@ -299,7 +297,8 @@ namespace hottear::micro
       ++n_substep;
       if (bdf2)
       {
-        std::copy(profile(t), profile(t) + n_cells, previous_profiles.begin() + std::size_t(t) * n_cells);
+        std::copy(
+            profile(t), profile(t) + n_cells, previous_profiles.begin() + std::size_t(t) * n_cells);
         previous_fractions[t] = g;
         previous_steps[t]     = h;
       }

@@ -3,6 +3,7 @@
 #include <micro/solidification/alloy.h>
 #include <micro/solidification/wedge_grid.h>
 
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <vector>
@@ -51,8 +52,8 @@ namespace hottear::micro
      */
     WedgeSolidificationBatch(std::vector<double> heights,
                              const AlloyParameters &alloy,
-                             SolidificationModel model = SolidificationModel::back_diffusion,
-                             const WedgeGrid &grid     = {},
+                             SolidificationModel model  = SolidificationModel::back_diffusion,
+                             const WedgeGrid &grid      = {},
                              double initial_temperature = std::numeric_limits<double>::quiet_NaN());
 
     /**
@@ -253,8 +254,8 @@ namespace hottear::micro
   public:
     WedgeSolidification(const double height,
                         const AlloyParameters &alloy,
-                        const SolidificationModel model = SolidificationModel::back_diffusion,
-                        const WedgeGrid &grid           = {},
+                        const SolidificationModel model  = SolidificationModel::back_diffusion,
+                        const WedgeGrid &grid            = {},
                         const double initial_temperature = std::numeric_limits<double>::quiet_NaN())
         : batch({ height }, alloy, model, grid, initial_temperature)
     {

@@ -30,7 +30,8 @@ namespace
     return heights;
   }
 
-  /** g of one triangle of height @p height cooled in one advance() from the liquidus to @p temperature. */
+  /** g of one triangle of height @p height cooled in one advance() from the liquidus to @p
+   * temperature. */
   double
   cooled_solid_fraction(const double height,
                         const double temperature,
@@ -78,7 +79,8 @@ TEST(SolidificationAlloy, ClosedFormsAndPhaseDiagram)
 
 TEST(SolidificationAlloy, BadValuesThrowWithTheExactMessage)
 {
-  auto message = [](auto change) {
+  auto message = [](auto change)
+  {
     AlloyParameters a;
     change(a);
     return message_of<InputError>([&] { check_alloy(a); });
@@ -120,7 +122,10 @@ TEST(SolidificationAlloy, BadGridHeightTemperatureAndStepThrow)
   grid.grading = 0.5;
   EXPECT_EQ(message_of<InputError>([&] { WedgeSolidification(50e-6, a, {}, grid); }),
             "Grading = 0.5: it must lie in [1, 1e6] (1 = uniform cells).");
-  EXPECT_EQ(message_of<InputError>([&] { WedgeSolidificationBatch({ 50e-6, 0. }, a); }),
+  EXPECT_EQ(message_of<InputError>(
+                [&] {
+                  WedgeSolidificationBatch({ 50e-6, 0. }, a);
+                }),
             "Triangle height = 0 m (triangle 1): it must be > 0.");
   EXPECT_EQ(
       message_of<InputError>(
@@ -219,7 +224,8 @@ TEST(SolidificationBackDiffusion, LargeDiffusivityApproachesTheLeverRule)
   }
   // The gap falls like 1 / D_s: 3.7e-4 at 1e-8 m^2/s, 3.7e-5 at 1e-7 m^2/s.
   EXPECT_LT(previous, 5e-5);
-  // Past the lever solidus the triangle is fully solid (without eutectic), its solid uniform at c_0.
+  // Past the lever solidus the triangle is fully solid (without eutectic), its solid uniform at
+  // c_0.
   WedgeSolidification triangle(50e-6, a);
   triangle.advance(905, liquidus_temperature(a) - 905);
   EXPECT_TRUE(triangle.fully_solid());
@@ -236,8 +242,7 @@ TEST(SolidificationBackDiffusion, SoluteIsConservedInEveryTriangle)
   {
     WedgeGrid grid;
     grid.time_scheme = scheme;
-    WedgeSolidificationBatch batch(
-        rve_heights(30), a, SolidificationModel::back_diffusion, grid);
+    WedgeSolidificationBatch batch(rve_heights(30), a, SolidificationModel::back_diffusion, grid);
     // Cool, reheat into the mushy zone and above the liquidus, cool to the eutectic.
     std::vector<double> path;
     for (double t = 929; t > 895; t -= 1.5)
