@@ -65,7 +65,7 @@ namespace
     return -1;
   }
 
-  /** Adds a symmetric coupling -w between a and b and +w to both diagonals, times @p sign. */
+  /** Adds a symmetric coupling -w between a and b and +w to both diagonals (a Laplacian edge). */
   void
   add_link(const int a, const int b, const double w, std::vector<Triplet> &t)
   {
@@ -91,7 +91,9 @@ namespace
     const int n           = n_p + 2 * n_grains;
     auto      grain       = [m](const int i, const int j) { return i + m * j; };
     // Triangles of square (i, j): 2k is the lower-right one, 2k+1 the upper-left one.
-    auto triangle = [m](const int i, const int j, const int half) { return 2 * (i + (m - 1) * j) + half; };
+    auto triangle = [m](const int i, const int j, const int half) {
+      return 2 * (i + (m - 1) * j) + half;
+    };
     auto velocity = [n_p](const int g, const int component) { return n_p + 2 * g + component; };
 
     std::vector<Triplet> t;
@@ -157,7 +159,8 @@ namespace
   {
     auto unknowns = [](const long m) { return 2 * (m - 1) * (m - 1) + 2 * m * m; };
     long m        = 3;
-    while (std::abs(unknowns(m + 1) - static_cast<long>(n)) < std::abs(unknowns(m) - static_cast<long>(n)))
+    const long wanted = n;
+    while (std::abs(unknowns(m + 1) - wanted) < std::abs(unknowns(m) - wanted))
       ++m;
     return static_cast<int>(m);
   }
@@ -224,7 +227,7 @@ main(int argc, char **argv)
       const int          m      = grid_size(size);
       const SparseMatrix first  = rve_like_matrix(m, 1);
       const SparseMatrix second = rve_like_matrix(m, 2);
-      Eigen::VectorXd    rhs    = Eigen::VectorXd::LinSpaced(first.rows(), -1, 1);
+      const Eigen::VectorXd rhs = Eigen::VectorXd::LinSpaced(first.rows(), -1, 1);
       const double       per_row = static_cast<double>(first.nonZeros()) / first.rows();
       for (Configuration &c : configurations)
         {
@@ -234,7 +237,14 @@ main(int argc, char **argv)
           // Sparse factorizations of planar graphs grow like n^1.5 at best.
           const double estimate =
             c.last_size > 0 ? c.last_seconds * std::pow(first.rows() / c.last_size, 1.5) : 0;
-          if (c.skipped || estimate > 2 * max_seconds)
+          if (c.skipped)
+            {
+              std::cout << row_start << " skipped (over " << max_seconds
+                        << " s or failed at a smaller size) | | | | |\n"
+                        << std::flush;
+              continue;
+            }
+          if (estimate > 2 * max_seconds)
             {
               c.skipped = true;
               std::cout << row_start << " skipped (one run estimated at " << std::lround(estimate)
@@ -263,7 +273,8 @@ main(int argc, char **argv)
                                                     after_first.factorization_seconds);
                   timings.solve.push_back(s.solve_seconds);
                   timings.backward_error.push_back(s.last_componentwise_backward_error);
-                  const double total = s.analysis_seconds + s.factorization_seconds + s.solve_seconds;
+                  const double total =
+                    s.analysis_seconds + s.factorization_seconds + s.solve_seconds;
                   c.last_seconds     = r == 0 ? total : std::min(c.last_seconds, total);
                   c.last_size        = first.rows();
                   if (total > max_seconds)
@@ -272,13 +283,18 @@ main(int argc, char **argv)
                       break;
                     }
                 }
+              const std::size_t n_runs = timings.analysis.size();
+              const std::string runs =
+                n_runs == repeat ? "" :
+                n_runs == 1      ? " (1 run, over the time limit)" :
+                                   " (" + std::to_string(n_runs) + " runs, over the time limit)";
               char row[256];
-              std::snprintf(row, sizeof row, " %.3g | %.3g | %.3g | %.3g | %.1e |%s\n",
+              std::snprintf(row, sizeof row, " %.3g | %.3g | %.3g | %.3g | %.1e%s |\n",
                             median(timings.analysis), median(timings.factorization),
                             median(timings.refactorization), median(timings.solve),
                             *std::max_element(timings.backward_error.begin(),
                                               timings.backward_error.end()),
-                            c.skipped ? " (1 run)" : "");
+                            runs.c_str());
               std::cout << row_start << row << std::flush;
             }
           catch (const SolverError &e)

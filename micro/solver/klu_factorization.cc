@@ -72,7 +72,8 @@ namespace hottear::micro
       analyse(const SparseMatrixCSC &matrix) override
       {
         free_factors();
-        symbolic = klu_analyze(static_cast<int>(matrix.rows()), outer(matrix), inner(matrix), &common);
+        const int n = static_cast<int>(matrix.rows());
+        symbolic    = klu_analyze(n, outer(matrix), inner(matrix), &common);
         if (symbolic == nullptr)
           throw SolverError("KLU analysis failed: " + describe_status(common.status));
       }

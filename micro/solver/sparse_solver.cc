@@ -184,7 +184,8 @@ namespace hottear::micro
                         std::to_string(new_matrix.cols()) + " columns)");
     if (new_matrix.rows() == 0)
       throw SolverError("sparse solver: the matrix is empty (0 unknowns)");
-    assert((settings.symmetry != MatrixSymmetry::symmetric_indefinite || is_symmetric(new_matrix)) &&
+    assert((settings.symmetry != MatrixSymmetry::symmetric_indefinite ||
+            is_symmetric(new_matrix)) &&
            "symmetric_indefinite needs a symmetric matrix (both triangles)");
 
     factorized = false;

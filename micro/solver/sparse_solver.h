@@ -52,7 +52,7 @@ namespace hottear::micro
   /** Cumulative counters and timings of one SparseSolver (wall seconds). */
   struct SolverStatistics
   {
-    /** Name of the backend in use ("mumps", "klu", "umfpack"; "automatic" before the first factorize). */
+    /** Backend in use: "mumps", "klu", "umfpack" ("automatic" before the first factorize). */
     std::string backend;
     unsigned n_analyses       = 0;
     unsigned n_factorizations = 0;

@@ -45,7 +45,7 @@ namespace
     return s;
   }
 
-  /** Adds a weighted graph Laplacian on unknowns [offset, offset + n) plus a diagonal shift (SPD). */
+  /** Adds a weighted graph Laplacian on unknowns [offset, offset + n) and a diagonal shift. */
   void
   add_laplacian(const unsigned offset,
                 const unsigned n,
@@ -306,8 +306,9 @@ TEST_P(SparseSolverBackend, NewPatternIsAnalysedAgain)
   solver.factorize(smaller);
   EXPECT_EQ(solver.statistics().n_analyses, 3u);
   const Eigen::VectorXd rhs_smaller = random_vector(smaller.rows(), 10);
-  EXPECT_LT(relative_difference(solver.solve(rhs_smaller), reference_solution(smaller, rhs_smaller)),
-            1e-10);
+  EXPECT_LT(
+    relative_difference(solver.solve(rhs_smaller), reference_solution(smaller, rhs_smaller)),
+    1e-10);
   EXPECT_EQ(solver.statistics().n_factorizations, 3u);
 }
 
@@ -401,7 +402,8 @@ TEST_P(SparseSolverBackend, NonFiniteInputIsNamed)
   catch (const SolverError &e)
     {
       EXPECT_EQ(e.unknown(), 33u);
-      EXPECT_NE(std::string(e.what()).find("non-finite right-hand side entry 33"), std::string::npos)
+      EXPECT_NE(std::string(e.what()).find("non-finite right-hand side entry 33"),
+                std::string::npos)
         << e.what();
     }
 
@@ -454,7 +456,10 @@ TEST_P(SparseSolverBackend, RightHandSideSizeMismatchThrows)
   EXPECT_EQ(solver.statistics().n_solves, 0u);
 }
 
-INSTANTIATE_TEST_SUITE_P(SparseSolver, SparseSolverBackend, testing::ValuesIn(all_cases), case_name);
+INSTANTIATE_TEST_SUITE_P(SparseSolver,
+                         SparseSolverBackend,
+                         testing::ValuesIn(all_cases),
+                         case_name);
 
 TEST(SparseSolver, AllBackendsAgree)
 {
@@ -479,7 +484,8 @@ TEST(SparseSolver, MumpsNamesNullPivotInMessage)
   settings.backend = SolverBackend::mumps;
   SparseSolver solver(settings);
   std::string  message;
-  const auto   unknown = failing_unknown(solver, with_identical_unknowns(test_matrix(), 40, 90), &message);
+  const auto   unknown =
+    failing_unknown(solver, with_identical_unknowns(test_matrix(), 40, 90), &message);
   EXPECT_EQ(message.rfind("MUMPS factorization failed: ", 0), 0u) << message;
   EXPECT_NE(message.find(", first null pivot at unknown " + std::to_string(unknown)),
             std::string::npos)
@@ -492,7 +498,8 @@ TEST(SparseSolver, KluNamesZeroPivotInMessage)
   settings.backend = SolverBackend::klu;
   SparseSolver solver(settings);
   std::string  message;
-  const auto   unknown = failing_unknown(solver, with_identical_unknowns(test_matrix(), 40, 90), &message);
+  const auto   unknown =
+    failing_unknown(solver, with_identical_unknowns(test_matrix(), 40, 90), &message);
   EXPECT_EQ(message, "KLU factorization failed: numerically singular matrix, first zero pivot at "
                      "unknown " +
                        std::to_string(unknown));
@@ -557,11 +564,13 @@ TEST(SparseSolver, AutomaticBackendFollowsSize)
   solver.factorize(large);
   EXPECT_EQ(solver.statistics().backend, "mumps");
   const Eigen::VectorXd rhs_large = random_vector(large.rows(), 18);
-  EXPECT_LT(relative_difference(solver.solve(rhs_large), reference_solution(large, rhs_large)), 1e-10);
+  EXPECT_LT(relative_difference(solver.solve(rhs_large), reference_solution(large, rhs_large)),
+            1e-10);
   solver.factorize(small);
   EXPECT_EQ(solver.statistics().backend, "klu");
   const Eigen::VectorXd rhs_small = random_vector(small.rows(), 19);
-  EXPECT_LT(relative_difference(solver.solve(rhs_small), reference_solution(small, rhs_small)), 1e-10);
+  EXPECT_LT(relative_difference(solver.solve(rhs_small), reference_solution(small, rhs_small)),
+            1e-10);
   EXPECT_EQ(solver.statistics().n_analyses, 2u);
   EXPECT_EQ(solver.statistics().n_factorizations, 2u);
 }
