@@ -658,6 +658,7 @@ namespace
     {
       const SolverStatistics before = system.solver_statistics();
       const double assembly_before  = system.assembly_seconds();
+      const auto phases_before      = system.phase_times();
       t0                            = Clock::now();
       solution                      = system.solve(state, conditions);
       wall.push_back(seconds_since(t0));
@@ -666,6 +667,13 @@ namespace
       solve.push_back(after.solve_seconds - before.solve_seconds);
       analysis_after.push_back(after.analysis_seconds - before.analysis_seconds);
       assembly.push_back(system.assembly_seconds() - assembly_before);
+      const auto &phases = system.phase_times();
+      std::printf("PHASES n=%u layout=%.4g elements=%.4g scaling=%.4g balances=%.4g\n",
+                  n,
+                  phases.layout - phases_before.layout,
+                  phases.elements - phases_before.elements,
+                  phases.scaling - phases_before.scaling,
+                  phases.balances - phases_before.balances);
     }
     std::printf("RESULT n=%u backend=%s symmetry=%s unknowns=%u nnz=%ld tessellation=%.6g first=%.6g analysis=%.6g "
                 "first_factorization=%.6g wall=%.6g factorization=%.6g solve=%.6g assembly=%.6g analysis_after=%.6g "

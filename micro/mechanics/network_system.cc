@@ -47,6 +47,31 @@ namespace hottear::micro
       return T;
     }
 
+    /**
+     * K = T^T E T for the rotation T of local_from_global(), exploiting its
+     * structure (two 2x2 rotations): about 100 flops instead of 864.
+     */
+    void
+    rotate_to_global(const Channel &c, const Eigen::Matrix<double, 6, 6> &E, Eigen::Matrix<double, 6, 6> &K)
+    {
+      const double nx = c.normal.x(), ny = c.normal.y(), tx = c.tangent.x(), ty = c.tangent.y();
+      // M = E T: global columns from the local ones.
+      Eigen::Matrix<double, 6, 6> M;
+      M.col(0) = E.col(0);
+      M.col(1) = E.col(1);
+      M.col(2) = nx * E.col(2) + tx * E.col(4);
+      M.col(3) = ny * E.col(2) + ty * E.col(4);
+      M.col(4) = nx * E.col(3) + tx * E.col(5);
+      M.col(5) = ny * E.col(3) + ty * E.col(5);
+      // K = T^T M: global rows from the local ones.
+      K.row(0) = M.row(0);
+      K.row(1) = M.row(1);
+      K.row(2) = nx * M.row(2) + tx * M.row(4);
+      K.row(3) = ny * M.row(2) + ty * M.row(4);
+      K.row(4) = nx * M.row(3) + tx * M.row(5);
+      K.row(5) = ny * M.row(3) + ty * M.row(5);
+    }
+
     std::string
     grain_label(const Clusters &clusters, const unsigned cluster)
     {
@@ -374,6 +399,8 @@ namespace hottear::micro
       build_layout(state, conditions);
       layout_signature = signature;
     }
+    const auto after_layout = Clock::now();
+    phases.layout += std::chrono::duration<double>(after_layout - start).count();
 
     const unsigned n_vertices = topo.n_vertices();
     const unsigned n_clusters = clusters.n_clusters();
@@ -484,9 +511,8 @@ namespace hottear::micro
         throw MechanicsError(m.str());
       }
       const ChannelCoefficients coefficients = channel_coefficients(geometry.h, geometry.overlap, parameters.material);
-      const Eigen::Matrix<double, 6, 6> T    = local_from_global(c);
       const Eigen::Matrix<double, 6, 6> E    = channel_matrix(geometry.h, geometry.overlap, coefficients);
-      element[e]                             = T.transpose() * E * T;
+      rotate_to_global(c, E, element[e]);
       // Known local offsets: shrinkage of the faces, the mean pressure field.
       Eigen::Matrix<double, 6, 1> s = Eigen::Matrix<double, 6, 1>::Zero();
       if (!shrinkage_velocity.empty())
@@ -496,7 +522,10 @@ namespace hottear::micro
       }
       s[0]      = conditions.pressure_gradient.dot(c.end_points[0]);
       s[1]      = conditions.pressure_gradient.dot(c.end_points[1]);
-      offset[e] = T.transpose() * (E * s);
+      if (s.isZero(0))
+        offset[e].setZero();
+      else
+        offset[e] = local_from_global(c).transpose() * (E * s);
 
       double *values = matrix.valuePtr();
       for (unsigned r = 0; r < 6; ++r)
@@ -544,6 +573,9 @@ namespace hottear::micro
       }
     }
 
+    const auto after_elements = Clock::now();
+    phases.elements += std::chrono::duration<double>(after_elements - after_layout).count();
+
     // Free unknowns with nothing on their diagonal cannot be solved for.
     double *values = matrix.valuePtr();
     for (unsigned u = 0; u < n_extended; ++u)
@@ -579,6 +611,7 @@ namespace hottear::micro
         values[p] *= scale[matrix.innerIndexPtr()[p]] * scale[q];
     const Eigen::VectorXd scaled_rhs = rhs.cwiseProduct(scale);
     assembly_time += seconds_since(start);
+    phases.scaling += seconds_since(after_elements);
 
     Eigen::VectorXd x;
     try
@@ -692,6 +725,7 @@ namespace hottear::micro
       if (!std::isfinite(p))
         throw MechanicsError("non-finite pressure after the solve");
     assembly_time += seconds_since(after_solve);
+    phases.balances += seconds_since(after_solve);
     return solution;
   }
 } // namespace hottear::micro

@@ -187,6 +187,24 @@ namespace hottear::micro
       return assembly_time;
     }
 
+    /** Seconds outside the solver by phase, cumulative. */
+    struct PhaseTimes
+    {
+      /** Clusters, unknowns, pattern and element slots (only when bridges or constraints change). */
+      double layout = 0;
+      /** Geometry, element matrices and their scatter, boundary terms. */
+      double elements = 0;
+      /** Checks, penalty, diagonal scaling. */
+      double scaling = 0;
+      /** Fluxes, forces, reactions and balances after the solve. */
+      double balances = 0;
+    };
+    const PhaseTimes &
+    phase_times() const
+    {
+      return phases;
+    }
+
     /** Number of rows of the last system. */
     unsigned
     n_unknowns() const
@@ -255,5 +273,6 @@ namespace hottear::micro
     std::vector<int> diagonal_slot;
     std::vector<unsigned> layout_signature;
     double assembly_time = 0;
+    PhaseTimes phases;
   };
 } // namespace hottear::micro
