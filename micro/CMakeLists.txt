@@ -11,6 +11,7 @@ add_library(hottear_micro
   solidification/alloy.cc
   solidification/wedge_grid.cc
   solidification/wedge_solidification.cc
+  solidification/rve_solidification.cc
   output/atomic_file.cc
   output/rve_pictures.cc
   output/network_tables.cc

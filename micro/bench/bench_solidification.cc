@@ -191,7 +191,7 @@ main(int argc, char **argv)
     else if (a == "--theta")
       grid.max_liquid_change = std::stod(next());
     else if (a == "--scheme")
-      grid.time_scheme = next() == "be" ? TimeScheme::backward_euler : TimeScheme::bdf2;
+      grid.time_scheme = next() == "be" ? DiffusionScheme::backward_euler : DiffusionScheme::bdf2;
     else if (a == "--copies")
       copies = std::stoul(next());
     else if (a == "--repeat")
@@ -240,7 +240,7 @@ main(int argc, char **argv)
               "%g\n\n",
               grid.n_cells,
               grid.grading,
-              grid.time_scheme == TimeScheme::bdf2 ? "BDF2" : "backward Euler",
+              grid.time_scheme == DiffusionScheme::bdf2 ? "BDF2" : "backward Euler",
               grid.max_liquid_change,
               dt,
               target);
@@ -268,7 +268,7 @@ main(int argc, char **argv)
       WedgeGrid fine         = grid;
       fine.n_cells           = 80;
       fine.max_liquid_change = 0.01;
-      fine.time_scheme       = TimeScheme::bdf2;
+      fine.time_scheme       = DiffusionScheme::bdf2;
       const Run ref          = cool(heights, areas, model, fine, dt, target, run.n_steps);
       double worst_absolute = 0, worst_relative = 0;
       for (std::size_t t = 0; t < heights.size(); ++t)

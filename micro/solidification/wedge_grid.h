@@ -5,7 +5,7 @@
 namespace hottear::micro
 {
   /** Time discretization of the solid diffusion in a triangle. */
-  enum class TimeScheme
+  enum class DiffusionScheme
   {
     /** First order, L-stable. */
     backward_euler,
@@ -30,7 +30,7 @@ namespace hottear::micro
      */
     double grading = 30.;
     /** Time scheme of the solid diffusion. */
-    TimeScheme time_scheme = TimeScheme::bdf2;
+    DiffusionScheme time_scheme = DiffusionScheme::bdf2;
     /**
      * Sub-step control: the liquid fraction 1 - g may change by at most
      * this fraction of itself per sub-step (of max(1 - g, 1e-3) near

@@ -48,7 +48,7 @@ namespace hottear::micro
     {
       const double c_solid = alloy_.partition_coefficient * alloy_.nominal_composition;
       profiles.assign(n * geometry.n_cells, c_solid);
-      if (grid.time_scheme == TimeScheme::bdf2)
+      if (grid.time_scheme == DiffusionScheme::bdf2)
         previous_profiles.assign(n * geometry.n_cells, c_solid);
       trial_profile.resize(geometry.n_cells);
       workspace.resize(geometry.n_cells);
@@ -221,7 +221,7 @@ namespace hottear::micro
     const double k = alloy_.partition_coefficient, c_0 = alloy_.nominal_composition;
     const double g_nucleus = grid.nucleus_solid_fraction;
     const unsigned n_cells = geometry.n_cells;
-    const bool bdf2        = grid.time_scheme == TimeScheme::bdf2;
+    const bool bdf2        = grid.time_scheme == DiffusionScheme::bdf2;
     const double cooling   = (end - start) / step; // K/s
     auto temperature_at    = [&](const double s)
     { return s >= step ? end : start + (end - start) * (s / step); };

@@ -213,10 +213,10 @@ namespace hottear::micro
       return profiles.data() + std::size_t(t) * geometry.n_cells;
     }
 
-    const AlloyParameters alloy_;
-    const SolidificationModel model_;
-    const WedgeGrid grid;
-    const internal::WedgeGeometry geometry;
+    AlloyParameters alloy_;
+    SolidificationModel model_;
+    WedgeGrid grid;
+    internal::WedgeGeometry geometry;
 
     double temperature_;
     bool eutectic_ = false;

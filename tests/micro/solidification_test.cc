@@ -238,7 +238,7 @@ TEST(SolidificationBackDiffusion, LargeDiffusivityApproachesTheLeverRule)
 TEST(SolidificationBackDiffusion, SoluteIsConservedInEveryTriangle)
 {
   const AlloyParameters a;
-  for (const auto scheme : { TimeScheme::bdf2, TimeScheme::backward_euler })
+  for (const auto scheme : { DiffusionScheme::bdf2, DiffusionScheme::backward_euler })
   {
     WedgeGrid grid;
     grid.time_scheme = scheme;
@@ -353,7 +353,7 @@ TEST(SolidificationBackDiffusion, TimeConvergenceAtAFixedTemperature)
 {
   // The same g against max liquid change 0.001, n = 20.
   WedgeGrid grid;
-  for (const auto scheme : { TimeScheme::bdf2, TimeScheme::backward_euler })
+  for (const auto scheme : { DiffusionScheme::bdf2, DiffusionScheme::backward_euler })
   {
     grid.time_scheme       = scheme;
     grid.max_liquid_change = 0.001;
@@ -364,7 +364,7 @@ TEST(SolidificationBackDiffusion, TimeConvergenceAtAFixedTemperature)
       grid.max_liquid_change = theta;
       errors.push_back(cooled_solid_fraction(40e-6, 892.6, grid) - reference);
     }
-    if (scheme == TimeScheme::bdf2)
+    if (scheme == DiffusionScheme::bdf2)
     {
       // Documented: -1.3e-4, -3.5e-5, -9.3e-6 (0.09 % of 1 - g with the default 0.05).
       EXPECT_LT(std::abs(errors[1]), 4e-5);
