@@ -17,6 +17,7 @@
 #include <coupling/scene/scene_io.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -143,11 +144,15 @@ end
     run_tension(const RveScene &scene,
                 const micro::Topology &topology,
                 const micro::SolidState &state,
+                const std::vector<char> &bridged,
                 OutputDirectory &output)
     {
       const micro::TensionParameters &t = scene.tension;
       std::cout << "*** Tension: strain rate " << t.strain_rate << " 1/s to strain " << t.final_strain
                 << ", feeding " << (t.ideal_feeding ? "ideal" : "none") << ", P_0 = " << t.pressure << " Pa\n";
+      micro::NetworkState initial = micro::reference_state(topology);
+      if (!bridged.empty())
+        initial.bridged = bridged;
       const unsigned every = scene.progress_interval;
       const auto progress  = [&](const micro::TensionRecord &r) {
         if (every > 0 && r.n_steps > 0 && r.n_steps % every == 0)
@@ -155,7 +160,7 @@ end
                     << " Pa  clusters " << r.n_clusters << "  bridges " << r.n_bridges << "\n";
       };
       const micro::TensionResult result = micro::run_tension_test(
-        topology, state, scene.mechanics, t, scene.steps, micro::reference_state(topology), progress);
+        topology, state, scene.mechanics, t, scene.steps, initial, progress);
 
       micro::AtomicFile history(output.file("history.csv"));
       auto &out = history.stream();
@@ -237,12 +242,13 @@ end
     run_permeability(const RveScene &scene,
                      const micro::Topology &topology,
                      const micro::SolidState &state,
+                     const std::vector<char> &bridged,
                      OutputDirectory &output)
     {
       const auto start = Clock::now();
       const auto &d    = scene.permeability_directions;
       const micro::PermeabilityResult r =
-        micro::compute_permeability(topology, state, scene.mechanics, scene.permeability_pressure_drop, d);
+        micro::compute_permeability(topology, state, scene.mechanics, scene.permeability_pressure_drop, d, bridged);
       const double seconds = seconds_since(start);
       micro::AtomicFile file(output.file("permeability.csv"));
       auto &out = file.stream();
@@ -282,6 +288,64 @@ end
       return fields;
     }
 
+    /** Cools the RVE to the target solid fraction: solidification.csv and the summary fields. */
+    JsonFields
+    run_cooling(const RveScene &scene,
+                const micro::Topology &topology,
+                micro::SolidState &state,
+                std::vector<char> &bridged,
+                OutputDirectory &output)
+    {
+      micro::RveSolidification rve(topology, scene.solidification);
+      std::cout << "*** Solidification: " << scene.model << ", from the liquidus " << rve.temperature()
+                << " K at " << scene.cooling.cooling_rate << " K/s to solid fraction " << scene.solid_fraction << "\n";
+      const auto on_record = [&](micro::SolidificationRecord &r) {
+        if (!scene.record_permeability)
+          return;
+        const micro::PermeabilityResult K =
+          micro::compute_permeability(topology, rve.solid_state(), scene.mechanics, 1.0, { { true, true } }, rve.bridged());
+        r.K_xx = K.K(0, 0);
+        r.K_yy = K.K(1, 1);
+      };
+      const micro::CoolingResult result = micro::cool_to_solid_fraction(rve, scene.cooling, on_record);
+      state   = rve.solid_state();
+      bridged = rve.bridged();
+
+      micro::AtomicFile file(output.file("solidification.csv"));
+      auto &out = file.stream();
+      out.precision(10);
+      out << "time_s,temperature_K,solid_fraction,n_bridges,n_clusters,largest_cluster_fraction,"
+             "isolated_channel_fraction"
+          << (scene.record_permeability ? ",K_xx_m2,K_yy_m2" : "") << '\n';
+      for (const micro::SolidificationRecord &r : result.history)
+      {
+        out << r.time << ',' << r.temperature << ',' << r.solid_fraction << ',' << r.n_bridges << ','
+            << r.percolation.n_clusters << ',' << r.percolation.largest_cluster_fraction << ','
+            << r.percolation.isolated_channel_fraction;
+        if (scene.record_permeability)
+          out << ',' << r.K_xx << ',' << r.K_yy;
+        out << '\n';
+      }
+      file.commit();
+      const micro::SolidificationRecord &last = result.history.back();
+      if (!result.reached)
+        std::cout << "    the eutectic was reached at solid fraction " << last.solid_fraction
+                  << " before the target\n";
+      std::cout << "    " << result.history.size() - 1 << " steps to " << last.temperature << " K (" << last.time
+                << " s): solid fraction " << last.solid_fraction << ", " << last.n_bridges << " bridges, "
+                << last.percolation.n_clusters << " clusters, isolated liquid channels "
+                << 100 * last.percolation.isolated_channel_fraction << " %, " << result.wall_seconds << " s\n";
+      return { { "final_temperature_K", json_number(last.temperature) },
+               { "cooling_time_s", json_number(last.time) },
+               { "target_reached", result.reached ? "true" : "false" },
+               { "n_bridges_from_coalescence", std::to_string(last.n_bridges) },
+               { "n_clusters_after_cooling", std::to_string(last.percolation.n_clusters) },
+               { "largest_cluster_fraction", json_number(last.percolation.largest_cluster_fraction) },
+               { "isolated_channel_fraction", json_number(last.percolation.isolated_channel_fraction) },
+               { "gs_1pct_isolated", std::isnan(result.gs_1pct_isolated) ? "null" : json_number(result.gs_1pct_isolated) },
+               { "solidification_time_s", json_number(result.wall_seconds) } };
+    }
+
     int
     run_scene(dealii::ParameterHandler &prm,
               const CommandLine &command_line,
@@ -304,7 +368,8 @@ end
         // (a periodic RVE too small for one sheet, nuclei too close).
         const micro::Topology topology =
             micro::tessellate(nuclei, scene.boundary, scene.tessellation);
-        micro::uniform_solid_state(topology, scene.solid_fraction);
+        if (scene.model == "uniform")
+          micro::uniform_solid_state(topology, scene.solid_fraction);
         std::cout << "hottear " << command_line.command << ": scene '" << origin << "' is valid ("
                   << nuclei.n_nuclei() << " nuclei, " << topology.n_channels() << " channels).\n";
         return 0;
@@ -324,7 +389,13 @@ end
                 << topology.n_channels() << " channels, " << topology.n_boundary_faces()
                 << " boundary faces, V - E + F = " << micro::euler_characteristic(topology) << "\n";
 
-      const micro::SolidState state = micro::uniform_solid_state(topology, scene.solid_fraction);
+      micro::SolidState state;
+      std::vector<char> bridged;
+      JsonFields extra;
+      if (scene.model == "uniform")
+        state = micro::uniform_solid_state(topology, scene.solid_fraction);
+      else
+        extra = run_cooling(scene, topology, state, bridged, output);
       std::cout << "*** Solid: " << scene.model << ", RVE solid fraction "
                 << micro::solid_fraction(topology, state) << "\n";
 
@@ -343,11 +414,12 @@ end
         try_png(svg, png);
         micro::write_vtu(topology, state, output.file("rve.vtu"));
       }
-      JsonFields extra;
+      JsonFields load;
       if (scene.load_case == "tension")
-        extra = run_tension(scene, topology, state, output);
+        load = run_tension(scene, topology, state, bridged, output);
       else if (scene.load_case == "permeability")
-        extra = run_permeability(scene, topology, state, output);
+        load = run_permeability(scene, topology, state, bridged, output);
+      extra.insert(extra.end(), load.begin(), load.end());
       write_summary(topology, state, scene, tessellation_s, extra, output.file("summary.json"));
       {
         micro::AtomicFile used(output.file("parameters_used.prm"));

@@ -1,6 +1,9 @@
 #include <deal.II/base/parameter_handler.h>
 
+#include <micro/base/exceptions.h>
 #include <micro/base/format.h>
+
+#include <cmath>
 
 #include <coupling/rve/rve_scene.h>
 #include <coupling/scene/scene_io.h>
@@ -71,13 +74,52 @@ namespace hottear::coupling
 
     prm.enter_subsection("Solidification");
     prm.declare_entry("Model",
-                      "uniform",
-                      Selection("uniform"),
-                      "uniform: every elementary triangle at the same solid fraction.");
+                      "back-diffusion",
+                      Selection("uniform|scheil|lever|back-diffusion"),
+                      "uniform: every elementary triangle at the same solid fraction (no cooling); scheil, "
+                      "lever, back-diffusion: the RVE cools from the liquidus and each triangle solidifies "
+                      "with no, complete or finite diffusion in the solid (docs/solidification.md).");
     prm.declare_entry("Solid fraction",
                       "0.92",
                       Double(0, 1),
-                      "Solid fraction g of every triangle (uniform model), in (0, 1).");
+                      "uniform: the solid fraction g of every triangle; otherwise the RVE's mean solid "
+                      "fraction at which cooling stops and the load case runs, in (0, 1).");
+    prm.declare_entry("Cooling rate", "-1", Double(), "dT/dt in K/s while the RVE cools (< 0).");
+    prm.declare_entry("Temperature step",
+                      "1",
+                      Double(0),
+                      "Temperature change per recorded cooling step in K (> 0); each triangle sub-steps "
+                      "within it as its accuracy needs.");
+    prm.declare_entry("Record permeability",
+                      "false",
+                      Bool(),
+                      "Compute K_xx and K_yy (grains fixed) at every cooling step into solidification.csv.");
+    prm.declare_entry("Partition coefficient", "0.17", Double(0, 1), "k = c_s/c_l at the interface, in (0, 1).");
+    prm.declare_entry("Liquidus slope", "-3.4", Double(), "m in K/wt% (< 0).");
+    prm.declare_entry("Nominal composition", "1.0", Double(0), "c_0 in wt% (> 0).");
+    prm.declare_entry("Melting temperature", "933.5", Double(0), "T_m of the pure solvent in K.");
+    prm.declare_entry("Eutectic temperature", "821", Double(0), "T_E in K; the remaining liquid turns eutectic there.");
+    prm.declare_entry("Solid diffusivity", "3e-13", Double(0), "D_s in m^2/s (>= 0; 0 = Scheil).");
+    prm.declare_entry("Solid-liquid energy", "0.16", Double(0), "gamma_sl in J/m^2.");
+    prm.declare_entry("Entropy of fusion", "1.1e6", Double(0), "Delta S_f in J/(m^3 K).");
+    prm.declare_entry("Shrinkage", "0.07", Double(0, 1), "beta = rho_s/rho_l - 1.");
+    prm.declare_entry("High-angle boundary energy",
+                      "0.324",
+                      Double(0),
+                      "gamma_gb of high-angle grain boundaries in J/m^2 (Al: 0.324); boundaries with "
+                      "gamma_gb < 2 gamma_sl bridge as soon as their film closes.");
+    prm.declare_entry("Cut-off angle",
+                      "15",
+                      Double(0, 30),
+                      "Read-Shockley cut-off misorientation in degrees, in (0, 30].");
+    prm.declare_entry("Boundary thickness",
+                      "5e-9",
+                      Double(0),
+                      "delta in m in the coalescence undercooling (gamma_gb - 2 gamma_sl)/(Delta S_f delta).");
+    prm.declare_entry("Grid cells",
+                      "20",
+                      Integer(2),
+                      "Finite volumes of each triangle's solid (back-diffusion), >= 2.");
     prm.leave_subsection();
 
     prm.enter_subsection("Material");
@@ -106,9 +148,10 @@ namespace hottear::coupling
     prm.enter_subsection("Load");
     prm.declare_entry("Case",
                       "none",
-                      Selection("none|tension|permeability"),
-                      "none: microstructure only; tension: the tension test (left and bottom "
-                      "symmetry planes, right side pulled, top loaded by the pressure); "
+                      Selection("none|solidify|tension|permeability"),
+                      "none: microstructure only (cooled to the solid fraction unless the model is uniform); "
+                      "solidify: the same, writing the solidification path; tension: the tension test (left and "
+                      "bottom symmetry planes, right side pulled, top loaded by the pressure); "
                       "permeability: grains fixed, a pressure drop across the RVE.");
     prm.declare_entry("Strain rate", "4e-3", Double(0), "Imposed strain rate eps_dot in 1/s (> 0).");
     prm.declare_entry("Final strain", "0.04", Double(0), "Engineering strain at which tension ends (> 0).");
@@ -213,6 +256,32 @@ namespace hottear::coupling
     prm.enter_subsection("Solidification");
     result.model          = prm.get("Model");
     result.solid_fraction = prm.get_double("Solid fraction");
+    {
+      micro::RveSolidificationParameters &p = result.solidification;
+      p.model = result.model == "scheil" ? micro::SolidificationModel::scheil :
+                result.model == "lever"  ? micro::SolidificationModel::lever :
+                                           micro::SolidificationModel::back_diffusion;
+      micro::AlloyParameters &a        = p.alloy;
+      a.partition_coefficient          = prm.get_double("Partition coefficient");
+      a.liquidus_slope                 = prm.get_double("Liquidus slope");
+      a.nominal_composition            = prm.get_double("Nominal composition");
+      a.melting_temperature            = prm.get_double("Melting temperature");
+      a.eutectic_temperature           = prm.get_double("Eutectic temperature");
+      a.solid_diffusivity              = prm.get_double("Solid diffusivity");
+      a.solid_liquid_energy            = prm.get_double("Solid-liquid energy");
+      a.entropy_of_fusion              = prm.get_double("Entropy of fusion");
+      a.shrinkage                      = prm.get_double("Shrinkage");
+      p.coalescence.high_angle_energy  = prm.get_double("High-angle boundary energy");
+      p.coalescence.cutoff_angle       = prm.get_double("Cut-off angle") * M_PI / 180;
+      p.coalescence.boundary_thickness = prm.get_double("Boundary thickness");
+      p.coalescence.solid_liquid_energy = a.solid_liquid_energy;
+      p.coalescence.entropy_of_fusion   = a.entropy_of_fusion;
+      p.grid.n_cells                    = prm.get_integer("Grid cells");
+      result.cooling.cooling_rate          = prm.get_double("Cooling rate");
+      result.cooling.temperature_step      = prm.get_double("Temperature step");
+      result.cooling.target_solid_fraction = result.solid_fraction;
+      result.record_permeability           = prm.get_bool("Record permeability");
+    }
     prm.leave_subsection();
 
     prm.enter_subsection("Material");
@@ -223,6 +292,7 @@ namespace hottear::coupling
     m.impregnation_factor         = prm.get_double("Impregnation factor");
     m.material.minimum_overlap    = prm.get_double("Minimum overlap");
     m.material.mean_grain_diameter = result.random_nuclei.mean_grain_diameter;
+    result.solidification.coalescence.coalescence_distance = m.coalescence_distance;
     prm.leave_subsection();
 
     prm.enter_subsection("Load");
@@ -313,6 +383,27 @@ namespace hottear::coupling
     }
     if (result.load_case == "permeability")
       positive("Load/Pressure drop", result.permeability_pressure_drop, "Pa");
+    if (result.model != "uniform")
+    {
+      if (!(result.cooling.cooling_rate < 0))
+        fail("Solidification/Cooling rate = " + format_number(result.cooling.cooling_rate) +
+             ": the RVE must cool (a negative rate, K/s).");
+      positive("Solidification/Temperature step", result.cooling.temperature_step, "K");
+      try
+      {
+        micro::check_alloy(result.solidification.alloy);
+        micro::check_coalescence(result.solidification.coalescence);
+      }
+      catch (const micro::InputError &e)
+      {
+        const std::string what = e.what();
+        fail(what.rfind("Solidification/", 0) == 0 || what.rfind("Material/", 0) == 0 ? what
+                                                                                        : "Solidification/" + what);
+      }
+    }
+    else if (result.load_case == "solidify")
+      fail("Load/Case = solidify needs a cooling model: set Solidification/Model to scheil, lever or "
+           "back-diffusion.");
     return result;
   }
 

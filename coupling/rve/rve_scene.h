@@ -1,6 +1,7 @@
 #pragma once
 
 #include <micro/mechanics/load_cases.h>
+#include <micro/solidification/rve_solidification.h>
 #include <micro/microstructure/nuclei.h>
 #include <micro/tessellation/tessellation.h>
 
@@ -32,14 +33,20 @@ namespace hottear::coupling
     micro::TessellationOptions tessellation;
 
     // subsection Solidification
-    std::string model     = "uniform";
+    /** uniform, scheil, lever or back-diffusion. */
+    std::string model     = "back-diffusion";
+    /** uniform: every triangle's g; the others: the target the RVE cools to. */
     double solid_fraction = 0.92;
+    micro::RveSolidificationParameters solidification;
+    micro::CoolingParameters cooling;
+    /** Compute K_xx, K_yy at every recorded step of the cooling. */
+    bool record_permeability = false;
 
     // subsection Material, Solver (the mechanics)
     micro::MechanicsParameters mechanics;
 
     // subsection Load
-    /** none (microstructure only), tension or permeability. */
+    /** none (microstructure only), solidify, tension or permeability. */
     std::string load_case = "none";
     micro::TensionParameters tension;
     /** Permeability directions: X, Y. */

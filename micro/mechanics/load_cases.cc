@@ -339,12 +339,19 @@ namespace hottear::micro
                        const SolidState &solid,
                        const MechanicsParameters &mechanics,
                        const double pressure_drop,
-                       const std::array<bool, 2> &directions)
+                       const std::array<bool, 2> &directions,
+                       const std::vector<char> &bridged)
   {
     if (!(pressure_drop > 0))
       throw InputError("the permeability needs a positive pressure drop");
     NetworkSystem system(topology, solid, mechanics);
-    const NetworkState state = reference_state(topology);
+    NetworkState state = reference_state(topology);
+    if (!bridged.empty())
+    {
+      if (bridged.size() != topology.n_channels())
+        throw std::invalid_argument("compute_permeability: one bridged flag per channel expected");
+      state.bridged = bridged;
+    }
     const Box &box           = topology.box;
     const double mu          = mechanics.material.viscosity;
     PermeabilityResult result;

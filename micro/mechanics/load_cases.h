@@ -142,14 +142,16 @@ namespace hottear::micro
    * (box: imposed on opposite sides, the others closed; periodic: a mean
    * gradient). Mean fluxes are volume averages over the channels and
    * boundary films. Only the columns of @p directions are computed (the
-   * others stay zero).
+   * others stay zero). Channels flagged in @p bridged (one per channel, or
+   * empty) are solid and carry no flow.
    */
   PermeabilityResult
   compute_permeability(const Topology &topology,
                        const SolidState &solid,
                        const MechanicsParameters &mechanics,
                        double pressure_drop                  = 1.0,
-                       const std::array<bool, 2> &directions = { { true, true } });
+                       const std::array<bool, 2> &directions = { { true, true } },
+                       const std::vector<char> &bridged      = {});
 
   /** Permeability of a regular hexagonal array, (s^2/12)(1 - sqrt g)^3 / sqrt g (spec section 6). */
   double

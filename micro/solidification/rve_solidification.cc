@@ -187,7 +187,7 @@ namespace hottear::micro
     record();
     const double target = cooling.target_solid_fraction;
     const double dt     = cooling.temperature_step / -cooling.cooling_rate;
-    while (rve.solid_fraction() < target && !rve.eutectic_reached())
+    while (rve.solid_fraction() < target - 1e-6 && !rve.eutectic_reached())
     {
       const RveSolidification before = rve;
       const double T0                = rve.temperature();

@@ -85,10 +85,31 @@ hottear_expect_failure(unknown_command
 set(NETWORK_FILES "grains.csv;vertices.csv;channels.csv;boundary_faces.csv;rve.svg;rve.vtu;summary.json;parameters_used.prm")
 hottear_expect_summary(small_box "${NETWORK_FILES}"
   "n_grains=50;euler_characteristic=2;boundary=box;solid_fraction=0.92=1e-12"
-  rve ${SCENES}/small.prm)
+  rve ${SCENES}/small.prm --set "Solidification/Model=uniform")
 hottear_expect_summary(small_periodic "${NETWORK_FILES}"
   "n_grains=50;euler_characteristic=0;n_boundary_faces=0;n_vertices=100;n_channels=150;solid_fraction=0.9=1e-12"
-  rve ${SCENES}/small.prm --set "Microstructure/Boundary=periodic" --set "Solidification/Solid fraction=0.9")
+  rve ${SCENES}/small.prm --set "Microstructure/Boundary=periodic" --set "Solidification/Solid fraction=0.9"
+  --set "Solidification/Model=uniform")
+# Cooled RVEs: the solid fraction is located to 1e-6, the path is written.
+hottear_expect_summary(small_solidify "summary.json;solidification.csv;parameters_used.prm"
+  "load_case=solidify;solidification_model=back-diffusion;solid_fraction=0.92=2e-6;target_reached=ON"
+  rve ${SCENES}/small.prm --set "Load/Case=solidify" --set "Solidification/Record permeability=true")
+hottear_expect_summary(small_scheil_permeability "summary.json;solidification.csv;permeability.csv"
+  "load_case=permeability;solidification_model=scheil;solid_fraction=0.9=2e-6"
+  rve ${SCENES}/small.prm --set "Load/Case=permeability" --set "Solidification/Model=scheil"
+  --set "Solidification/Solid fraction=0.9")
+hottear_expect_summary(small_cooled_tension "summary.json;solidification.csv;history.csv"
+  "load_case=tension;final_strain=0.005=1e-12;ended_early=OFF"
+  rve ${SCENES}/small.prm --set "Load/Case=tension" --set "Load/Final strain=0.005")
+hottear_expect_failure(solidify_uniform
+  "Load/Case = solidify needs a cooling model"
+  rve ${SCENES}/small.prm --set "Load/Case=solidify" --set "Solidification/Model=uniform" --output ${RUNS}/solidify_uniform)
+hottear_expect_failure(heating_rate
+  "Solidification/Cooling rate = 2: the RVE must cool \\(a negative rate, K/s\\)"
+  rve ${SCENES}/small.prm --set "Solidification/Cooling rate=2" --output ${RUNS}/heating_rate)
+hottear_expect_failure(bad_partition_coefficient
+  "Solidification/Partition coefficient = 0: it must lie in \\(0, 1\\)"
+  rve ${SCENES}/small.prm --set "Solidification/Partition coefficient=0" --output ${RUNS}/bad_partition_coefficient)
 add_test(NAME coupling.run.validate_only
   COMMAND ${CMAKE_COMMAND} -DHOTTEAR=$<TARGET_FILE:hottear> -DSUCCESS=ON
           "-DARGS=rve;${SCENES}/small.prm;--validate;--output;${RUNS}/validate_only"
