@@ -318,9 +318,9 @@ namespace hottear::micro
         row_of[u] = static_cast<int>(n_rows++);
     }
 
-    // Pattern and the slot of every element entry.
-    std::vector<Eigen::Triplet<double>> entries;
-    entries.reserve(36 * liquid_channels.size() + n_rows);
+    // Pattern: the union of the element cliques, built row by row from the
+    // elements each row belongs to (no triplet list: at 10^6 grains that
+    // would be 1.7 GB). Symmetric, so the column lists are the row lists.
     element_unknowns.resize(liquid_channels.size());
     element_matrix.resize(liquid_channels.size());
     element_offset.resize(liquid_channels.size());
@@ -331,20 +331,63 @@ namespace hottear::micro
       const unsigned ka = clusters.cluster_of[c.grains[0]], kb = clusters.cluster_of[c.grains[1]];
       extended[e] = { c.vertices[0], c.vertices[1], n_vertices + 2 * ka, n_vertices + 2 * ka + 1,
                       n_vertices + 2 * kb, n_vertices + 2 * kb + 1 };
-      for (const unsigned r : extended[e])
-        for (const unsigned q : extended[e])
-          if (row_of[r] >= 0 && row_of[q] >= 0)
-            entries.emplace_back(row_of[r], row_of[q], 1.0);
     }
-    for (const unsigned f : boundary_films)
-      for (const unsigned r : topo.boundary_faces[f].vertices)
-        for (const unsigned q : topo.boundary_faces[f].vertices)
-          if (row_of[r] >= 0 && row_of[q] >= 0)
-            entries.emplace_back(row_of[r], row_of[q], 1.0);
+    // Cliques: element e (channel) or n_elements + f (boundary film), as lists of rows.
+    const std::size_t n_elements = liquid_channels.size();
+    const auto clique           = [&](const std::size_t e, std::array<int, 6> &rows) {
+      unsigned n = 0;
+      if (e < n_elements)
+        for (const unsigned u : extended[e])
+          rows[n++] = row_of[u];
+      else
+        for (const unsigned u : topo.boundary_faces[boundary_films[e - n_elements]].vertices)
+          rows[n++] = row_of[u];
+      return n;
+    };
+    std::vector<int> start(n_rows + 1, 0);
+    std::array<int, 6> rows;
+    for (std::size_t e = 0; e < n_elements + boundary_films.size(); ++e)
+    {
+      const unsigned n = clique(e, rows);
+      for (unsigned k = 0; k < n; ++k)
+        if (rows[k] >= 0 && std::find(rows.begin(), rows.begin() + k, rows[k]) == rows.begin() + k)
+          ++start[rows[k] + 1];
+    }
     for (unsigned r = 0; r < n_rows; ++r)
-      entries.emplace_back(r, r, 1.0);
-    matrix.resize(n_rows, n_rows);
-    matrix.setFromTriplets(entries.begin(), entries.end());
+      start[r + 1] += start[r];
+    std::vector<unsigned> member(start[n_rows]);
+    {
+      std::vector<int> fill(start.begin(), start.end() - 1);
+      for (std::size_t e = 0; e < n_elements + boundary_films.size(); ++e)
+      {
+        const unsigned n = clique(e, rows);
+        for (unsigned k = 0; k < n; ++k)
+          if (rows[k] >= 0 && std::find(rows.begin(), rows.begin() + k, rows[k]) == rows.begin() + k)
+            member[fill[rows[k]]++] = static_cast<unsigned>(e);
+      }
+    }
+    std::vector<int> outer(n_rows + 1, 0), inner;
+    inner.reserve(14 * std::size_t(n_rows));
+    std::vector<int> columns;
+    for (unsigned r = 0; r < n_rows; ++r)
+    {
+      columns.assign(1, static_cast<int>(r));
+      for (int m = start[r]; m < start[r + 1]; ++m)
+      {
+        const unsigned n = clique(member[m], rows);
+        for (unsigned k = 0; k < n; ++k)
+          if (rows[k] >= 0)
+            columns.push_back(rows[k]);
+      }
+      std::sort(columns.begin(), columns.end());
+      columns.erase(std::unique(columns.begin(), columns.end()), columns.end());
+      inner.insert(inner.end(), columns.begin(), columns.end());
+      outer[r + 1] = static_cast<int>(inner.size());
+    }
+    std::vector<unsigned>().swap(member);
+    std::vector<double> zeros(inner.size(), 0.);
+    matrix = Eigen::Map<const Eigen::SparseMatrix<double>>(
+      n_rows, n_rows, static_cast<int>(inner.size()), outer.data(), inner.data(), zeros.data());
     matrix.makeCompressed();
 
     const auto slot = [&](const int r, const int q) -> int {

@@ -189,10 +189,7 @@ namespace hottear::micro
            "symmetric_indefinite needs a symmetric matrix (both triangles)");
 
     factorized = false;
-    SparseMatrixCSC copy(new_matrix);
-    copy.makeCompressed();
-
-    const SolverBackend wanted = resolve_backend(settings, static_cast<unsigned>(copy.rows()));
+    const SolverBackend wanted = resolve_backend(settings, static_cast<unsigned>(new_matrix.rows()));
     if (factorization == nullptr || wanted != backend)
       {
         factorization.reset();
@@ -201,9 +198,19 @@ namespace hottear::micro
         backend            = wanted;
         statistics.backend = to_string(backend);
       }
-    if (analysed && !same_pattern(copy, matrix))
-      analysed = false;
-    matrix = std::move(copy);
+    // Same pattern (the common case in time stepping): copy the values into
+    // the kept matrix, no allocation (first touch of a fresh copy costs
+    // ~0.5 s at 10^7 nonzeros on this VM).
+    if (analysed && new_matrix.isCompressed() && same_pattern(new_matrix, matrix))
+      std::copy(new_matrix.valuePtr(), new_matrix.valuePtr() + new_matrix.nonZeros(), matrix.valuePtr());
+    else
+      {
+        SparseMatrixCSC copy(new_matrix);
+        copy.makeCompressed();
+        if (analysed && !same_pattern(copy, matrix))
+          analysed = false;
+        matrix = std::move(copy);
+      }
 
     check_matrix_values(matrix);
     if (!analysed)
