@@ -28,6 +28,7 @@
 #include <micro/tessellation/tessellation.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -177,6 +178,9 @@ namespace
     unsigned n_bridges = 0, n_clusters = 0, n_liquid = 0;
     unsigned bridges_attractive = 0, bridges_repulsive = 0, held = 0;
     double largest = 0, iso_all = 0, iso_top = 0;
+    /** The liquid (channels and boundary films) connects the left and right / bottom and top sides. */
+    bool span_x = true, span_y = true;
+    /** K with the grains fixed; exactly 0 where the liquid does not span the RVE in that direction. */
     double Kxx = nan, Kyy = nan, K_seconds = 0;
   };
 
@@ -185,7 +189,59 @@ namespace
     unsigned permeability_failures = 0;
     std::string first_failure;
     double max_backward_error = 0, max_mass_imbalance = 0, max_K_mismatch = 0;
+    /** Largest |K| returned where the liquid does not span (round-off), relative to K_hex(0.8). */
+    double max_K_not_spanning = 0;
+    unsigned n_not_spanning = 0;
   } counters;
+
+  /**
+   * Whether the liquid connects the two sides of @p direction (0: left-right,
+   * 1: bottom-top): the graph of vertices joined by liquid channels and by
+   * boundary films that are not fully solid (the conductances the
+   * permeability solve sees).
+   */
+  bool
+  spans(const RveSolidification &rve, const unsigned direction)
+  {
+    const Topology &t = rve.network();
+    std::vector<std::vector<unsigned>> adjacent(t.n_vertices());
+    for (unsigned c = 0; c < t.n_channels(); ++c)
+      if (!rve.bridged()[c])
+      {
+        adjacent[t.channels[c].vertices[0]].push_back(t.channels[c].vertices[1]);
+        adjacent[t.channels[c].vertices[1]].push_back(t.channels[c].vertices[0]);
+      }
+    for (unsigned f = 0; f < t.n_boundary_faces(); ++f)
+      if (rve.solid_state().face_solid_fraction[f] < 1)
+      {
+        adjacent[t.boundary_faces[f].vertices[0]].push_back(t.boundary_faces[f].vertices[1]);
+        adjacent[t.boundary_faces[f].vertices[1]].push_back(t.boundary_faces[f].vertices[0]);
+      }
+    const unsigned inlet  = side_bit(direction == 0 ? Side::left : Side::bottom);
+    const unsigned outlet = side_bit(direction == 0 ? Side::right : Side::top);
+    std::vector<char> seen(t.n_vertices(), 0);
+    std::vector<unsigned> stack;
+    for (unsigned v = 0; v < t.n_vertices(); ++v)
+      if ((t.vertices[v].sides & inlet) && !adjacent[v].empty())
+      {
+        seen[v] = 1;
+        stack.push_back(v);
+      }
+    while (!stack.empty())
+    {
+      const unsigned v = stack.back();
+      stack.pop_back();
+      if (t.vertices[v].sides & outlet)
+        return true;
+      for (const unsigned w : adjacent[v])
+        if (!seen[w])
+        {
+          seen[w] = 1;
+          stack.push_back(w);
+        }
+    }
+    return false;
+  }
 
   /** The permeability of the RVE's current state (NaN and counted if the library throws). */
   std::pair<double, double>
@@ -200,11 +256,22 @@ namespace
         *seconds = seconds_since(t0);
       counters.max_backward_error = std::max(counters.max_backward_error, K.backward_error);
       counters.max_mass_imbalance = std::max(counters.max_mass_imbalance, K.mass_imbalance);
+      std::array<double, 2> out;
       for (unsigned d = 0; d < 2; ++d)
-        if (K.K(d, d) > 0)
+      {
+        out[d] = K.K(d, d);
+        if (spans(rve, d))
           counters.max_K_mismatch =
             std::max(counters.max_K_mismatch, std::abs(K.K_from_boundary_flux[d] - K.K(d, d)) / K.K(d, d));
-      return { K.K(0, 0), K.K(1, 1) };
+        else
+        {
+          ++counters.n_not_spanning;
+          counters.max_K_not_spanning =
+            std::max(counters.max_K_not_spanning, std::abs(out[d]) / hexagonal_permeability(hexagonal_spacing(), 0.8));
+          out[d] = 0;
+        }
+      }
+      return { out[0], out[1] };
     }
     catch (const std::exception &e)
     {
@@ -248,6 +315,8 @@ namespace
     out.iso_all    = r.percolation.isolated_channel_fraction;
     out.iso_top =
       percolation_statistics(rve.network(), rve.bridged(), side_bit(Side::top)).isolated_channel_fraction;
+    out.span_x = spans(rve, 0);
+    out.span_y = spans(rve, 1);
     for (unsigned c = 0; c < rve.network().n_channels(); ++c)
     {
       if (rve.bridged()[c])
@@ -320,6 +389,16 @@ namespace
     return nan;
   }
 
+  /** The solid fraction of the first record (before the eutectic) where the liquid no longer spans along @p d. */
+  double
+  gs_no_span(const std::vector<Record> &records, const unsigned d)
+  {
+    for (const Record &r : records)
+      if (!r.eutectic && !(d == 0 ? r.span_x : r.span_y))
+        return r.gs;
+    return nan;
+  }
+
   /** The last record before the eutectic. */
   const Record &
   last_before_eutectic(const std::vector<Record> &records)
@@ -378,13 +457,14 @@ namespace
     for (const Record &r : records)
       out << prefix << ',' << r.time << ',' << r.T << ',' << r.gs << ',' << int(r.eutectic) << ',' << r.n_bridges << ','
           << r.bridges_attractive << ',' << r.bridges_repulsive << ',' << r.held << ',' << r.n_clusters << ','
-          << r.largest << ',' << r.n_liquid << ',' << r.iso_all << ',' << r.iso_top << ',' << r.Kxx << ',' << r.Kyy
-          << '\n';
+          << r.largest << ',' << r.n_liquid << ',' << r.iso_all << ',' << r.iso_top << ',' << int(r.span_x) << ','
+          << int(r.span_y) << ',' << r.Kxx << ',' << r.Kyy << '\n';
   }
 
   const char *record_header =
     "time_s,temperature_K,solid_fraction,eutectic,n_bridges,bridges_attractive,bridges_repulsive,held_films,"
-    "n_clusters,largest_cluster_fraction,n_liquid_channels,isolated_all_sides,isolated_top,K_xx_m2,K_yy_m2";
+    "n_clusters,largest_cluster_fraction,n_liquid_channels,isolated_all_sides,isolated_top,spans_x,spans_y,K_xx_m2,"
+    "K_yy_m2";
 
   struct Options
   {
@@ -442,8 +522,9 @@ namespace
     std::cout << "### Per seed (200 grains, back-diffusion, 1 K steps)\n\n"
                  "| seed | channels | attractive | gs before eutectic (T K) | gs_1pct all sides | gs_1pct top | max isolated "
                  "all / top | bridges at 0.98 attr. / rep. (held) | bridges before eutectic attr. / rep. | largest "
-                 "cluster at 0.98 / before eutectic |\n|---|---|---|---|---|---|---|---|---|---|\n";
-    std::vector<double> g1_all, g1_top, gmax, iso_max_all, iso_max_top;
+                 "cluster at 0.98 / before eutectic | no liquid path x / y at gs |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
+    std::vector<double> g1_all, g1_top, gmax, iso_max_all, iso_max_top, nospan_x, nospan_y, dTb_mean, attractive_share;
+    double dTb_max = 0;
     for (unsigned s = 0; s < runs.size(); ++s)
     {
       const std::vector<Record> &r = runs[s];
@@ -477,7 +558,21 @@ namespace
                             " (" + std::to_string(r98->held) + ")"
                         : "—")
                 << " | " << last.bridges_attractive << " / " << last.bridges_repulsive << " | " << fmt(largest98, "%.3f")
-                << " / " << fmt(last.largest, "%.3f") << " |\n";
+                << " / " << fmt(last.largest, "%.3f") << " | " << fmt(gs_no_span(r, 0)) << " / " << fmt(gs_no_span(r, 1))
+                << " |\n";
+      nospan_x.push_back(gs_no_span(r, 0));
+      nospan_y.push_back(gs_no_span(r, 1));
+      std::vector<double> dTb;
+      for (unsigned c = 0; c < topology.n_channels(); ++c)
+        if (!attractive[c])
+          dTb.push_back(bridging_undercooling(
+            misorientation(topology.grains[topology.channels[c].grains[0]].orientation,
+                           topology.grains[topology.channels[c].grains[1]].orientation),
+            CoalescenceParameters()));
+      const Stats sd = stats(dTb);
+      dTb_mean.push_back(sd.mean);
+      dTb_max = std::max(dTb_max, sd.max);
+      attractive_share.push_back(double(n_attractive) / topology.n_channels());
     }
     const Stats s_all = stats(g1_all), s_top = stats(g1_top);
     std::cout << "\ngs_1pct isolated, all sides feeding: reached by " << s_all.n << " of " << runs.size()
@@ -485,13 +580,18 @@ namespace
               << "; top only: " << s_top.n << " seeds, mean " << fmt(s_top.mean) << " sd " << fmt(s_top.sd)
               << " CI95 ± " << fmt(s_top.ci) << "\nhighest gs before the eutectic: " << pm(stats(gmax))
               << " (min " << fmt(stats(gmax).min) << ")\nmax isolated fraction before the eutectic: all sides "
-              << pm(stats(iso_max_all)) << ", top " << pm(stats(iso_max_top)) << "\n\n";
+              << pm(stats(iso_max_all)) << ", top " << pm(stats(iso_max_top)) << "\nno liquid path across at gs: x "
+              << pm(stats(nospan_x)) << ", y " << pm(stats(nospan_y)) << "\nattractive channels: "
+              << pm(stats(attractive_share), "%.3f") << "; Delta T_b of the repulsive ones: mean "
+              << pm(stats(dTb_mean), "%.3f") << " K, max " << fmt(dTb_max, "%.3f") << " K\n\n";
 
     // Statistics on a common gs grid.
     const double gs_end = stats(gmax).min;
     std::vector<double> grid;
-    for (double g = 0.80; g <= gs_end + 1e-12; g += 0.0025)
-      grid.push_back(g);
+    for (int i = 0; 0.80 + 0.0025 * i <= 0.97 + 1e-12; ++i)
+      grid.push_back(0.80 + 0.0025 * i);
+    for (int i = 1; 0.97 + 0.0005 * i <= gs_end + 1e-12; ++i)
+      grid.push_back(0.97 + 0.0005 * i);
     if (grid.back() < gs_end - 1e-6)
       grid.push_back(gs_end);
     std::ofstream st = csv_file(o, "study_path_stats.csv");
@@ -536,7 +636,8 @@ namespace
         st << ',' << kc << ',' << kh << '\n';
       }
       const long i = std::lround(g * 1e4);
-      if (i % 100 == 0 || i == 9750 || i == 9850 || g == grid.back())
+      if ((i % 200 == 0 && i <= 9400) || i == 9500 || i == 9600 || i == 9700 || i == 9750 || i == 9800 || i == 9850 ||
+          i == 9900 || i == 9925 || i == 9950 || i == 9970 || i == 9980 || i == 9990 || g == grid.back())
         std::cout << "| " << fmt(g, "%.3f") << " | " << pm(row[0], "%.3g") << " [" << fmt(row[0].ci, "%.2g") << "] | "
                   << pm(row[1], "%.3g") << " [" << fmt(row[1].ci, "%.2g") << "] | " << fmt(kc, "%.3g") << " | "
                   << fmt(kh, "%.3g") << " | " << fmt(row[0].mean / kh, "%.2f") << " | " << pm(row[2], "%.1f") << " | "
@@ -851,7 +952,8 @@ main(int argc, char **argv)
   }
   std::cout << "\npermeability: " << counters.permeability_failures << " failures"
             << (counters.permeability_failures ? " (first: " + counters.first_failure + ")" : std::string())
-            << ", max backward error " << counters.max_backward_error << ", max mass imbalance "
+            << ", " << counters.n_not_spanning << " non-spanning directions set to K = 0 (largest |K| returned there "
+            << counters.max_K_not_spanning << " K_hex(0.8)), max backward error " << counters.max_backward_error << ", max mass imbalance "
             << counters.max_mass_imbalance << ", max |K from inlet flux - K| / K " << counters.max_K_mismatch
             << "\ntotal " << fmt(seconds_since(t0), "%.1f") << " s\n";
   return 0;
