@@ -408,6 +408,8 @@ end
       {
         micro::SvgOptions options;
         options.label_grains  = scene.label_grains;
+        if (scene.model != "uniform")
+          options.bridged = bridged;
         const std::string svg = output.file("rve.svg");
         micro::write_svg(topology, state, svg, options);
         const std::string png = output.file("rve.png");

@@ -1,5 +1,6 @@
 #include <micro/output/atomic_file.h>
 #include <micro/output/rve_pictures.h>
+#include <micro/tessellation/union_find.h>
 
 #include <array>
 #include <cmath>
@@ -88,6 +89,35 @@ namespace hottear::micro
     const double line =
         std::max(0.3, std::min(1.0, 0.15 * options.width_px / std::sqrt(topology.n_grains())));
 
+    // Clusters of bridged grains, each with a colour of its own.
+    const bool by_cluster = options.bridged.size() == topology.n_channels();
+    std::vector<unsigned> cluster(topology.n_grains());
+    std::vector<unsigned> cluster_size(topology.n_grains(), 0);
+    if (by_cluster)
+    {
+      UnionFind sets(topology.n_grains());
+      for (unsigned c = 0; c < topology.n_channels(); ++c)
+        if (options.bridged[c])
+          sets.unite(topology.channels[c].grains[0], topology.channels[c].grains[1]);
+      for (unsigned g = 0; g < topology.n_grains(); ++g)
+        ++cluster_size[cluster[g] = sets.find(g)];
+    }
+    const auto fill = [&](const unsigned g) -> std::string {
+      if (!by_cluster)
+        return grain_colour(topology.grains[g].orientation);
+      if (cluster_size[cluster[g]] < 2)
+        return "rgb(215,215,215)";
+      // Golden-ratio hues over the cluster's smallest grain: neighbours differ.
+      return grain_colour(std::fmod(cluster[g] * 0.6180339887498949, 1.0) * (M_PI / 3.));
+    };
+    unsigned n_clusters = 0, largest = 0;
+    for (unsigned g = 0; g < topology.n_grains() && by_cluster; ++g)
+      if (cluster_size[g] > 0)
+      {
+        ++n_clusters;
+        largest = std::max(largest, cluster_size[g]);
+      }
+
     out << "<g clip-path=\"url(#box)\">\n";
     for (unsigned g = 0; g < topology.n_grains(); ++g)
     {
@@ -100,7 +130,7 @@ namespace hottear::micro
               << "\" fill=\"none\" stroke=\"rgb(60,90,130)\" stroke-width=\"" << 0.5 * line
               << "\" stroke-dasharray=\"2,2\"/>\n";
         out << "<polygon points=\"" << polygon_points(solid, shift) << "\" fill=\""
-            << grain_colour(grain.orientation) << "\" stroke=\"rgb(40,40,40)\" stroke-width=\""
+            << fill(g) << "\" stroke=\"rgb(40,40,40)\" stroke-width=\""
             << line << "\"/>\n";
       }
       if (options.label_grains)
@@ -108,6 +138,17 @@ namespace hottear::micro
             << "\" font-size=\"9\" text-anchor=\"middle\" dominant-baseline=\"middle\""
             << " font-family=\"sans-serif\">" << g << "</text>\n";
     }
+    // Bridges: the closed film filled with the cluster's solid.
+    for (unsigned c = 0; c < topology.n_channels() && by_cluster; ++c)
+      if (options.bridged[c])
+      {
+        const Channel &ch = topology.channels[c];
+        for (const auto &shift : shifts)
+          out << "<line x1=\"" << X(ch.end_points[0].x() + shift.x()) << "\" y1=\""
+              << Y(ch.end_points[0].y() + shift.y()) << "\" x2=\"" << X(ch.end_points[1].x() + shift.x())
+              << "\" y2=\"" << Y(ch.end_points[1].y() + shift.y()) << "\" stroke=\"" << fill(ch.grains[0])
+              << "\" stroke-width=\"" << 4 * line << "\"/>\n";
+      }
     out << "</g>\n";
     out << "<rect x=\"" << X(0) << "\" y=\"" << Y(box.height) << "\" width=\"" << box.width * scale
         << "\" height=\"" << box.height * scale
@@ -124,8 +165,10 @@ namespace hottear::micro
     out << "<text x=\"" << X(box.width) << "\" y=\"" << yb + 4
         << "\" font-size=\"12\" font-family=\"sans-serif\" text-anchor=\"end\">"
         << topology.n_grains() << " grains, " << (periodic ? "periodic" : "box")
-        << ", g_s = " << solid_fraction(topology, state) << ", " << topology.n_channels()
-        << " channels</text>\n";
+        << ", g_s = " << solid_fraction(topology, state) << ", " << topology.n_channels() << " channels";
+    if (by_cluster)
+      out << ", " << n_clusters << " clusters (largest " << largest << ")";
+    out << "</text>\n";
     out << "</svg>\n";
     file.commit();
   }

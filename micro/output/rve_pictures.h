@@ -4,6 +4,7 @@
 #include <micro/topology/topology.h>
 
 #include <string>
+#include <vector>
 
 namespace hottear::micro
 {
@@ -16,6 +17,12 @@ namespace hottear::micro
     bool label_grains = false;
     /** Draw the Voronoi cell outlines under the solid. */
     bool draw_cells = true;
+    /**
+     * Per channel: a solid bridge (empty: none). When given, grains of
+     * clusters of two or more are shaded by cluster, single grains light
+     * grey, and bridges are drawn as solid between the nuclei.
+     */
+    std::vector<char> bridged;
   };
 
   /**

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
@@ -118,4 +119,24 @@ TEST(Output, CurvePlotDrawsEveryPointInsideThePlotArea)
   EXPECT_EQ(n, 41u);
   EXPECT_NE(svg.find(">strain (%)<"), std::string::npos);
   EXPECT_FALSE(exists(file + ".partial"));
+}
+
+TEST(Output, SvgShadesClustersAndGreysSingleGrains)
+{
+  const Topology t = tessellate(square_lattice(4, 100e-6, false), BoundaryKind::box);
+  const SolidState s = uniform_solid_state(t, 0.9);
+  SvgOptions options;
+  options.bridged.assign(t.n_channels(), 0);
+  options.bridged[0] = options.bridged[1] = 1; // two bridges: one cluster of 2 or 3 grains
+  std::vector<unsigned> touched;
+  for (const unsigned c : { 0u, 1u })
+    for (const unsigned g : t.channels[c].grains)
+      if (std::find(touched.begin(), touched.end(), g) == touched.end())
+        touched.push_back(g);
+  const std::string file = ::testing::TempDir() + "clusters.svg";
+  write_svg(t, s, file, options);
+  const std::string svg = read(file);
+  EXPECT_EQ(count(svg, "fill=\"rgb(215,215,215)\""), 16 - touched.size()) << "single grains are grey";
+  EXPECT_NE(svg.find(std::to_string(16 - touched.size() + 1) + " clusters (largest " + std::to_string(touched.size()) + ")"),
+            std::string::npos);
 }
