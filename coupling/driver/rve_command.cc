@@ -23,6 +23,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <utility>
 #include <vector>
@@ -145,6 +146,7 @@ end
                 const micro::Topology &topology,
                 const micro::SolidState &state,
                 const std::vector<char> &bridged,
+                micro::RveSolidification *solidifying,
                 OutputDirectory &output)
     {
       const micro::TensionParameters &t = scene.tension;
@@ -160,7 +162,7 @@ end
                     << " Pa  clusters " << r.n_clusters << "  bridges " << r.n_bridges << "\n";
       };
       const micro::TensionResult result = micro::run_tension_test(
-        topology, state, scene.mechanics, t, scene.steps, initial, progress);
+        topology, state, scene.mechanics, t, scene.steps, initial, progress, solidifying, scene.cooling.cooling_rate);
 
       micro::AtomicFile history(output.file("history.csv"));
       auto &out = history.stream();
@@ -168,14 +170,20 @@ end
       out << "time_s,strain,stress_xx_Pa,stress_yy_Pa,stress_xy_Pa,n_clusters,n_steps,n_bridges,"
              "avg_stress_xx_Pa,avg_stress_yy_Pa,avg_stress_xy_Pa,min_pressure_Pa,max_pressure_Pa,"
              "widest_cavitation_pressure_Pa,n_cavitating,dissipation_W_per_m,liquid_area_m2,"
-             "feeding_rate_m2_per_s,backward_error,mass_imbalance,force_imbalance\n";
+             "feeding_rate_m2_per_s,backward_error,mass_imbalance,force_imbalance,solid_fraction"
+          << (solidifying ? ",temperature_K" : "") << "\n";
       for (const micro::TensionRecord &r : result.history)
+      {
         out << r.time << ',' << r.strain << ',' << r.stress_xx << ',' << r.stress_yy << ',' << r.stress_xy << ','
             << r.n_clusters << ',' << r.n_steps << ',' << r.n_bridges << ',' << r.average_stress(0, 0) << ','
             << r.average_stress(1, 1) << ',' << 0.5 * (r.average_stress(0, 1) + r.average_stress(1, 0)) << ','
             << r.min_pressure << ',' << r.max_pressure << ',' << r.widest_cavitation_pressure << ','
             << r.n_cavitating << ',' << r.dissipation << ',' << r.liquid_area << ',' << r.feeding_rate << ','
-            << r.backward_error << ',' << r.mass_imbalance << ',' << r.force_imbalance << '\n';
+            << r.backward_error << ',' << r.mass_imbalance << ',' << r.force_imbalance << ',' << r.solid_fraction;
+        if (solidifying)
+          out << ',' << r.temperature;
+        out << '\n';
+      }
       history.commit();
       {
         micro::AtomicFile closures(output.file("closures.csv"));
@@ -294,9 +302,10 @@ end
                 const micro::Topology &topology,
                 micro::SolidState &state,
                 std::vector<char> &bridged,
+                std::optional<micro::RveSolidification> &kept,
                 OutputDirectory &output)
     {
-      micro::RveSolidification rve(topology, scene.solidification);
+      micro::RveSolidification &rve = kept.emplace(topology, scene.solidification);
       std::cout << "*** Solidification: " << scene.model << ", from the liquidus " << rve.temperature()
                 << " K at " << scene.cooling.cooling_rate << " K/s to solid fraction " << scene.solid_fraction << "\n";
       const auto on_record = [&](micro::SolidificationRecord &r) {
@@ -391,11 +400,12 @@ end
 
       micro::SolidState state;
       std::vector<char> bridged;
+      std::optional<micro::RveSolidification> cooled;
       JsonFields extra;
       if (scene.model == "uniform")
         state = micro::uniform_solid_state(topology, scene.solid_fraction);
       else
-        extra = run_cooling(scene, topology, state, bridged, output);
+        extra = run_cooling(scene, topology, state, bridged, cooled, output);
       std::cout << "*** Solid: " << scene.model << ", RVE solid fraction "
                 << micro::solid_fraction(topology, state) << "\n";
 
@@ -418,7 +428,8 @@ end
       }
       JsonFields load;
       if (scene.load_case == "tension")
-        load = run_tension(scene, topology, state, bridged, output);
+        load = run_tension(
+          scene, topology, state, bridged, scene.solidify_during_load && cooled ? &*cooled : nullptr, output);
       else if (scene.load_case == "permeability")
         load = run_permeability(scene, topology, state, bridged, output);
       extra.insert(extra.end(), load.begin(), load.end());

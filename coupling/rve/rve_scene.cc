@@ -94,6 +94,12 @@ namespace hottear::coupling
                       "false",
                       Bool(),
                       "Compute K_xx and K_yy (grains fixed) at every cooling step into solidification.csv.");
+    prm.declare_entry("Solidify during load",
+                      "false",
+                      Bool(),
+                      "Tension: keep cooling at the cooling rate while the RVE is pulled (new solid, "
+                      "coalescence, shrinkage flow every step) instead of freezing the structure at the "
+                      "solid fraction.");
     prm.declare_entry("Partition coefficient", "0.17", Double(0, 1), "k = c_s/c_l at the interface, in (0, 1).");
     prm.declare_entry("Liquidus slope", "-3.4", Double(), "m in K/wt% (< 0).");
     prm.declare_entry("Nominal composition", "1.0", Double(0), "c_0 in wt% (> 0).");
@@ -281,6 +287,7 @@ namespace hottear::coupling
       result.cooling.temperature_step      = prm.get_double("Temperature step");
       result.cooling.target_solid_fraction = result.solid_fraction;
       result.record_permeability           = prm.get_bool("Record permeability");
+      result.solidify_during_load          = prm.get_bool("Solidify during load");
     }
     prm.leave_subsection();
 
@@ -401,7 +408,10 @@ namespace hottear::coupling
                                                                                         : "Solidification/" + what);
       }
     }
-    else if (result.load_case == "solidify")
+    if (result.solidify_during_load && result.model == "uniform")
+      fail("Solidification/Solidify during load = true needs a cooling model: set Solidification/Model to "
+           "scheil, lever or back-diffusion.");
+    if (result.model == "uniform" && result.load_case == "solidify")
       fail("Load/Case = solidify needs a cooling model: set Solidification/Model to scheil, lever or "
            "back-diffusion.");
     return result;

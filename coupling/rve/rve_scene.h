@@ -41,6 +41,8 @@ namespace hottear::coupling
     micro::CoolingParameters cooling;
     /** Compute K_xx, K_yy at every recorded step of the cooling. */
     bool record_permeability = false;
+    /** Keep cooling during the load case (tension) instead of freezing the structure. */
+    bool solidify_during_load = false;
 
     // subsection Material, Solver (the mechanics)
     micro::MechanicsParameters mechanics;

@@ -7,6 +7,7 @@
 //   study_solidification steps    sensitivity to the driver's temperature step, seed 1
 //   study_solidification size [--sizes N,N,...] [--size-seeds S,S,...]
 //                                 the same quantities against the number of grains
+//                                 (paths written from gs = 0.97 on)
 //   study_solidification timing [--repeat R]
 //                                 cooling a 200-grain RVE from the liquidus to gs = 0.98
 //
@@ -180,6 +181,8 @@ namespace
     double largest = 0, iso_all = 0, iso_top = 0;
     /** The liquid (channels and boundary films) connects the left and right / bottom and top sides. */
     bool span_x = true, span_y = true;
+    /** A rigid cluster connects the left and right / bottom and top sides (the tension test locks). */
+    bool solid_x = false, solid_y = false;
     /** K with the grains fixed; exactly 0 where the liquid does not span the RVE in that direction. */
     double Kxx = nan, Kyy = nan, K_seconds = 0;
   };
@@ -288,6 +291,33 @@ namespace
     }
   }
 
+  /** Whether one cluster of bridged grains touches both sides of direction 0 (left-right) and 1 (bottom-top). */
+  std::array<bool, 2>
+  solid_spans(const Topology &t, const std::vector<char> &bridged)
+  {
+    std::vector<unsigned> parent(t.n_grains());
+    for (unsigned g = 0; g < t.n_grains(); ++g)
+      parent[g] = g;
+    const std::function<unsigned(unsigned)> find = [&](unsigned g) {
+      while (parent[g] != g)
+        g = parent[g] = parent[parent[g]];
+      return g;
+    };
+    for (unsigned c = 0; c < t.n_channels(); ++c)
+      if (bridged[c])
+        parent[find(t.channels[c].grains[0])] = find(t.channels[c].grains[1]);
+    std::vector<unsigned> sides(t.n_grains(), 0);
+    for (const BoundaryFace &f : t.boundary_faces)
+      sides[find(f.grain)] |= side_bit(f.side);
+    std::array<bool, 2> out = { { false, false } };
+    for (const unsigned m : sides)
+    {
+      out[0] = out[0] || ((m & side_bit(Side::left)) && (m & side_bit(Side::right)));
+      out[1] = out[1] || ((m & side_bit(Side::bottom)) && (m & side_bit(Side::top)));
+    }
+    return out;
+  }
+
   /** Per channel: attractive boundary. */
   std::vector<char>
   attractive_channels(const Topology &topology, const CoalescenceParameters &p)
@@ -315,8 +345,11 @@ namespace
     out.iso_all    = r.percolation.isolated_channel_fraction;
     out.iso_top =
       percolation_statistics(rve.network(), rve.bridged(), side_bit(Side::top)).isolated_channel_fraction;
-    out.span_x = spans(rve, 0);
-    out.span_y = spans(rve, 1);
+    out.span_x                   = spans(rve, 0);
+    out.span_y                   = spans(rve, 1);
+    const std::array<bool, 2> sp = solid_spans(rve.network(), rve.bridged());
+    out.solid_x                  = sp[0];
+    out.solid_y                  = sp[1];
     for (unsigned c = 0; c < rve.network().n_channels(); ++c)
     {
       if (rve.bridged()[c])
@@ -399,6 +432,16 @@ namespace
     return nan;
   }
 
+  /** The solid fraction of the first record (before the eutectic) where a cluster spans along @p d. */
+  double
+  gs_solid_span(const std::vector<Record> &records, const unsigned d)
+  {
+    for (const Record &r : records)
+      if (!r.eutectic && (d == 0 ? r.solid_x : r.solid_y))
+        return r.gs;
+    return nan;
+  }
+
   /** The last record before the eutectic. */
   const Record &
   last_before_eutectic(const std::vector<Record> &records)
@@ -451,27 +494,28 @@ namespace
   }
 
   void
-  write_records(std::ofstream &out, const std::string &prefix, const std::vector<Record> &records)
+  write_records(std::ofstream &out, const std::string &prefix, const std::vector<Record> &records, const double from = 0)
   {
     out.precision(10);
     for (const Record &r : records)
-      out << prefix << ',' << r.time << ',' << r.T << ',' << r.gs << ',' << int(r.eutectic) << ',' << r.n_bridges << ','
+      if (r.gs >= from)
+        out << prefix << ',' << r.time << ',' << r.T << ',' << r.gs << ',' << int(r.eutectic) << ',' << r.n_bridges << ','
           << r.bridges_attractive << ',' << r.bridges_repulsive << ',' << r.held << ',' << r.n_clusters << ','
           << r.largest << ',' << r.n_liquid << ',' << r.iso_all << ',' << r.iso_top << ',' << int(r.span_x) << ','
-          << int(r.span_y) << ',' << r.Kxx << ',' << r.Kyy << '\n';
+          << int(r.span_y) << ',' << int(r.solid_x) << ',' << int(r.solid_y) << ',' << r.Kxx << ',' << r.Kyy << '\n';
   }
 
   const char *record_header =
     "time_s,temperature_K,solid_fraction,eutectic,n_bridges,bridges_attractive,bridges_repulsive,held_films,"
-    "n_clusters,largest_cluster_fraction,n_liquid_channels,isolated_all_sides,isolated_top,spans_x,spans_y,K_xx_m2,"
-    "K_yy_m2";
+    "n_clusters,largest_cluster_fraction,n_liquid_channels,isolated_all_sides,isolated_top,spans_x,spans_y,cluster_spans_x,"
+    "cluster_spans_y,K_xx_m2,K_yy_m2";
 
   struct Options
   {
     std::string csv;
     unsigned seeds = 8, repeat = 5;
     std::vector<unsigned> sizes      = { 100, 200, 300, 1000, 3000, 10000 };
-    std::vector<unsigned> size_seeds = { 16, 8, 8, 8, 4, 3 };
+    std::vector<unsigned> size_seeds = { 16, 16, 16, 8, 8, 6 };
   };
 
   std::ofstream
@@ -519,12 +563,27 @@ namespace
     const double path_seconds = seconds_since(t0);
 
     // Per seed.
-    std::cout << "### Per seed (200 grains, back-diffusion, 1 K steps)\n\n"
-                 "| seed | channels | attractive | gs before eutectic (T K) | gs_1pct all sides | gs_1pct top | max isolated "
-                 "all / top | bridges at 0.98 attr. / rep. (held) | bridges before eutectic attr. / rep. | largest "
-                 "cluster at 0.98 / before eutectic | no liquid path x / y at gs |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
-    std::vector<double> g1_all, g1_top, gmax, iso_max_all, iso_max_top, nospan_x, nospan_y, dTb_mean, attractive_share;
+    std::ostringstream perc, bridges;
+    perc << "### Percolation per seed (200 grains, back-diffusion, 1 K steps)\n\n"
+            "| seed | gs before eutectic (T K) | gs_1pct all sides | gs_1pct top | max isolated all / top | no liquid "
+            "path x / y at gs | a cluster spans x / y at gs |\n|---|---|---|---|---|---|---|\n";
+    bridges << "### Bridges per seed (attractive / repulsive; held = repulsive films at d/2 waiting for Delta T_b)\n\n"
+               "| seed | channels | attractive | bridges at 0.98 (held) | bridges at 0.995 (held) | bridges before "
+               "eutectic | largest cluster at 0.98 / 0.995 / before eutectic |\n|---|---|---|---|---|---|---|\n";
+    std::vector<double> g1_all, g1_top, gmax, iso_max_all, iso_max_top, nospan_x, nospan_y, solid_x, solid_y, dTb_mean,
+      attractive_share;
     double dTb_max = 0;
+    const auto first_at = [](const std::vector<Record> &r, const double g) -> const Record * {
+      for (const Record &x : r)
+        if (x.gs >= g && !x.eutectic)
+          return &x;
+      return nullptr;
+    };
+    const auto bridge_text = [](const Record *x) {
+      return x ? std::to_string(x->bridges_attractive) + " / " + std::to_string(x->bridges_repulsive) + " (" +
+                   std::to_string(x->held) + ")"
+               : std::string("—");
+    };
     for (unsigned s = 0; s < runs.size(); ++s)
     {
       const std::vector<Record> &r = runs[s];
@@ -541,27 +600,21 @@ namespace
       gmax.push_back(last.gs);
       iso_max_all.push_back(max_before_eutectic(r, &Record::iso_all));
       iso_max_top.push_back(max_before_eutectic(r, &Record::iso_top));
-      const double largest98 = interpolate(r, 0.98, [](const Record &x) { return x.largest; }, false);
-      // The state at 0.98: the first record at or above it.
-      const Record *r98 = nullptr;
-      for (const Record &x : r)
-        if (x.gs >= 0.98 && !x.eutectic)
-        {
-          r98 = &x;
-          break;
-        }
-      std::cout << "| " << s + 1 << " | " << topology.n_channels() << " | " << n_attractive << " ("
-                << fmt(100. * n_attractive / topology.n_channels(), "%.0f") << " %) | " << fmt(last.gs) << " ("
-                << fmt(last.T, "%.0f") << ") | " << fmt(a) << " | " << fmt(t) << " | "
-                << fmt(100 * iso_max_all.back(), "%.2f") << " % / " << fmt(100 * iso_max_top.back(), "%.2f") << " % | "
-                << (r98 ? std::to_string(r98->bridges_attractive) + " / " + std::to_string(r98->bridges_repulsive) +
-                            " (" + std::to_string(r98->held) + ")"
-                        : "—")
-                << " | " << last.bridges_attractive << " / " << last.bridges_repulsive << " | " << fmt(largest98, "%.3f")
-                << " / " << fmt(last.largest, "%.3f") << " | " << fmt(gs_no_span(r, 0)) << " / " << fmt(gs_no_span(r, 1))
-                << " |\n";
       nospan_x.push_back(gs_no_span(r, 0));
       nospan_y.push_back(gs_no_span(r, 1));
+      solid_x.push_back(gs_solid_span(r, 0));
+      solid_y.push_back(gs_solid_span(r, 1));
+      const Record *r98 = first_at(r, 0.98), *r995 = first_at(r, 0.995);
+      perc << "| " << s + 1 << " | " << fmt(last.gs) << " (" << fmt(last.T, "%.1f") << ") | " << fmt(a) << " | "
+           << fmt(t) << " | " << fmt(100 * iso_max_all.back(), "%.1f") << " % / " << fmt(100 * iso_max_top.back(), "%.1f")
+           << " % | " << fmt(nospan_x.back()) << " / " << fmt(nospan_y.back()) << " | " << fmt(solid_x.back()) << " / "
+           << fmt(solid_y.back()) << " |\n";
+      bridges << "| " << s + 1 << " | " << topology.n_channels() << " | " << n_attractive << " ("
+              << fmt(100. * n_attractive / topology.n_channels(), "%.0f") << " %) | " << bridge_text(r98) << " | "
+              << bridge_text(r995) << " | " << bridge_text(&last) << " | "
+              << fmt(interpolate(r, 0.98, [](const Record &x) { return x.largest; }, false), "%.3f") << " / "
+              << fmt(interpolate(r, 0.995, [](const Record &x) { return x.largest; }, false), "%.3f") << " / "
+              << fmt(last.largest, "%.3f") << " |\n";
       std::vector<double> dTb;
       for (unsigned c = 0; c < topology.n_channels(); ++c)
         if (!attractive[c])
@@ -575,13 +628,12 @@ namespace
       attractive_share.push_back(double(n_attractive) / topology.n_channels());
     }
     const Stats s_all = stats(g1_all), s_top = stats(g1_top);
-    std::cout << "\ngs_1pct isolated, all sides feeding: reached by " << s_all.n << " of " << runs.size()
-              << " seeds, mean " << fmt(s_all.mean) << " sd " << fmt(s_all.sd) << " CI95 ± " << fmt(s_all.ci)
-              << "; top only: " << s_top.n << " seeds, mean " << fmt(s_top.mean) << " sd " << fmt(s_top.sd)
-              << " CI95 ± " << fmt(s_top.ci) << "\nhighest gs before the eutectic: " << pm(stats(gmax))
-              << " (min " << fmt(stats(gmax).min) << ")\nmax isolated fraction before the eutectic: all sides "
-              << pm(stats(iso_max_all)) << ", top " << pm(stats(iso_max_top)) << "\nno liquid path across at gs: x "
-              << pm(stats(nospan_x)) << ", y " << pm(stats(nospan_y)) << "\nattractive channels: "
+    perc << "| mean ± sd [CI95] | " << pm(stats(gmax)) << " | " << pm(s_all) << " [" << fmt(s_all.ci) << "] | "
+         << pm(s_top) << " [" << fmt(s_top.ci) << "] | " << fmt(100 * stats(iso_max_all).mean, "%.1f") << " % / "
+         << fmt(100 * stats(iso_max_top).mean, "%.1f") << " % | " << pm(stats(nospan_x)) << " / " << pm(stats(nospan_y))
+         << " | " << pm(stats(solid_x)) << " / " << pm(stats(solid_y)) << " |\n";
+    std::cout << perc.str() << "\n" << bridges.str() << "\ngs_1pct isolated reached by " << s_all.n << " (all sides) and "
+              << s_top.n << " (top) of " << runs.size() << " seeds; attractive channels "
               << pm(stats(attractive_share), "%.3f") << "; Delta T_b of the repulsive ones: mean "
               << pm(stats(dTb_mean), "%.3f") << " K, max " << fmt(dTb_max, "%.3f") << " K\n\n";
 
@@ -638,7 +690,7 @@ namespace
       const long i = std::lround(g * 1e4);
       if ((i % 200 == 0 && i <= 9400) || i == 9500 || i == 9600 || i == 9700 || i == 9750 || i == 9800 || i == 9850 ||
           i == 9900 || i == 9925 || i == 9950 || i == 9970 || i == 9980 || i == 9990 || g == grid.back())
-        std::cout << "| " << fmt(g, "%.3f") << " | " << pm(row[0], "%.3g") << " [" << fmt(row[0].ci, "%.2g") << "] | "
+        std::cout << "| " << fmt(g, "%.4f") << " | " << pm(row[0], "%.3g") << " [" << fmt(row[0].ci, "%.2g") << "] | "
                   << pm(row[1], "%.3g") << " [" << fmt(row[1].ci, "%.2g") << "] | " << fmt(kc, "%.3g") << " | "
                   << fmt(kh, "%.3g") << " | " << fmt(row[0].mean / kh, "%.2f") << " | " << pm(row[2], "%.1f") << " | "
                   << pm(row[3], "%.3f") << " | " << pm(row[4], "%.4f") << " | " << pm(row[5], "%.4f") << " |\n";
@@ -753,19 +805,27 @@ namespace
   run_size(const Options &o)
   {
     print_load("size, before");
-    std::ofstream out = csv_file(o, "study_size.csv");
-    std::ofstream raw = csv_file(o, "study_size_paths.csv");
+    const auto t_start = Clock::now();
+    std::ofstream out  = csv_file(o, "study_size.csv");
+    std::ofstream raw  = csv_file(o, "study_size_paths.csv");
+    const std::vector<double> targets = { 0.90, 0.95, 0.98, 0.995 };
     if (out)
-      out << "n_grains,seed,n_channels,K_xx_090,K_yy_090,K_xx_095,K_yy_095,K_xx_098,K_yy_098,gs_1pct_all,gs_1pct_top,"
-             "isolated_all_098,isolated_top_098,largest_098,clusters_098,bridges_attractive_098,bridges_repulsive_098,"
-             "gs_before_eutectic,largest_before_eutectic,max_isolated_all,max_isolated_top,cool_seconds,K_seconds\n";
+    {
+      out << "n_grains,seed,n_channels";
+      for (const double t : targets)
+        out << ",K_xx_" << std::lround(1000 * t) << ",K_yy_" << std::lround(1000 * t) << ",isolated_all_"
+            << std::lround(1000 * t) << ",isolated_top_" << std::lround(1000 * t) << ",largest_" << std::lround(1000 * t)
+            << ",clusters_" << std::lround(1000 * t);
+      out << ",gs_1pct_all,gs_1pct_top,gs_no_liquid_path_x,gs_no_liquid_path_y,gs_cluster_spans_x,gs_cluster_spans_y,"
+             "gs_before_eutectic,largest_before_eutectic,max_isolated_all,max_isolated_top,seconds,K_seconds\n";
+    }
     if (raw)
-      raw << "n_grains,seed," << record_header << '\n';
+      raw << "n_grains,seed," << record_header << '\n'; // records from gs = 0.97 on
     struct Row
     {
       unsigned n = 0, seeds = 0;
-      std::vector<double> Kxx90, Kyy90, Kxx95, Kxx98, g1all, g1top, iso98, isotop98, largest98, largest_last, gmax,
-        cluster_per_grain98, seconds;
+      std::vector<double> Kxx90, ratio90, Kxx95, Kxx98, Kxx995, g1all, g1top, iso995, largest995, clusters995,
+        nolx, solx, gmax, seconds;
     };
     std::vector<Row> rows;
     for (std::size_t k = 0; k < o.sizes.size(); ++k)
@@ -777,67 +837,85 @@ namespace
         const auto t0           = Clock::now();
         const Topology topology = random_rve(row.n, seed);
         RveSolidification rve(topology, parameters(SolidificationModel::back_diffusion));
-        const std::vector<Record> r = cool(rve, { 0.90, 0.95, 0.98, last_target }, 2);
+        std::vector<double> stages = targets;
+        stages.push_back(last_target);
+        const std::vector<Record> r = cool(rve, stages, 2);
         const double seconds        = seconds_since(t0);
         double K_seconds            = 0;
         for (const Record &x : r)
           K_seconds += x.K_seconds;
-        const Record *a = at(r, 0.90), *b = at(r, 0.95), *c = at(r, 0.98);
+        std::vector<const Record *> a;
+        for (const double t : targets)
+          a.push_back(at(r, t));
         const Record &last = last_before_eutectic(r);
         const double g_all = gs_at_one_percent(r, &Record::iso_all), g_top = gs_at_one_percent(r, &Record::iso_top);
+        const auto get     = [&](const std::size_t i, double Record::*f) { return a[i] ? a[i]->*f : nan; };
         ++row.seeds;
-        row.Kxx90.push_back(a->Kxx);
-        row.Kyy90.push_back(a->Kyy);
-        row.Kxx95.push_back(b->Kxx);
-        row.Kxx98.push_back(c ? c->Kxx : nan);
+        row.Kxx90.push_back(get(0, &Record::Kxx));
+        row.ratio90.push_back(get(0, &Record::Kyy) / get(0, &Record::Kxx));
+        row.Kxx95.push_back(get(1, &Record::Kxx));
+        row.Kxx98.push_back(get(2, &Record::Kxx));
+        row.Kxx995.push_back(get(3, &Record::Kxx));
         row.g1all.push_back(g_all);
         row.g1top.push_back(g_top);
-        row.iso98.push_back(c ? c->iso_all : nan);
-        row.isotop98.push_back(c ? c->iso_top : nan);
-        row.largest98.push_back(c ? c->largest : nan);
-        row.cluster_per_grain98.push_back(c ? double(c->n_clusters) / row.n : nan);
-        row.largest_last.push_back(last.largest);
+        row.iso995.push_back(get(3, &Record::iso_all));
+        row.largest995.push_back(get(3, &Record::largest));
+        row.clusters995.push_back(a[3] ? double(a[3]->n_clusters) / row.n : nan);
+        row.nolx.push_back(gs_no_span(r, 0));
+        row.solx.push_back(gs_solid_span(r, 0));
         row.gmax.push_back(last.gs);
         row.seconds.push_back(seconds);
         if (out)
         {
           out.precision(10);
-          out << row.n << ',' << seed << ',' << topology.n_channels() << ',' << a->Kxx << ',' << a->Kyy << ','
-              << b->Kxx << ',' << b->Kyy << ',' << (c ? c->Kxx : nan) << ',' << (c ? c->Kyy : nan) << ',' << g_all
-              << ',' << g_top << ',' << (c ? c->iso_all : nan) << ',' << (c ? c->iso_top : nan) << ','
-              << (c ? c->largest : nan) << ',' << (c ? c->n_clusters : 0) << ',' << (c ? c->bridges_attractive : 0)
-              << ',' << (c ? c->bridges_repulsive : 0) << ',' << last.gs << ',' << last.largest << ','
+          out << row.n << ',' << seed << ',' << topology.n_channels();
+          for (std::size_t i = 0; i < targets.size(); ++i)
+            out << ',' << get(i, &Record::Kxx) << ',' << get(i, &Record::Kyy) << ',' << get(i, &Record::iso_all) << ','
+                << get(i, &Record::iso_top) << ',' << get(i, &Record::largest) << ','
+                << (a[i] ? double(a[i]->n_clusters) : nan);
+          out << ',' << g_all << ',' << g_top << ',' << gs_no_span(r, 0) << ',' << gs_no_span(r, 1) << ','
+              << gs_solid_span(r, 0) << ',' << gs_solid_span(r, 1) << ',' << last.gs << ',' << last.largest << ','
               << max_before_eutectic(r, &Record::iso_all) << ',' << max_before_eutectic(r, &Record::iso_top) << ','
-              << seconds - K_seconds << ',' << K_seconds << '\n'
+              << seconds << ',' << K_seconds << '\n'
               << std::flush;
         }
         if (raw)
-          write_records(raw, std::to_string(row.n) + "," + std::to_string(seed), r);
-        std::cerr << "size " << row.n << " seed " << seed << ": " << fmt(seconds, "%.2f") << " s (K " << fmt(K_seconds, "%.2f")
-                  << " s)\n";
+          write_records(raw, std::to_string(row.n) + "," + std::to_string(seed), r, 0.97);
+        std::cerr << "size " << row.n << " seed " << seed << ": " << fmt(seconds, "%.2f") << " s (K "
+                  << fmt(K_seconds, "%.2f") << " s)\n";
       }
       rows.push_back(row);
     }
-    std::cout << "### RVE size (back-diffusion, 1 K steps; mean ± sd over seeds, 95 % CI half-width in brackets)\n\n"
-                 "| grains | seeds | K_xx at 0.90 (m²) | K_yy / K_xx at 0.90 | K_xx at 0.95 (m²) | K_xx at 0.98 (m²) | "
-                 "gs_1pct all sides | gs_1pct top | isolated at 0.98 (all) | largest cluster at 0.98 | clusters / grain "
-                 "at 0.98 | largest cluster before eutectic | gs before eutectic | s / seed |\n"
-                 "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    const auto ci = [](const Stats &s, const char *f) { return " [" + fmt(s.ci, f) + "]"; };
+    const auto reached = [](const Stats &s, const unsigned seeds) {
+      return s.n < seeds ? " (" + std::to_string(s.n) + " reached)" : std::string();
+    };
+    std::cout << "### RVE size: permeability (back-diffusion, 1 K steps; mean ± sd over seeds, 95 % CI half-width in "
+                 "brackets)\n\n"
+                 "| grains | seeds | K_xx at 0.90 (m²) | K_yy / K_xx at 0.90 | K_xx at 0.95 (m²) | K_xx at 0.98 (m²) | K_xx "
+                 "at 0.995 (m²) | s / seed |\n|---|---|---|---|---|---|---|---|\n";
     for (const Row &row : rows)
     {
-      std::vector<double> ratio;
-      for (std::size_t k = 0; k < row.Kxx90.size(); ++k)
-        ratio.push_back(row.Kyy90[k] / row.Kxx90[k]);
-      const Stats s90 = stats(row.Kxx90), s95 = stats(row.Kxx95), s98 = stats(row.Kxx98), g1 = stats(row.g1all),
-                  gt = stats(row.g1top);
-      std::cout << "| " << row.n << " | " << row.seeds << " | " << pm(s90, "%.3g") << " [" << fmt(s90.ci, "%.2g")
-                << "] | " << pm(stats(ratio), "%.3f") << " | " << pm(s95, "%.3g") << " [" << fmt(s95.ci, "%.2g")
-                << "] | " << pm(s98, "%.3g") << " | " << pm(g1) << (g1.n < row.seeds ? " (" + std::to_string(g1.n) + " reached)" : "")
-                << " | " << pm(gt) << (gt.n < row.seeds ? " (" + std::to_string(gt.n) + " reached)" : "") << " | "
-                << pm(stats(row.iso98), "%.4f") << " | " << pm(stats(row.largest98), "%.3f") << " | "
-                << pm(stats(row.cluster_per_grain98), "%.3f") << " | " << pm(stats(row.largest_last), "%.3f") << " | "
-                << pm(stats(row.gmax), "%.4f") << " | " << fmt(median(row.seconds), "%.2f") << " |\n";
+      const Stats s90 = stats(row.Kxx90), s95 = stats(row.Kxx95), s98 = stats(row.Kxx98), s995 = stats(row.Kxx995);
+      std::cout << "| " << row.n << " | " << row.seeds << " | " << pm(s90, "%.3g") << ci(s90, "%.2g") << " | "
+                << pm(stats(row.ratio90), "%.3f") << " | " << pm(s95, "%.3g") << ci(s95, "%.2g") << " | "
+                << pm(s98, "%.3g") << ci(s98, "%.2g") << " | " << pm(s995, "%.3g") << ci(s995, "%.2g") << " | "
+                << fmt(median(row.seconds), "%.2f") << " |\n";
     }
+    std::cout << "\n### RVE size: percolation\n\n"
+                 "| grains | seeds | gs_1pct all sides | gs_1pct top | isolated at 0.995 (all) | largest cluster at 0.995 "
+                 "| clusters / grain at 0.995 | no liquid path x at gs | a cluster spans x at gs | gs before eutectic "
+                 "|\n|---|---|---|---|---|---|---|---|---|---|\n";
+    for (const Row &row : rows)
+    {
+      const Stats g1 = stats(row.g1all), gt = stats(row.g1top), nl = stats(row.nolx), sl = stats(row.solx);
+      std::cout << "| " << row.n << " | " << row.seeds << " | " << pm(g1) << ci(g1, "%.4f") << reached(g1, row.seeds)
+                << " | " << pm(gt) << ci(gt, "%.4f") << reached(gt, row.seeds) << " | " << pm(stats(row.iso995), "%.4f")
+                << " | " << pm(stats(row.largest995), "%.3f") << " | " << pm(stats(row.clusters995), "%.3f") << " | "
+                << pm(nl) << ci(nl, "%.4f") << reached(nl, row.seeds) << " | " << pm(sl) << ci(sl, "%.4f")
+                << reached(sl, row.seeds) << " | " << pm(stats(row.gmax), "%.4f") << " |\n";
+    }
+    std::cout << "\nsize part: " << fmt(seconds_since(t_start), "%.1f") << " s wall\n";
     print_load("size, after");
   }
 

@@ -51,6 +51,7 @@ namespace hottear::micro
       r.stress_xx = solution.side_reaction[static_cast<unsigned>(Side::right)] / box.height;
       r.stress_yy = -solution.side_reaction[static_cast<unsigned>(Side::bottom)] / box.width;
       r.n_steps   = n_steps;
+      r.solid_fraction = micro::solid_fraction(topology, solid);
 
       // External forces on the grains: boundary pressures and the constraint
       // reactions, the latter shared by a cluster's grains on the imposing side.
@@ -145,7 +146,9 @@ namespace hottear::micro
                    const TensionParameters &tension,
                    const StepParameters &steps,
                    const NetworkState &initial,
-                   const std::function<void(const TensionRecord &)> &on_step)
+                   const std::function<void(const TensionRecord &)> &on_step,
+                   RveSolidification *solidifying,
+                   const double cooling_rate)
   {
     const auto start = std::chrono::steady_clock::now();
     if (topology.boundary != BoundaryKind::box)
@@ -162,7 +165,10 @@ namespace hottear::micro
     const double closed                 = 0.5 * mechanics.coalescence_distance;
     const double f                      = steps.closure_fraction;
 
-    NetworkSystem system(topology, solid, mechanics);
+    if (solidifying && !(cooling_rate < 0))
+      throw InputError("a tension test that solidifies during the load needs a cooling rate < 0 K/s");
+    NetworkSystem system(topology, solidifying ? solidifying->solid_state() : solid, mechanics);
+    std::vector<double> shrinkage;
     TensionResult result;
     result.final_state = initial;
     NetworkState &state = result.final_state;
@@ -178,7 +184,7 @@ namespace hottear::micro
       ++result.n_solves;
       try
       {
-        return system.solve(s, conditions);
+        return system.solve(s, conditions, shrinkage);
       }
       catch (const MechanicsError &e)
       {
@@ -198,7 +204,9 @@ namespace hottear::micro
       return finish();
     }
     result.history.push_back(
-      make_record(topology, solid, system.faces(), mechanics, conditions, state, solution, t, tension.strain_rate, 0));
+      make_record(topology, system.solid_state(), system.faces(), mechanics, conditions, state, solution, t, tension.strain_rate, 0));
+    if (solidifying)
+      result.history.back().temperature = solidifying->temperature();
     if (on_step)
       on_step(result.history.back());
 
@@ -211,7 +219,10 @@ namespace hottear::micro
         result.end_reason  = "the step limit was reached";
         break;
       }
-      const std::vector<double> rate1 = closure_rates(topology, solution);
+      std::vector<double> rate1 = closure_rates(topology, solution);
+      if (solidifying)
+        for (unsigned c = 0; c < topology.n_channels(); ++c)
+          rate1[c] -= shrinkage.empty() ? 0. : shrinkage[c] / std::max(solidifying->parameters().alloy.shrinkage, 1e-300);
       const std::vector<double> &h1   = solution.channel_half_width;
 
       // Step length: control, closure guard, events.
@@ -265,7 +276,7 @@ namespace hottear::micro
       for (unsigned c = 0; c < topology.n_channels() && accepted; ++c)
         if (!state.bridged[c])
         {
-          const double h = channel_geometry(topology, solid, system.faces(), next, c).h;
+          const double h = channel_geometry(topology, system.solid_state(), system.faces(), next, c).h;
           if (h <= 0)
             accepted = false;
           else if (h <= closed * (1 + 1e-9))
@@ -289,6 +300,22 @@ namespace hottear::micro
         result.closures.emplace_back(c, tension.strain_rate * t);
       }
       state = next;
+      if (solidifying)
+      {
+        // The structure keeps solidifying: new solid, coalescence bridges,
+        // films closed by solidification and deformation together.
+        solidifying->advance(solidifying->temperature() + cooling_rate * dt, dt);
+        system.set_solid_state(solidifying->solid_state());
+        shrinkage = solidifying->shrinkage_velocities();
+        for (unsigned c = 0; c < topology.n_channels(); ++c)
+          if (!state.bridged[c] &&
+              (solidifying->bridged()[c] ||
+               channel_geometry(topology, system.solid_state(), system.faces(), state, c).h <= closed * (1 + 1e-9)))
+          {
+            state.bridged[c] = 1;
+            result.closures.emplace_back(c, tension.strain_rate * t);
+          }
+      }
       if (steps.control == StepControl::adaptive)
         dt_next = dt * std::min(2.0, 0.9 / std::sqrt(std::max(error, 1e-4)));
       else
@@ -298,7 +325,7 @@ namespace hottear::micro
       for (unsigned c = 0; c < topology.n_channels() && !result.ended_early; ++c)
         if (!state.bridged[c])
         {
-          const ChannelGeometry g = channel_geometry(topology, solid, system.faces(), state, c);
+          const ChannelGeometry g = channel_geometry(topology, system.solid_state(), system.faces(), state, c);
           const double slip = std::abs(g.relative_displacement.dot(topology.channels[c].tangent));
           if (slip > std::max(g.overlap.L, 0.25 * mechanics.material.mean_grain_diameter))
           {
@@ -326,7 +353,9 @@ namespace hottear::micro
         break;
       }
       result.history.push_back(make_record(
-        topology, solid, system.faces(), mechanics, conditions, state, solution, t, tension.strain_rate, result.n_steps));
+        topology, system.solid_state(), system.faces(), mechanics, conditions, state, solution, t, tension.strain_rate, result.n_steps));
+      if (solidifying)
+        result.history.back().temperature = solidifying->temperature();
       if (on_step)
         on_step(result.history.back());
     }

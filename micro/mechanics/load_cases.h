@@ -1,9 +1,11 @@
 #pragma once
 
 #include <micro/mechanics/network_system.h>
+#include <micro/solidification/rve_solidification.h>
 
 #include <array>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -86,6 +88,10 @@ namespace hottear::micro
     double feeding_rate = 0;
     double backward_error = 0;
     double mass_imbalance = 0, force_imbalance = 0;
+    /** Mean solid fraction of the RVE. */
+    double solid_fraction = 0;
+    /** Temperature of a solidifying RVE, K (NaN at a frozen structure). */
+    double temperature = std::numeric_limits<double>::quiet_NaN();
   };
 
   struct TensionResult
@@ -112,8 +118,12 @@ namespace hottear::micro
   /**
    * Runs the tension test from @p initial (usually reference_state) to the
    * final strain, or until the RVE locks. @p on_step, when set, sees every
-   * record as it is made. Throws MechanicsError (with the step and strain)
-   * when a solve fails.
+   * record as it is made. With @p solidifying the RVE keeps cooling at
+   * @p cooling_rate (K/s) during the load: after every step its triangles
+   * advance, its bridges join the mechanical ones, the faces follow the new
+   * solid and the shrinkage velocities beta v* enter the next solve (the
+   * Heun predictor uses the solid of the step's start). Throws
+   * MechanicsError (with the step and strain) when a solve fails.
    */
   TensionResult
   run_tension_test(const Topology &topology,
@@ -122,7 +132,9 @@ namespace hottear::micro
                    const TensionParameters &tension,
                    const StepParameters &steps,
                    const NetworkState &initial,
-                   const std::function<void(const TensionRecord &)> &on_step = {});
+                   const std::function<void(const TensionRecord &)> &on_step = {},
+                   RveSolidification *solidifying                             = nullptr,
+                   double cooling_rate                                         = 0);
 
   /** The permeability tensor of an RVE with its grains at rest. */
   struct PermeabilityResult

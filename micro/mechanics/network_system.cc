@@ -150,6 +150,16 @@ namespace hottear::micro
     solid_faces_ = solid_faces(topology, solid);
   }
 
+  void
+  NetworkSystem::set_solid_state(const SolidState &new_solid)
+  {
+    if (new_solid.channel_solid_fraction.size() != topo.n_channels() ||
+        new_solid.face_solid_fraction.size() != topo.n_boundary_faces())
+      throw std::invalid_argument("NetworkSystem: the solid state does not belong to this topology");
+    solid        = new_solid;
+    solid_faces_ = solid_faces(topo, solid);
+  }
+
   const SolverStatistics &
   NetworkSystem::solver_statistics() const
   {
@@ -597,7 +607,8 @@ namespace hottear::micro
       const BoundaryFace &face = topo.boundary_faces[f];
       const double g           = solid.face_solid_fraction[f];
       const double h           = half_width(face.height, g);
-      film_conductance[e]      = h * h * h / (3 * parameters.material.viscosity * solid_faces_.boundary_length[f]);
+      const double L_b         = solid_faces_.boundary_length[f];
+      film_conductance[e]      = (h > 0 && L_b > 0) ? h * h * h / (3 * parameters.material.viscosity * L_b) : 0.;
       const double sign        = symmetric ? -1 : 1;
       for (unsigned r = 0; r < 2; ++r)
       {

@@ -225,6 +225,20 @@ namespace hottear::micro
       return topo;
     }
 
+    /** The solid fractions in use. */
+    const SolidState &
+    solid_state() const
+    {
+      return solid;
+    }
+
+    /**
+     * New solid fractions (a solidifying RVE): the faces are recomputed; the
+     * layout is kept (it depends on the bridges, not on the solid).
+     */
+    void
+    set_solid_state(const SolidState &new_solid);
+
     /** The solid faces the elements use (from the solid state). */
     const SolidFaces &
     faces() const

@@ -101,6 +101,14 @@ hottear_expect_summary(small_scheil_permeability "summary.json;solidification.cs
 hottear_expect_summary(small_cooled_tension "summary.json;solidification.csv;history.csv"
   "load_case=tension;final_strain=0.005=1e-12;ended_early=OFF"
   rve ${SCENES}/small.prm --set "Load/Case=tension" --set "Load/Final strain=0.005")
+hottear_expect_summary(small_solidify_during_load "summary.json;solidification.csv;history.csv"
+  "load_case=tension;final_strain=0.01=1e-12;ended_early=OFF"
+  rve ${SCENES}/small.prm --set "Load/Case=tension" --set "Load/Final strain=0.01"
+  --set "Solidification/Solidify during load=true")
+hottear_expect_failure(solidify_during_load_uniform
+  "Solidification/Solidify during load = true needs a cooling model"
+  rve ${SCENES}/small.prm --set "Load/Case=tension" --set "Solidification/Model=uniform"
+  --set "Solidification/Solidify during load=true" --output ${RUNS}/solidify_during_load_uniform)
 hottear_expect_failure(solidify_uniform
   "Load/Case = solidify needs a cooling model"
   rve ${SCENES}/small.prm --set "Load/Case=solidify" --set "Solidification/Model=uniform" --output ${RUNS}/solidify_uniform)

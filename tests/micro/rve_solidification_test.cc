@@ -209,3 +209,40 @@ TEST(RveSolidification, ShrinkageOfSolidifyingFacesIsFedThroughTheBoundary)
   EXPECT_NEAR(supply, demand, 1e-10 * demand) << "solidification shrinkage drawn from the fed side";
   EXPECT_LT(s.mass_imbalance, 1e-10);
 }
+
+TEST(RveSolidification, DeformingWhileSolidifyingConservesMassWithTheShrinkageSource)
+{
+  const Topology topology = random_rve(100);
+  RveSolidification rve(topology, RveSolidificationParameters());
+  CoolingParameters cooling;
+  cooling.target_solid_fraction = 0.9;
+  cool_to_solid_fraction(rve, cooling);
+  const double gs0 = rve.solid_fraction();
+  TensionParameters t;
+  t.final_strain = 0.01;
+  StepParameters steps;
+  // Frozen structure and the same structure solidifying at -1 K/s during the pull.
+  const TensionResult frozen =
+    run_tension_test(topology, rve.solid_state(), MechanicsParameters(), t, steps, reference_state(topology));
+  NetworkState initial = reference_state(topology);
+  initial.bridged      = rve.bridged();
+  const TensionResult cooling_run = run_tension_test(
+    topology, rve.solid_state(), MechanicsParameters(), t, steps, initial, {}, &rve, -1.0);
+  ASSERT_FALSE(cooling_run.ended_early) << cooling_run.end_reason;
+  ASSERT_GT(cooling_run.history.size(), 3u);
+  for (const TensionRecord &r : cooling_run.history)
+  {
+    EXPECT_LT(r.mass_imbalance, 1e-10) << "strain " << r.strain;
+    EXPECT_LT(r.force_imbalance, 1e-10) << "strain " << r.strain;
+  }
+  for (std::size_t k = 1; k < cooling_run.history.size(); ++k)
+  {
+    EXPECT_GE(cooling_run.history[k].solid_fraction, cooling_run.history[k - 1].solid_fraction);
+    EXPECT_LT(cooling_run.history[k].temperature, cooling_run.history[k - 1].temperature);
+  }
+  // 2.5 s of cooling at -1 K/s solidifies further, and the shrinkage draws more liquid in.
+  EXPECT_GT(cooling_run.history.back().solid_fraction, gs0 + 1e-4);
+  EXPECT_NEAR(cooling_run.history.front().temperature - cooling_run.history.back().temperature,
+              t.final_strain / t.strain_rate, 1e-9);
+  EXPECT_GT(cooling_run.history[1].feeding_rate, frozen.history[1].feeding_rate);
+}
