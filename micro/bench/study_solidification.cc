@@ -2,9 +2,9 @@
 // (issue 4, "Measured and reported"; docs/rve-solidification-study.md).
 //
 //   study_solidification [all] [--csv DIR] [--seeds S]
-//   study_solidification path     K, clusters and isolated liquid against gs, 200 grains, seeds 1..S
-//   study_solidification films    Scheil against back-diffusion, seed 1: K and film widths
-//   study_solidification steps    sensitivity to the driver's temperature step, seed 1
+//   study_solidification path     K, clusters and isolated liquid against gs, 200 grains,
+//   seeds 1..S study_solidification films    Scheil against back-diffusion, seed 1: K and film
+//   widths study_solidification steps    sensitivity to the driver's temperature step, seed 1
 //   study_solidification size [--sizes N,N,...] [--size-seeds S,S,...]
 //                                 the same quantities against the number of grains
 //                                 (paths written from gs = 0.97 on)
@@ -47,8 +47,8 @@ namespace
   using namespace hottear::micro;
   using Clock = std::chrono::steady_clock;
 
-  const double nan        = std::numeric_limits<double>::quiet_NaN();
-  const double D_av       = 100e-6;
+  const double nan         = std::numeric_limits<double>::quiet_NaN();
+  const double D_av        = 100e-6;
   const double last_target = 1 - 1e-9; // cool to the eutectic without locating a target in its jump
 
   double
@@ -80,14 +80,15 @@ namespace
   double
   student_t95(const unsigned dof)
   {
-    static const double t[] = { nan,   12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228,
-                                2.201, 2.179,  2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086 };
+    static const double t[] = { nan,   12.706, 4.303, 3.182, 2.776, 2.571, 2.447,
+                                2.365, 2.306,  2.262, 2.228, 2.201, 2.179, 2.160,
+                                2.145, 2.131,  2.120, 2.110, 2.101, 2.093, 2.086 };
     return dof < sizeof(t) / sizeof(t[0]) ? t[dof] : 1.96 + 2.4 / dof;
   }
 
   struct Stats
   {
-    unsigned n = 0;
+    unsigned n  = 0;
     double mean = nan, sd = nan, ci = nan, min = nan, max = nan;
   };
 
@@ -175,15 +176,18 @@ namespace
   struct Record
   {
     double time = 0, T = 0, gs = 0;
-    bool eutectic = false;
+    bool eutectic      = false;
     unsigned n_bridges = 0, n_clusters = 0, n_liquid = 0;
     unsigned bridges_attractive = 0, bridges_repulsive = 0, held = 0;
     double largest = 0, iso_all = 0, iso_top = 0;
-    /** The liquid (channels and boundary films) connects the left and right / bottom and top sides. */
+    /** The liquid (channels and boundary films) connects the left and right / bottom and top sides.
+     */
     bool span_x = true, span_y = true;
-    /** A rigid cluster connects the left and right / bottom and top sides (the tension test locks). */
+    /** A rigid cluster connects the left and right / bottom and top sides (the tension test locks).
+     */
     bool solid_x = false, solid_y = false;
-    /** K with the grains fixed; exactly 0 where the liquid does not span the RVE in that direction. */
+    /** K with the grains fixed; exactly 0 where the liquid does not span the RVE in that direction.
+     */
     double Kxx = nan, Kyy = nan, K_seconds = 0;
   };
 
@@ -194,7 +198,7 @@ namespace
     double max_backward_error = 0, max_mass_imbalance = 0, max_K_mismatch = 0;
     /** Largest |K| returned where the liquid does not span (round-off), relative to K_hex(0.8). */
     double max_K_not_spanning = 0;
-    unsigned n_not_spanning = 0;
+    unsigned n_not_spanning   = 0;
   } counters;
 
   /**
@@ -253,8 +257,12 @@ namespace
     const auto t0 = Clock::now();
     try
     {
-      const PermeabilityResult K =
-        compute_permeability(rve.network(), rve.solid_state(), MechanicsParameters(), 1.0, { { true, true } }, rve.bridged());
+      const PermeabilityResult K = compute_permeability(rve.network(),
+                                                        rve.solid_state(),
+                                                        MechanicsParameters(),
+                                                        1.0,
+                                                        { { true, true } },
+                                                        rve.bridged());
       if (seconds)
         *seconds = seconds_since(t0);
       counters.max_backward_error = std::max(counters.max_backward_error, K.backward_error);
@@ -264,13 +272,14 @@ namespace
       {
         out[d] = K.K(d, d);
         if (spans(rve, d))
-          counters.max_K_mismatch =
-            std::max(counters.max_K_mismatch, std::abs(K.K_from_boundary_flux[d] - K.K(d, d)) / K.K(d, d));
+          counters.max_K_mismatch = std::max(
+              counters.max_K_mismatch, std::abs(K.K_from_boundary_flux[d] - K.K(d, d)) / K.K(d, d));
         else
         {
           ++counters.n_not_spanning;
           counters.max_K_not_spanning =
-            std::max(counters.max_K_not_spanning, std::abs(out[d]) / hexagonal_permeability(hexagonal_spacing(), 0.8));
+              std::max(counters.max_K_not_spanning,
+                       std::abs(out[d]) / hexagonal_permeability(hexagonal_spacing(), 0.8));
           out[d] = 0;
         }
       }
@@ -283,22 +292,24 @@ namespace
       if (counters.permeability_failures++ == 0)
       {
         std::ostringstream m;
-        m << "gs " << rve.solid_fraction() << ", T " << rve.temperature() << " K, " << rve.network().n_grains()
-          << " grains: " << e.what();
+        m << "gs " << rve.solid_fraction() << ", T " << rve.temperature() << " K, "
+          << rve.network().n_grains() << " grains: " << e.what();
         counters.first_failure = m.str();
       }
       return { nan, nan };
     }
   }
 
-  /** Whether one cluster of bridged grains touches both sides of direction 0 (left-right) and 1 (bottom-top). */
+  /** Whether one cluster of bridged grains touches both sides of direction 0 (left-right) and 1
+   * (bottom-top). */
   std::array<bool, 2>
   solid_spans(const Topology &t, const std::vector<char> &bridged)
   {
     std::vector<unsigned> parent(t.n_grains());
     for (unsigned g = 0; g < t.n_grains(); ++g)
       parent[g] = g;
-    const std::function<unsigned(unsigned)> find = [&](unsigned g) {
+    const std::function<unsigned(unsigned)> find = [&](unsigned g)
+    {
       while (parent[g] != g)
         g = parent[g] = parent[parent[g]];
       return g;
@@ -324,14 +335,17 @@ namespace
   {
     std::vector<char> a(topology.n_channels());
     for (unsigned c = 0; c < topology.n_channels(); ++c)
-      a[c] = is_attractive(misorientation(topology.grains[topology.channels[c].grains[0]].orientation,
-                                          topology.grains[topology.channels[c].grains[1]].orientation),
-                           p);
+      a[c] =
+          is_attractive(misorientation(topology.grains[topology.channels[c].grains[0]].orientation,
+                                       topology.grains[topology.channels[c].grains[1]].orientation),
+                        p);
     return a;
   }
 
   Record
-  make_record(const RveSolidification &rve, const SolidificationRecord &r, const std::vector<char> &attractive)
+  make_record(const RveSolidification &rve,
+              const SolidificationRecord &r,
+              const std::vector<char> &attractive)
   {
     Record out;
     out.time       = r.time;
@@ -343,8 +357,8 @@ namespace
     out.n_liquid   = r.percolation.n_liquid_channels;
     out.largest    = r.percolation.largest_cluster_fraction;
     out.iso_all    = r.percolation.isolated_channel_fraction;
-    out.iso_top =
-      percolation_statistics(rve.network(), rve.bridged(), side_bit(Side::top)).isolated_channel_fraction;
+    out.iso_top    = percolation_statistics(rve.network(), rve.bridged(), side_bit(Side::top))
+                      .isolated_channel_fraction;
     out.span_x                   = spans(rve, 0);
     out.span_y                   = spans(rve, 1);
     const std::array<bool, 2> sp = solid_spans(rve.network(), rve.bridged());
@@ -374,7 +388,8 @@ namespace
        std::vector<CoolingResult> *results          = nullptr,
        const std::function<void(double)> &at_target = {})
   {
-    const std::vector<char> attractive = attractive_channels(rve.network(), rve.parameters().coalescence);
+    const std::vector<char> attractive =
+        attractive_channels(rve.network(), rve.parameters().coalescence);
     std::vector<Record> records;
     for (const double target : targets)
     {
@@ -383,16 +398,20 @@ namespace
       cooling.temperature_step      = temperature_step;
       cooling.target_solid_fraction = target;
       bool first                    = true;
-      const CoolingResult r         = cool_to_solid_fraction(rve, cooling, [&](SolidificationRecord &s) {
-        const bool duplicate = first && !records.empty();
-        first                = false;
-        if (duplicate)
-          return;
-        Record rec = make_record(rve, s, attractive);
-        if (!rec.eutectic && rec.gs >= permeability_from)
-          std::tie(rec.Kxx, rec.Kyy) = permeability(rve, &rec.K_seconds);
-        records.push_back(rec);
-      });
+      const CoolingResult r =
+          cool_to_solid_fraction(rve,
+                                 cooling,
+                                 [&](SolidificationRecord &s)
+                                 {
+                                   const bool duplicate = first && !records.empty();
+                                   first                = false;
+                                   if (duplicate)
+                                     return;
+                                   Record rec = make_record(rve, s, attractive);
+                                   if (!rec.eutectic && rec.gs >= permeability_from)
+                                     std::tie(rec.Kxx, rec.Kyy) = permeability(rve, &rec.K_seconds);
+                                   records.push_back(rec);
+                                 });
       if (results)
         results->push_back(r);
       if (rve.eutectic_reached())
@@ -406,7 +425,8 @@ namespace
     return records;
   }
 
-  /** The first gs at which @p fraction reaches 1 % (the library's interpolation), before the eutectic. */
+  /** The first gs at which @p fraction reaches 1 % (the library's interpolation), before the
+   * eutectic. */
   double
   gs_at_one_percent(const std::vector<Record> &records, double Record::*fraction)
   {
@@ -422,7 +442,8 @@ namespace
     return nan;
   }
 
-  /** The solid fraction of the first record (before the eutectic) where the liquid no longer spans along @p d. */
+  /** The solid fraction of the first record (before the eutectic) where the liquid no longer spans
+   * along @p d. */
   double
   gs_no_span(const std::vector<Record> &records, const unsigned d)
   {
@@ -432,7 +453,8 @@ namespace
     return nan;
   }
 
-  /** The solid fraction of the first record (before the eutectic) where a cluster spans along @p d. */
+  /** The solid fraction of the first record (before the eutectic) where a cluster spans along @p d.
+   */
   double
   gs_solid_span(const std::vector<Record> &records, const unsigned d)
   {
@@ -472,9 +494,13 @@ namespace
     return m;
   }
 
-  /** @p field interpolated at @p gs from the pre-eutectic records (log-linear for @p log when both ends > 0). */
+  /** @p field interpolated at @p gs from the pre-eutectic records (log-linear for @p log when both
+   * ends > 0). */
   double
-  interpolate(const std::vector<Record> &records, const double gs, const std::function<double(const Record &)> &field, const bool log)
+  interpolate(const std::vector<Record> &records,
+              const double gs,
+              const std::function<double(const Record &)> &field,
+              const bool log)
   {
     for (std::size_t k = 1; k < records.size(); ++k)
     {
@@ -484,7 +510,7 @@ namespace
       if (a.gs <= gs && gs <= b.gs)
       {
         const double fa = field(a), fb = field(b);
-        const double s  = b.gs > a.gs ? (gs - a.gs) / (b.gs - a.gs) : 1;
+        const double s = b.gs > a.gs ? (gs - a.gs) / (b.gs - a.gs) : 1;
         if (log && fa > 0 && fb > 0)
           return std::exp(std::log(fa) + s * (std::log(fb) - std::log(fa)));
         return fa + s * (fb - fa);
@@ -494,21 +520,26 @@ namespace
   }
 
   void
-  write_records(std::ofstream &out, const std::string &prefix, const std::vector<Record> &records, const double from = 0)
+  write_records(std::ofstream &out,
+                const std::string &prefix,
+                const std::vector<Record> &records,
+                const double from = 0)
   {
     out.precision(10);
     for (const Record &r : records)
       if (r.gs >= from)
-        out << prefix << ',' << r.time << ',' << r.T << ',' << r.gs << ',' << int(r.eutectic) << ',' << r.n_bridges << ','
-          << r.bridges_attractive << ',' << r.bridges_repulsive << ',' << r.held << ',' << r.n_clusters << ','
-          << r.largest << ',' << r.n_liquid << ',' << r.iso_all << ',' << r.iso_top << ',' << int(r.span_x) << ','
-          << int(r.span_y) << ',' << int(r.solid_x) << ',' << int(r.solid_y) << ',' << r.Kxx << ',' << r.Kyy << '\n';
+        out << prefix << ',' << r.time << ',' << r.T << ',' << r.gs << ',' << int(r.eutectic) << ','
+            << r.n_bridges << ',' << r.bridges_attractive << ',' << r.bridges_repulsive << ','
+            << r.held << ',' << r.n_clusters << ',' << r.largest << ',' << r.n_liquid << ','
+            << r.iso_all << ',' << r.iso_top << ',' << int(r.span_x) << ',' << int(r.span_y) << ','
+            << int(r.solid_x) << ',' << int(r.solid_y) << ',' << r.Kxx << ',' << r.Kyy << '\n';
   }
 
-  const char *record_header =
-    "time_s,temperature_K,solid_fraction,eutectic,n_bridges,bridges_attractive,bridges_repulsive,held_films,"
-    "n_clusters,largest_cluster_fraction,n_liquid_channels,isolated_all_sides,isolated_top,spans_x,spans_y,cluster_spans_x,"
-    "cluster_spans_y,K_xx_m2,K_yy_m2";
+  const char *record_header = "time_s,temperature_K,solid_fraction,eutectic,n_bridges,bridges_"
+                              "attractive,bridges_repulsive,held_films,"
+                              "n_clusters,largest_cluster_fraction,n_liquid_channels,isolated_all_"
+                              "sides,isolated_top,spans_x,spans_y,cluster_spans_x,"
+                              "cluster_spans_y,K_xx_m2,K_yy_m2";
 
   struct Options
   {
@@ -536,7 +567,7 @@ namespace
   run_path(const Options &o)
   {
     print_load("path, before");
-    const auto t0 = Clock::now();
+    const auto t0           = Clock::now();
     const unsigned n_grains = 200;
     std::vector<std::vector<Record>> runs;
     std::vector<double> gs_1pct_library;
@@ -565,23 +596,29 @@ namespace
     // Per seed.
     std::ostringstream perc, bridges;
     perc << "### Percolation per seed (200 grains, back-diffusion, 1 K steps)\n\n"
-            "| seed | gs before eutectic (T K) | gs_1pct all sides | gs_1pct top | max isolated all / top | no liquid "
+            "| seed | gs before eutectic (T K) | gs_1pct all sides | gs_1pct top | max isolated "
+            "all / top | no liquid "
             "path x / y at gs | a cluster spans x / y at gs |\n|---|---|---|---|---|---|---|\n";
-    bridges << "### Bridges per seed (attractive / repulsive; held = repulsive films at d/2 waiting for Delta T_b)\n\n"
-               "| seed | channels | attractive | bridges at 0.98 (held) | bridges at 0.995 (held) | bridges before "
-               "eutectic | largest cluster at 0.98 / 0.995 / before eutectic |\n|---|---|---|---|---|---|---|\n";
-    std::vector<double> g1_all, g1_top, gmax, iso_max_all, iso_max_top, nospan_x, nospan_y, solid_x, solid_y, dTb_mean,
-      attractive_share;
-    double dTb_max = 0;
-    const auto first_at = [](const std::vector<Record> &r, const double g) -> const Record * {
+    bridges << "### Bridges per seed (attractive / repulsive; held = repulsive films at d/2 "
+               "waiting for Delta T_b)\n\n"
+               "| seed | channels | attractive | bridges at 0.98 (held) | bridges at 0.995 (held) "
+               "| bridges before "
+               "eutectic | largest cluster at 0.98 / 0.995 / before eutectic "
+               "|\n|---|---|---|---|---|---|---|\n";
+    std::vector<double> g1_all, g1_top, gmax, iso_max_all, iso_max_top, nospan_x, nospan_y, solid_x,
+        solid_y, dTb_mean, attractive_share;
+    double dTb_max      = 0;
+    const auto first_at = [](const std::vector<Record> &r, const double g) -> const Record *
+    {
       for (const Record &x : r)
         if (x.gs >= g && !x.eutectic)
           return &x;
       return nullptr;
     };
-    const auto bridge_text = [](const Record *x) {
-      return x ? std::to_string(x->bridges_attractive) + " / " + std::to_string(x->bridges_repulsive) + " (" +
-                   std::to_string(x->held) + ")"
+    const auto bridge_text = [](const Record *x)
+    {
+      return x ? std::to_string(x->bridges_attractive) + " / " +
+                     std::to_string(x->bridges_repulsive) + " (" + std::to_string(x->held) + ")"
                : std::string("—");
     };
     for (unsigned s = 0; s < runs.size(); ++s)
@@ -591,10 +628,12 @@ namespace
       const auto attractive        = attractive_channels(topology, CoalescenceParameters());
       const unsigned n_attractive  = std::count(attractive.begin(), attractive.end(), 1);
       const Record &last           = last_before_eutectic(r);
-      const double a = gs_at_one_percent(r, &Record::iso_all), t = gs_at_one_percent(r, &Record::iso_top);
-      if (!(std::isnan(a) && std::isnan(gs_1pct_library[s])) && std::abs(a - gs_1pct_library[s]) > 1e-12)
-        std::cout << "(seed " << s + 1 << ": gs_1pct from the records " << a << " differs from the library's "
-                  << gs_1pct_library[s] << ")\n";
+      const double a               = gs_at_one_percent(r, &Record::iso_all),
+                   t               = gs_at_one_percent(r, &Record::iso_top);
+      if (!(std::isnan(a) && std::isnan(gs_1pct_library[s])) &&
+          std::abs(a - gs_1pct_library[s]) > 1e-12)
+        std::cout << "(seed " << s + 1 << ": gs_1pct from the records " << a
+                  << " differs from the library's " << gs_1pct_library[s] << ")\n";
       g1_all.push_back(a);
       g1_top.push_back(t);
       gmax.push_back(last.gs);
@@ -605,34 +644,44 @@ namespace
       solid_x.push_back(gs_solid_span(r, 0));
       solid_y.push_back(gs_solid_span(r, 1));
       const Record *r98 = first_at(r, 0.98), *r995 = first_at(r, 0.995);
-      perc << "| " << s + 1 << " | " << fmt(last.gs) << " (" << fmt(last.T, "%.1f") << ") | " << fmt(a) << " | "
-           << fmt(t) << " | " << fmt(100 * iso_max_all.back(), "%.1f") << " % / " << fmt(100 * iso_max_top.back(), "%.1f")
-           << " % | " << fmt(nospan_x.back()) << " / " << fmt(nospan_y.back()) << " | " << fmt(solid_x.back()) << " / "
-           << fmt(solid_y.back()) << " |\n";
+      perc << "| " << s + 1 << " | " << fmt(last.gs) << " (" << fmt(last.T, "%.1f") << ") | "
+           << fmt(a) << " | " << fmt(t) << " | " << fmt(100 * iso_max_all.back(), "%.1f") << " % / "
+           << fmt(100 * iso_max_top.back(), "%.1f") << " % | " << fmt(nospan_x.back()) << " / "
+           << fmt(nospan_y.back()) << " | " << fmt(solid_x.back()) << " / " << fmt(solid_y.back())
+           << " |\n";
       bridges << "| " << s + 1 << " | " << topology.n_channels() << " | " << n_attractive << " ("
-              << fmt(100. * n_attractive / topology.n_channels(), "%.0f") << " %) | " << bridge_text(r98) << " | "
-              << bridge_text(r995) << " | " << bridge_text(&last) << " | "
-              << fmt(interpolate(r, 0.98, [](const Record &x) { return x.largest; }, false), "%.3f") << " / "
-              << fmt(interpolate(r, 0.995, [](const Record &x) { return x.largest; }, false), "%.3f") << " / "
-              << fmt(last.largest, "%.3f") << " |\n";
+              << fmt(100. * n_attractive / topology.n_channels(), "%.0f") << " %) | "
+              << bridge_text(r98) << " | " << bridge_text(r995) << " | " << bridge_text(&last)
+              << " | "
+              << fmt(interpolate(
+                         r, 0.98, [](const Record &x) { return x.largest; }, false),
+                     "%.3f")
+              << " / "
+              << fmt(interpolate(
+                         r, 0.995, [](const Record &x) { return x.largest; }, false),
+                     "%.3f")
+              << " / " << fmt(last.largest, "%.3f") << " |\n";
       std::vector<double> dTb;
       for (unsigned c = 0; c < topology.n_channels(); ++c)
         if (!attractive[c])
           dTb.push_back(bridging_undercooling(
-            misorientation(topology.grains[topology.channels[c].grains[0]].orientation,
-                           topology.grains[topology.channels[c].grains[1]].orientation),
-            CoalescenceParameters()));
+              misorientation(topology.grains[topology.channels[c].grains[0]].orientation,
+                             topology.grains[topology.channels[c].grains[1]].orientation),
+              CoalescenceParameters()));
       const Stats sd = stats(dTb);
       dTb_mean.push_back(sd.mean);
       dTb_max = std::max(dTb_max, sd.max);
       attractive_share.push_back(double(n_attractive) / topology.n_channels());
     }
     const Stats s_all = stats(g1_all), s_top = stats(g1_top);
-    perc << "| mean ± sd [CI95] | " << pm(stats(gmax)) << " | " << pm(s_all) << " [" << fmt(s_all.ci) << "] | "
-         << pm(s_top) << " [" << fmt(s_top.ci) << "] | " << fmt(100 * stats(iso_max_all).mean, "%.1f") << " % / "
-         << fmt(100 * stats(iso_max_top).mean, "%.1f") << " % | " << pm(stats(nospan_x)) << " / " << pm(stats(nospan_y))
-         << " | " << pm(stats(solid_x)) << " / " << pm(stats(solid_y)) << " |\n";
-    std::cout << perc.str() << "\n" << bridges.str() << "\ngs_1pct isolated reached by " << s_all.n << " (all sides) and "
+    perc << "| mean ± sd [CI95] | " << pm(stats(gmax)) << " | " << pm(s_all) << " ["
+         << fmt(s_all.ci) << "] | " << pm(s_top) << " [" << fmt(s_top.ci) << "] | "
+         << fmt(100 * stats(iso_max_all).mean, "%.1f") << " % / "
+         << fmt(100 * stats(iso_max_top).mean, "%.1f") << " % | " << pm(stats(nospan_x)) << " / "
+         << pm(stats(nospan_y)) << " | " << pm(stats(solid_x)) << " / " << pm(stats(solid_y))
+         << " |\n";
+    std::cout << perc.str() << "\n"
+              << bridges.str() << "\ngs_1pct isolated reached by " << s_all.n << " (all sides) and "
               << s_top.n << " (top) of " << runs.size() << " seeds; attractive channels "
               << pm(stats(attractive_share), "%.3f") << "; Delta T_b of the repulsive ones: mean "
               << pm(stats(dTb_mean), "%.3f") << " K, max " << fmt(dTb_max, "%.3f") << " K\n\n";
@@ -651,7 +700,13 @@ namespace
     {
       st.precision(8);
       st << "solid_fraction,n_seeds";
-      for (const char *q : { "K_xx", "K_yy", "n_clusters", "largest_cluster", "isolated_all", "isolated_top", "bridges" })
+      for (const char *q : { "K_xx",
+                             "K_yy",
+                             "n_clusters",
+                             "largest_cluster",
+                             "isolated_all",
+                             "isolated_top",
+                             "bridges" })
         st << ',' << q << "_mean," << q << "_sd," << q << "_ci95," << q << "_min," << q << "_max";
       st << ",K_kozeny_carman,K_hexagonal\n";
     }
@@ -666,8 +721,10 @@ namespace
     };
     std::cout << "### Against gs (200 grains, seeds 1-" << o.seeds
               << ", back-diffusion; mean ± sd over seeds, 95 % CI half-width in brackets)\n\n"
-                 "| gs | K_xx (m²) | K_yy (m²) | K_KC (m²) | K_hex (m²) | K_xx / K_hex | clusters | largest cluster | "
-                 "isolated, all sides | isolated, top only |\n|---|---|---|---|---|---|---|---|---|---|\n";
+                 "| gs | K_xx (m²) | K_yy (m²) | K_KC (m²) | K_hex (m²) | K_xx / K_hex | clusters "
+                 "| largest cluster | "
+                 "isolated, all sides | isolated, top only "
+                 "|\n|---|---|---|---|---|---|---|---|---|---|\n";
     const double s_hex = hexagonal_spacing();
     for (const double g : grid)
     {
@@ -688,12 +745,15 @@ namespace
         st << ',' << kc << ',' << kh << '\n';
       }
       const long i = std::lround(g * 1e4);
-      if ((i % 200 == 0 && i <= 9400) || i == 9500 || i == 9600 || i == 9700 || i == 9750 || i == 9800 || i == 9850 ||
-          i == 9900 || i == 9925 || i == 9950 || i == 9970 || i == 9980 || i == 9990 || g == grid.back())
-        std::cout << "| " << fmt(g, "%.4f") << " | " << pm(row[0], "%.3g") << " [" << fmt(row[0].ci, "%.2g") << "] | "
-                  << pm(row[1], "%.3g") << " [" << fmt(row[1].ci, "%.2g") << "] | " << fmt(kc, "%.3g") << " | "
-                  << fmt(kh, "%.3g") << " | " << fmt(row[0].mean / kh, "%.2f") << " | " << pm(row[2], "%.1f") << " | "
-                  << pm(row[3], "%.3f") << " | " << pm(row[4], "%.4f") << " | " << pm(row[5], "%.4f") << " |\n";
+      if ((i % 200 == 0 && i <= 9400) || i == 9500 || i == 9600 || i == 9700 || i == 9750 ||
+          i == 9800 || i == 9850 || i == 9900 || i == 9925 || i == 9950 || i == 9970 || i == 9980 ||
+          i == 9990 || g == grid.back())
+        std::cout << "| " << fmt(g, "%.4f") << " | " << pm(row[0], "%.3g") << " ["
+                  << fmt(row[0].ci, "%.2g") << "] | " << pm(row[1], "%.3g") << " ["
+                  << fmt(row[1].ci, "%.2g") << "] | " << fmt(kc, "%.3g") << " | " << fmt(kh, "%.3g")
+                  << " | " << fmt(row[0].mean / kh, "%.2f") << " | " << pm(row[2], "%.1f") << " | "
+                  << pm(row[3], "%.3f") << " | " << pm(row[4], "%.4f") << " | "
+                  << pm(row[5], "%.4f") << " |\n";
     }
     double K_seconds = 0;
     unsigned n_K     = 0;
@@ -720,47 +780,59 @@ namespace
     if (out)
       out << "model,target_solid_fraction,channel,H_um,L_tot_um,g,h_um,bridged,attractive\n";
     const auto attractive = attractive_channels(topology, CoalescenceParameters());
-    std::cout << "### Scheil against back-diffusion, seed 1 (200 grains, " << topology.n_channels()
-              << " channels): film half-widths h = H(1 - sqrt g) of all channels (bridged: h = 0)\n\n"
-                 "| model | gs | T (K) | K_xx (m²) | K_yy (m²) | h P10 / P50 / P90 (µm) | P90 / P10 | CV of h | "
-                 "bridged | corr(H, g) |\n|---|---|---|---|---|---|---|---|---|---|\n";
+    std::cout
+        << "### Scheil against back-diffusion, seed 1 (200 grains, " << topology.n_channels()
+        << " channels): film half-widths h = H(1 - sqrt g) of all channels (bridged: h = 0)\n\n"
+           "| model | gs | T (K) | K_xx (m²) | K_yy (m²) | h P10 / P50 / P90 (µm) | P90 / P10 | CV "
+           "of h | "
+           "bridged | corr(H, g) |\n|---|---|---|---|---|---|---|---|---|---|\n";
     for (const auto model : { SolidificationModel::scheil, SolidificationModel::back_diffusion })
     {
       const char *name = model == SolidificationModel::scheil ? "scheil" : "back-diffusion";
       RveSolidification rve(topology, parameters(model));
-      cool(rve, { 0.90, 0.95, 0.98 }, 2, 1, nullptr, [&](const double target) {
-        const auto [Kxx, Kyy] = permeability(rve);
-        std::vector<double> h, H, g;
-        unsigned n_bridged = 0;
-        for (unsigned c = 0; c < topology.n_channels(); ++c)
-        {
-          const double gc = rve.solid_state().channel_solid_fraction[c];
-          const double Hc = topology.channels[c].height;
-          const double hc = rve.bridged()[c] ? 0. : Hc * (1 - std::sqrt(gc));
-          n_bridged += rve.bridged()[c];
-          h.push_back(hc);
-          H.push_back(Hc);
-          g.push_back(gc);
-          if (out)
-            out << name << ',' << target << ',' << c << ',' << 1e6 * Hc << ',' << 1e6 * topology.channels[c].length
-                << ',' << gc << ',' << 1e6 * hc << ',' << int(rve.bridged()[c]) << ',' << int(attractive[c]) << '\n';
-        }
-        std::vector<double> sorted = h;
-        std::sort(sorted.begin(), sorted.end());
-        const auto pct = [&](const double p) { return sorted[std::min<std::size_t>(sorted.size() - 1, p * sorted.size())]; };
-        const Stats sh = stats(h);
-        // Pearson correlation of H and g.
-        const Stats sH = stats(H), sg = stats(g);
-        double cov     = 0;
-        for (std::size_t k = 0; k < H.size(); ++k)
-          cov += (H[k] - sH.mean) * (g[k] - sg.mean) / (H.size() - 1);
-        const double corr = sg.sd > 0 ? cov / (sH.sd * sg.sd) : nan;
-        std::cout << "| " << name << " | " << fmt(target, "%.2f") << " | " << fmt(rve.temperature(), "%.1f") << " | "
-                  << fmt(Kxx, "%.3g") << " | " << fmt(Kyy, "%.3g") << " | " << fmt(1e6 * pct(0.1), "%.3f") << " / "
-                  << fmt(1e6 * pct(0.5), "%.3f") << " / " << fmt(1e6 * pct(0.9), "%.3f") << " | "
-                  << fmt(pct(0.1) > 0 ? pct(0.9) / pct(0.1) : nan, "%.1f") << " | " << fmt(sh.sd / sh.mean, "%.2f")
-                  << " | " << n_bridged << " | " << fmt(corr, "%.2f") << " |\n";
-      });
+      cool(rve,
+           { 0.90, 0.95, 0.98 },
+           2,
+           1,
+           nullptr,
+           [&](const double target)
+           {
+             const auto [Kxx, Kyy] = permeability(rve);
+             std::vector<double> h, H, g;
+             unsigned n_bridged = 0;
+             for (unsigned c = 0; c < topology.n_channels(); ++c)
+             {
+               const double gc = rve.solid_state().channel_solid_fraction[c];
+               const double Hc = topology.channels[c].height;
+               const double hc = rve.bridged()[c] ? 0. : Hc * (1 - std::sqrt(gc));
+               n_bridged += rve.bridged()[c];
+               h.push_back(hc);
+               H.push_back(Hc);
+               g.push_back(gc);
+               if (out)
+                 out << name << ',' << target << ',' << c << ',' << 1e6 * Hc << ','
+                     << 1e6 * topology.channels[c].length << ',' << gc << ',' << 1e6 * hc << ','
+                     << int(rve.bridged()[c]) << ',' << int(attractive[c]) << '\n';
+             }
+             std::vector<double> sorted = h;
+             std::sort(sorted.begin(), sorted.end());
+             const auto pct = [&](const double p)
+             { return sorted[std::min<std::size_t>(sorted.size() - 1, p * sorted.size())]; };
+             const Stats sh = stats(h);
+             // Pearson correlation of H and g.
+             const Stats sH = stats(H), sg = stats(g);
+             double cov = 0;
+             for (std::size_t k = 0; k < H.size(); ++k)
+               cov += (H[k] - sH.mean) * (g[k] - sg.mean) / (H.size() - 1);
+             const double corr = sg.sd > 0 ? cov / (sH.sd * sg.sd) : nan;
+             std::cout << "| " << name << " | " << fmt(target, "%.2f") << " | "
+                       << fmt(rve.temperature(), "%.1f") << " | " << fmt(Kxx, "%.3g") << " | "
+                       << fmt(Kyy, "%.3g") << " | " << fmt(1e6 * pct(0.1), "%.3f") << " / "
+                       << fmt(1e6 * pct(0.5), "%.3f") << " / " << fmt(1e6 * pct(0.9), "%.3f")
+                       << " | " << fmt(pct(0.1) > 0 ? pct(0.9) / pct(0.1) : nan, "%.1f") << " | "
+                       << fmt(sh.sd / sh.mean, "%.2f") << " | " << n_bridged << " | "
+                       << fmt(corr, "%.2f") << " |\n";
+           });
     }
     print_load("films, after");
   }
@@ -773,10 +845,12 @@ namespace
     const Topology topology = random_rve(200, 1);
     std::ofstream out       = csv_file(o, "study_steps.csv");
     if (out)
-      out << "temperature_step_K,K_xx_090,K_xx_095,K_xx_098,gs_1pct_all,gs_1pct_top,bridges_098,largest_098,gs_before_"
+      out << "temperature_step_K,K_xx_090,K_xx_095,K_xx_098,gs_1pct_all,gs_1pct_top,bridges_098,"
+             "largest_098,gs_before_"
              "eutectic,max_isolated_all,seconds\n";
     std::cout << "### The driver's temperature step (seed 1, 200 grains, back-diffusion)\n\n"
-                 "| step (K) | K_xx at 0.90 | K_xx at 0.95 | K_xx at 0.98 | gs_1pct all / top | bridges at 0.98 | "
+                 "| step (K) | K_xx at 0.90 | K_xx at 0.95 | K_xx at 0.98 | gs_1pct all / top | "
+                 "bridges at 0.98 | "
                  "largest cluster at 0.98 | gs before eutectic | max isolated (all) | s |\n"
                  "|---|---|---|---|---|---|---|---|---|---|\n";
     for (const double step : { 2., 1., 0.5, 0.25 })
@@ -786,16 +860,18 @@ namespace
       const std::vector<Record> r = cool(rve, { 0.90, 0.95, 0.98, last_target }, 2, step);
       const double seconds        = seconds_since(t0);
       const Record *a = at(r, 0.90), *b = at(r, 0.95), *c = at(r, 0.98);
-      const double g_all = gs_at_one_percent(r, &Record::iso_all), g_top = gs_at_one_percent(r, &Record::iso_top);
+      const double g_all = gs_at_one_percent(r, &Record::iso_all),
+                   g_top = gs_at_one_percent(r, &Record::iso_top);
       const Record &last = last_before_eutectic(r);
-      std::cout << "| " << step << " | " << fmt(a->Kxx, "%.4g") << " | " << fmt(b->Kxx, "%.4g") << " | "
-                << fmt(c->Kxx, "%.4g") << " | " << fmt(g_all) << " / " << fmt(g_top) << " | " << c->n_bridges << " | "
-                << fmt(c->largest, "%.3f") << " | " << fmt(last.gs) << " | " << fmt(max_before_eutectic(r, &Record::iso_all), "%.4f")
+      std::cout << "| " << step << " | " << fmt(a->Kxx, "%.4g") << " | " << fmt(b->Kxx, "%.4g")
+                << " | " << fmt(c->Kxx, "%.4g") << " | " << fmt(g_all) << " / " << fmt(g_top)
+                << " | " << c->n_bridges << " | " << fmt(c->largest, "%.3f") << " | "
+                << fmt(last.gs) << " | " << fmt(max_before_eutectic(r, &Record::iso_all), "%.4f")
                 << " | " << fmt(seconds, "%.2f") << " |\n";
       if (out)
-        out << step << ',' << a->Kxx << ',' << b->Kxx << ',' << c->Kxx << ',' << g_all << ',' << g_top << ','
-            << c->n_bridges << ',' << c->largest << ',' << last.gs << ',' << max_before_eutectic(r, &Record::iso_all)
-            << ',' << seconds << '\n';
+        out << step << ',' << a->Kxx << ',' << b->Kxx << ',' << c->Kxx << ',' << g_all << ','
+            << g_top << ',' << c->n_bridges << ',' << c->largest << ',' << last.gs << ','
+            << max_before_eutectic(r, &Record::iso_all) << ',' << seconds << '\n';
     }
     print_load("steps, after");
   }
@@ -805,27 +881,30 @@ namespace
   run_size(const Options &o)
   {
     print_load("size, before");
-    const auto t_start = Clock::now();
-    std::ofstream out  = csv_file(o, "study_size.csv");
-    std::ofstream raw  = csv_file(o, "study_size_paths.csv");
+    const auto t_start                = Clock::now();
+    std::ofstream out                 = csv_file(o, "study_size.csv");
+    std::ofstream raw                 = csv_file(o, "study_size_paths.csv");
     const std::vector<double> targets = { 0.90, 0.95, 0.98, 0.995 };
     if (out)
     {
       out << "n_grains,seed,n_channels";
       for (const double t : targets)
-        out << ",K_xx_" << std::lround(1000 * t) << ",K_yy_" << std::lround(1000 * t) << ",isolated_all_"
-            << std::lround(1000 * t) << ",isolated_top_" << std::lround(1000 * t) << ",largest_" << std::lround(1000 * t)
-            << ",clusters_" << std::lround(1000 * t);
-      out << ",gs_1pct_all,gs_1pct_top,gs_no_liquid_path_x,gs_no_liquid_path_y,gs_cluster_spans_x,gs_cluster_spans_y,"
-             "gs_before_eutectic,largest_before_eutectic,max_isolated_all,max_isolated_top,seconds,K_seconds\n";
+        out << ",K_xx_" << std::lround(1000 * t) << ",K_yy_" << std::lround(1000 * t)
+            << ",isolated_all_" << std::lround(1000 * t) << ",isolated_top_"
+            << std::lround(1000 * t) << ",largest_" << std::lround(1000 * t) << ",clusters_"
+            << std::lround(1000 * t);
+      out << ",gs_1pct_all,gs_1pct_top,gs_no_liquid_path_x,gs_no_liquid_path_y,gs_cluster_spans_x,"
+             "gs_cluster_spans_y,"
+             "gs_before_eutectic,largest_before_eutectic,max_isolated_all,max_isolated_top,seconds,"
+             "K_seconds\n";
     }
     if (raw)
       raw << "n_grains,seed," << record_header << '\n'; // records from gs = 0.97 on
     struct Row
     {
       unsigned n = 0, seeds = 0;
-      std::vector<double> Kxx90, ratio90, Kxx95, Kxx98, Kxx995, g1all, g1top, iso995, largest995, clusters995,
-        nolx, solx, gmax, seconds;
+      std::vector<double> Kxx90, ratio90, Kxx95, Kxx98, Kxx995, g1all, g1top, iso995, largest995,
+          clusters995, nolx, solx, gmax, seconds;
     };
     std::vector<Row> rows;
     for (std::size_t k = 0; k < o.sizes.size(); ++k)
@@ -848,8 +927,10 @@ namespace
         for (const double t : targets)
           a.push_back(at(r, t));
         const Record &last = last_before_eutectic(r);
-        const double g_all = gs_at_one_percent(r, &Record::iso_all), g_top = gs_at_one_percent(r, &Record::iso_top);
-        const auto get     = [&](const std::size_t i, double Record::*f) { return a[i] ? a[i]->*f : nan; };
+        const double g_all = gs_at_one_percent(r, &Record::iso_all),
+                     g_top = gs_at_one_percent(r, &Record::iso_top);
+        const auto get     = [&](const std::size_t i, double Record::*f)
+        { return a[i] ? a[i]->*f : nan; };
         ++row.seeds;
         row.Kxx90.push_back(get(0, &Record::Kxx));
         row.ratio90.push_back(get(0, &Record::Kyy) / get(0, &Record::Kxx));
@@ -870,50 +951,59 @@ namespace
           out.precision(10);
           out << row.n << ',' << seed << ',' << topology.n_channels();
           for (std::size_t i = 0; i < targets.size(); ++i)
-            out << ',' << get(i, &Record::Kxx) << ',' << get(i, &Record::Kyy) << ',' << get(i, &Record::iso_all) << ','
-                << get(i, &Record::iso_top) << ',' << get(i, &Record::largest) << ','
-                << (a[i] ? double(a[i]->n_clusters) : nan);
-          out << ',' << g_all << ',' << g_top << ',' << gs_no_span(r, 0) << ',' << gs_no_span(r, 1) << ','
-              << gs_solid_span(r, 0) << ',' << gs_solid_span(r, 1) << ',' << last.gs << ',' << last.largest << ','
-              << max_before_eutectic(r, &Record::iso_all) << ',' << max_before_eutectic(r, &Record::iso_top) << ','
-              << seconds << ',' << K_seconds << '\n'
+            out << ',' << get(i, &Record::Kxx) << ',' << get(i, &Record::Kyy) << ','
+                << get(i, &Record::iso_all) << ',' << get(i, &Record::iso_top) << ','
+                << get(i, &Record::largest) << ',' << (a[i] ? double(a[i]->n_clusters) : nan);
+          out << ',' << g_all << ',' << g_top << ',' << gs_no_span(r, 0) << ',' << gs_no_span(r, 1)
+              << ',' << gs_solid_span(r, 0) << ',' << gs_solid_span(r, 1) << ',' << last.gs << ','
+              << last.largest << ',' << max_before_eutectic(r, &Record::iso_all) << ','
+              << max_before_eutectic(r, &Record::iso_top) << ',' << seconds << ',' << K_seconds
+              << '\n'
               << std::flush;
         }
         if (raw)
           write_records(raw, std::to_string(row.n) + "," + std::to_string(seed), r, 0.97);
-        std::cerr << "size " << row.n << " seed " << seed << ": " << fmt(seconds, "%.2f") << " s (K "
-                  << fmt(K_seconds, "%.2f") << " s)\n";
+        std::cerr << "size " << row.n << " seed " << seed << ": " << fmt(seconds, "%.2f")
+                  << " s (K " << fmt(K_seconds, "%.2f") << " s)\n";
       }
       rows.push_back(row);
     }
-    const auto ci = [](const Stats &s, const char *f) { return " [" + fmt(s.ci, f) + "]"; };
-    const auto reached = [](const Stats &s, const unsigned seeds) {
-      return s.n < seeds ? " (" + std::to_string(s.n) + " reached)" : std::string();
-    };
-    std::cout << "### RVE size: permeability (back-diffusion, 1 K steps; mean ± sd over seeds, 95 % CI half-width in "
+    const auto ci      = [](const Stats &s, const char *f) { return " [" + fmt(s.ci, f) + "]"; };
+    const auto reached = [](const Stats &s, const unsigned seeds)
+    { return s.n < seeds ? " (" + std::to_string(s.n) + " reached)" : std::string(); };
+    std::cout << "### RVE size: permeability (back-diffusion, 1 K steps; mean ± sd over seeds, 95 "
+                 "% CI half-width in "
                  "brackets)\n\n"
-                 "| grains | seeds | K_xx at 0.90 (m²) | K_yy / K_xx at 0.90 | K_xx at 0.95 (m²) | K_xx at 0.98 (m²) | K_xx "
+                 "| grains | seeds | K_xx at 0.90 (m²) | K_yy / K_xx at 0.90 | K_xx at 0.95 (m²) | "
+                 "K_xx at 0.98 (m²) | K_xx "
                  "at 0.995 (m²) | s / seed |\n|---|---|---|---|---|---|---|---|\n";
     for (const Row &row : rows)
     {
-      const Stats s90 = stats(row.Kxx90), s95 = stats(row.Kxx95), s98 = stats(row.Kxx98), s995 = stats(row.Kxx995);
-      std::cout << "| " << row.n << " | " << row.seeds << " | " << pm(s90, "%.3g") << ci(s90, "%.2g") << " | "
-                << pm(stats(row.ratio90), "%.3f") << " | " << pm(s95, "%.3g") << ci(s95, "%.2g") << " | "
-                << pm(s98, "%.3g") << ci(s98, "%.2g") << " | " << pm(s995, "%.3g") << ci(s995, "%.2g") << " | "
+      const Stats s90 = stats(row.Kxx90), s95 = stats(row.Kxx95), s98 = stats(row.Kxx98),
+                  s995 = stats(row.Kxx995);
+      std::cout << "| " << row.n << " | " << row.seeds << " | " << pm(s90, "%.3g")
+                << ci(s90, "%.2g") << " | " << pm(stats(row.ratio90), "%.3f") << " | "
+                << pm(s95, "%.3g") << ci(s95, "%.2g") << " | " << pm(s98, "%.3g") << ci(s98, "%.2g")
+                << " | " << pm(s995, "%.3g") << ci(s995, "%.2g") << " | "
                 << fmt(median(row.seconds), "%.2f") << " |\n";
     }
     std::cout << "\n### RVE size: percolation\n\n"
-                 "| grains | seeds | gs_1pct all sides | gs_1pct top | isolated at 0.995 (all) | largest cluster at 0.995 "
-                 "| clusters / grain at 0.995 | no liquid path x at gs | a cluster spans x at gs | gs before eutectic "
+                 "| grains | seeds | gs_1pct all sides | gs_1pct top | isolated at 0.995 (all) | "
+                 "largest cluster at 0.995 "
+                 "| clusters / grain at 0.995 | no liquid path x at gs | a cluster spans x at gs | "
+                 "gs before eutectic "
                  "|\n|---|---|---|---|---|---|---|---|---|---|\n";
     for (const Row &row : rows)
     {
-      const Stats g1 = stats(row.g1all), gt = stats(row.g1top), nl = stats(row.nolx), sl = stats(row.solx);
-      std::cout << "| " << row.n << " | " << row.seeds << " | " << pm(g1) << ci(g1, "%.4f") << reached(g1, row.seeds)
-                << " | " << pm(gt) << ci(gt, "%.4f") << reached(gt, row.seeds) << " | " << pm(stats(row.iso995), "%.4f")
-                << " | " << pm(stats(row.largest995), "%.3f") << " | " << pm(stats(row.clusters995), "%.3f") << " | "
-                << pm(nl) << ci(nl, "%.4f") << reached(nl, row.seeds) << " | " << pm(sl) << ci(sl, "%.4f")
-                << reached(sl, row.seeds) << " | " << pm(stats(row.gmax), "%.4f") << " |\n";
+      const Stats g1 = stats(row.g1all), gt = stats(row.g1top), nl = stats(row.nolx),
+                  sl = stats(row.solx);
+      std::cout << "| " << row.n << " | " << row.seeds << " | " << pm(g1) << ci(g1, "%.4f")
+                << reached(g1, row.seeds) << " | " << pm(gt) << ci(gt, "%.4f")
+                << reached(gt, row.seeds) << " | " << pm(stats(row.iso995), "%.4f") << " | "
+                << pm(stats(row.largest995), "%.3f") << " | " << pm(stats(row.clusters995), "%.3f")
+                << " | " << pm(nl) << ci(nl, "%.4f") << reached(nl, row.seeds) << " | " << pm(sl)
+                << ci(sl, "%.4f") << reached(sl, row.seeds) << " | " << pm(stats(row.gmax), "%.4f")
+                << " |\n";
     }
     std::cout << "\nsize part: " << fmt(seconds_since(t_start), "%.1f") << " s wall\n";
     print_load("size, after");
@@ -927,10 +1017,13 @@ namespace
     std::ofstream out = csv_file(o, "study_timing.csv");
     if (out)
       out << "seed,run,wall_s,cpu_s,library_wall_s,steps,final_temperature_K\n";
-    std::cout << "### Timing: 200 grains, back-diffusion, liquidus to gs = 0.98 (RveSolidification constructed + "
-                 "cool_to_solid_fraction with percolation statistics every 1 K step, no permeability)\n\n"
-                 "| seed | triangles | steps | wall median (min–max) (s) | CPU median (s) | T at 0.98 (K) | load before / after |\n"
-                 "|---|---|---|---|---|---|---|\n";
+    std::cout
+        << "### Timing: 200 grains, back-diffusion, liquidus to gs = 0.98 (RveSolidification "
+           "constructed + "
+           "cool_to_solid_fraction with percolation statistics every 1 K step, no permeability)\n\n"
+           "| seed | triangles | steps | wall median (min–max) (s) | CPU median (s) | T at 0.98 "
+           "(K) | load before / after |\n"
+           "|---|---|---|---|---|---|---|\n";
     for (const unsigned seed : { 1u, 2u, 3u })
     {
       const Topology topology = random_rve(200, seed);
@@ -953,16 +1046,18 @@ namespace
         steps = r.history.size() - 1;
         T     = rve.temperature();
         if (out)
-          out << seed << ',' << k << ',' << wall.back() << ',' << cpu.back() << ',' << r.wall_seconds << ',' << steps
-              << ',' << T << '\n';
+          out << seed << ',' << k << ',' << wall.back() << ',' << cpu.back() << ','
+              << r.wall_seconds << ',' << steps << ',' << T << '\n';
       }
       std::ifstream l1("/proc/loadavg");
       std::string load1;
       std::getline(l1, load1);
-      std::cout << "| " << seed << " | " << topology.n_channels() + topology.n_boundary_faces() << " | " << steps
-                << " | " << fmt(median(wall), "%.3f") << " (" << fmt(*std::min_element(wall.begin(), wall.end()), "%.3f")
-                << "–" << fmt(*std::max_element(wall.begin(), wall.end()), "%.3f") << ") | " << fmt(median(cpu), "%.3f")
-                << " | " << fmt(T, "%.1f") << " | " << load0.substr(0, 14) << " / " << load1.substr(0, 14) << " |\n";
+      std::cout << "| " << seed << " | " << topology.n_channels() + topology.n_boundary_faces()
+                << " | " << steps << " | " << fmt(median(wall), "%.3f") << " ("
+                << fmt(*std::min_element(wall.begin(), wall.end()), "%.3f") << "–"
+                << fmt(*std::max_element(wall.begin(), wall.end()), "%.3f") << ") | "
+                << fmt(median(cpu), "%.3f") << " | " << fmt(T, "%.1f") << " | "
+                << load0.substr(0, 14) << " / " << load1.substr(0, 14) << " |\n";
     }
     print_load("timing, after");
   }
@@ -973,7 +1068,8 @@ main(int argc, char **argv)
 {
   Options o;
   std::vector<std::string> parts;
-  const auto list = [](const std::string &s) {
+  const auto list = [](const std::string &s)
+  {
     std::vector<unsigned> v;
     std::stringstream in(s);
     std::string item;
@@ -995,11 +1091,13 @@ main(int argc, char **argv)
       o.sizes = list(next());
     else if (a == "--size-seeds")
       o.size_seeds = list(next());
-    else if (a == "all" || a == "path" || a == "films" || a == "steps" || a == "size" || a == "timing")
+    else if (a == "all" || a == "path" || a == "films" || a == "steps" || a == "size" ||
+             a == "timing")
       parts.push_back(a);
     else
     {
-      std::cerr << "unknown argument " << a << " (see the comment at the top of study_solidification.cc)\n";
+      std::cerr << "unknown argument " << a
+                << " (see the comment at the top of study_solidification.cc)\n";
       return 2;
     }
   }
@@ -1029,10 +1127,13 @@ main(int argc, char **argv)
     return 1;
   }
   std::cout << "\npermeability: " << counters.permeability_failures << " failures"
-            << (counters.permeability_failures ? " (first: " + counters.first_failure + ")" : std::string())
-            << ", " << counters.n_not_spanning << " non-spanning directions set to K = 0 (largest |K| returned there "
-            << counters.max_K_not_spanning << " K_hex(0.8)), max backward error " << counters.max_backward_error << ", max mass imbalance "
-            << counters.max_mass_imbalance << ", max |K from inlet flux - K| / K " << counters.max_K_mismatch
-            << "\ntotal " << fmt(seconds_since(t0), "%.1f") << " s\n";
+            << (counters.permeability_failures ? " (first: " + counters.first_failure + ")"
+                                               : std::string())
+            << ", " << counters.n_not_spanning
+            << " non-spanning directions set to K = 0 (largest |K| returned there "
+            << counters.max_K_not_spanning << " K_hex(0.8)), max backward error "
+            << counters.max_backward_error << ", max mass imbalance " << counters.max_mass_imbalance
+            << ", max |K from inlet flux - K| / K " << counters.max_K_mismatch << "\ntotal "
+            << fmt(seconds_since(t0), "%.1f") << " s\n";
   return 0;
 }
