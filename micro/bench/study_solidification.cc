@@ -584,12 +584,14 @@ namespace
       if (raw)
         write_records(raw, "back-diffusion," + std::to_string(seed), runs.back());
     }
+    std::vector<std::vector<Record>> scheil_runs;
+    for (unsigned seed = 1; seed <= o.seeds; ++seed)
     {
-      const Topology topology = random_rve(n_grains, 1);
+      const Topology topology = random_rve(n_grains, seed);
       RveSolidification rve(topology, parameters(SolidificationModel::scheil));
-      const std::vector<Record> scheil = cool(rve, { last_target }, 0.78);
+      scheil_runs.push_back(cool(rve, { last_target }, 0.78));
       if (raw)
-        write_records(raw, "scheil,1", scheil);
+        write_records(raw, "scheil," + std::to_string(seed), scheil_runs.back());
     }
     const double path_seconds = seconds_since(t0);
 
@@ -708,7 +710,8 @@ namespace
                              "isolated_top",
                              "bridges" })
         st << ',' << q << "_mean," << q << "_sd," << q << "_ci95," << q << "_min," << q << "_max";
-      st << ",K_kozeny_carman,K_hexagonal\n";
+      st << ",K_kozeny_carman,K_hexagonal,K_xx_scheil_mean,K_xx_scheil_sd,K_xx_bd_over_scheil_mean,"
+            "K_xx_bd_over_scheil_sd\n";
     }
     const std::vector<std::pair<const char *, std::function<double(const Record &)>>> fields = {
       { "K_xx", [](const Record &r) { return r.Kxx; } },
@@ -723,8 +726,8 @@ namespace
               << ", back-diffusion; mean ± sd over seeds, 95 % CI half-width in brackets)\n\n"
                  "| gs | K_xx (m²) | K_yy (m²) | K_KC (m²) | K_hex (m²) | K_xx / K_hex | clusters "
                  "| largest cluster | "
-                 "isolated, all sides | isolated, top only "
-                 "|\n|---|---|---|---|---|---|---|---|---|---|\n";
+                 "isolated, all sides | isolated, top only | K_xx back-diffusion / Scheil "
+                 "|\n|---|---|---|---|---|---|---|---|---|---|---|\n";
     const double s_hex = hexagonal_spacing();
     for (const double g : grid)
     {
@@ -737,12 +740,22 @@ namespace
         row.push_back(stats(v));
       }
       const double kc = kozeny_carman(g), kh = hexagonal_permeability(s_hex, g);
+      std::vector<double> k_scheil, ratio;
+      for (std::size_t k = 0; k < scheil_runs.size(); ++k)
+      {
+        const auto Kxx = [](const Record &r) { return r.Kxx; };
+        k_scheil.push_back(interpolate(scheil_runs[k], g, Kxx, true));
+        ratio.push_back(k_scheil.back() > 0 ? interpolate(runs[k], g, Kxx, true) / k_scheil.back()
+                                            : nan);
+      }
+      const Stats s_scheil = stats(k_scheil), s_ratio = stats(ratio);
       if (st)
       {
         st << g << ',' << row[0].n;
         for (const Stats &s : row)
           st << ',' << s.mean << ',' << s.sd << ',' << s.ci << ',' << s.min << ',' << s.max;
-        st << ',' << kc << ',' << kh << '\n';
+        st << ',' << kc << ',' << kh << ',' << s_scheil.mean << ',' << s_scheil.sd << ','
+           << s_ratio.mean << ',' << s_ratio.sd << '\n';
       }
       const long i = std::lround(g * 1e4);
       if ((i % 200 == 0 && i <= 9400) || i == 9500 || i == 9600 || i == 9700 || i == 9750 ||
@@ -753,7 +766,7 @@ namespace
                   << fmt(row[1].ci, "%.2g") << "] | " << fmt(kc, "%.3g") << " | " << fmt(kh, "%.3g")
                   << " | " << fmt(row[0].mean / kh, "%.2f") << " | " << pm(row[2], "%.1f") << " | "
                   << pm(row[3], "%.3f") << " | " << pm(row[4], "%.4f") << " | "
-                  << pm(row[5], "%.4f") << " |\n";
+                  << pm(row[5], "%.4f") << " | " << pm(s_ratio, "%.3f") << " |\n";
     }
     double K_seconds = 0;
     unsigned n_K     = 0;
@@ -764,7 +777,7 @@ namespace
           K_seconds += x.K_seconds;
           ++n_K;
         }
-    std::cout << "\npath part: " << fmt(path_seconds, "%.1f") << " s wall (" << o.seeds + 1
+    std::cout << "\npath part: " << fmt(path_seconds, "%.1f") << " s wall (" << 2 * o.seeds
               << " cooled RVEs to the eutectic, " << n_K << " permeability computations, "
               << fmt(1e3 * K_seconds / std::max(1u, n_K), "%.1f") << " ms each)\n";
     print_load("path, after");

@@ -82,7 +82,7 @@ def permeability(path, stats):
     scheil = seeds_of(path, "scheil")[0]
     m = scheil["solid_fraction"] >= 0.78
     a.loglog(1 - scheil["solid_fraction"][m], scheil["K_xx_m2"][m], color="tab:green", lw=1.2, ls="-.",
-             label="K_xx, Scheil, seed 1 (to the eutectic)")
+             label="K_xx, Scheil, seed 1 (to the eutectic, gs = 0.985)")
     g = 1 - np.logspace(np.log10(0.2), np.log10(4e-4), 400)
     a.loglog(1 - g, hexagonal(g), color="k", lw=1, label="hexagonal closed form, same grain area")
     a.loglog(1 - g, kozeny_carman(g), color="tab:red", lw=1, ls=":", label="Kozeny–Carman, d = D_av, constant 180")
@@ -99,8 +99,11 @@ def permeability(path, stats):
     b.fill_between(gs, (stats["K_xx_mean"] - stats["K_xx_sd"]) / kh, (stats["K_xx_mean"] + stats["K_xx_sd"]) / kh,
                    color="tab:blue", alpha=0.25)
     b.plot(gs, stats["K_yy_mean"] / kh, color="tab:orange", lw=1.5, ls="--", label="K_yy / K_hex (mean)")
-    b.plot(scheil["solid_fraction"][m], scheil["K_xx_m2"][m] / hexagonal(scheil["solid_fraction"][m]),
-           color="tab:green", lw=1.2, ls="-.", label="K_xx / K_hex, Scheil, seed 1")
+    b.plot(gs, stats["K_xx_scheil_mean"] / kh, color="tab:green", lw=1.2, ls="-.",
+           label="K_xx / K_hex, Scheil (mean of the same 8 seeds)")
+    ratio, ratio_sd = stats["K_xx_bd_over_scheil_mean"], stats["K_xx_bd_over_scheil_sd"]
+    b.plot(gs, ratio, color="tab:purple", lw=1.5, label="K_xx back-diffusion / Scheil, same seed (mean ± sd)")
+    b.fill_between(gs, ratio - ratio_sd, ratio + ratio_sd, color="tab:purple", alpha=0.15)
     b.plot(gs, kozeny_carman(gs) / kh, color="tab:red", lw=1, ls=":", label="K_KC / K_hex")
     b.axhline(1, color="k", lw=0.8)
     b.set_xlim(0.8, 1.0)
