@@ -1,5 +1,6 @@
 #include <micro/base/exceptions.h>
 #include <micro/mechanics/load_cases.h>
+#include <micro/tessellation/union_find.h>
 
 #include <algorithm>
 #include <chrono>
@@ -22,6 +23,27 @@ namespace hottear::micro
         rate[c] = 0.5 * (solution.grain_velocity[ch.grains[1]] - solution.grain_velocity[ch.grains[0]]).dot(ch.normal);
       }
       return rate;
+    }
+
+    /** Is some vertex on side @p to reached from side @p from through liquid channels and films? */
+    bool
+    liquid_connects(const Topology &topology, const std::vector<char> &bridged, const Side from, const Side to)
+    {
+      UnionFind sets(topology.n_vertices());
+      for (unsigned c = 0; c < topology.n_channels(); ++c)
+        if (!bridged[c])
+          sets.unite(topology.channels[c].vertices[0], topology.channels[c].vertices[1]);
+      for (const BoundaryFace &f : topology.boundary_faces)
+        if (f.height > 0)
+          sets.unite(f.vertices[0], f.vertices[1]);
+      std::vector<char> reached(topology.n_vertices(), 0);
+      for (unsigned v = 0; v < topology.n_vertices(); ++v)
+        if (topology.vertices[v].sides & side_bit(from))
+          reached[sets.find(v)] = 1;
+      for (unsigned v = 0; v < topology.n_vertices(); ++v)
+        if ((topology.vertices[v].sides & side_bit(to)) && reached[sets.find(v)])
+          return true;
+      return false;
     }
 
     std::string
@@ -401,6 +423,11 @@ namespace hottear::micro
         conditions[outlet].fix_pressure = true;
         conditions[outlet].pressure     = 0;
       }
+      // A box RVE whose liquid no longer connects the inlet to the outlet
+      // side has K = 0 exactly (the solve would return round-off).
+      if (topology.boundary != BoundaryKind::periodic &&
+          !liquid_connects(topology, state.bridged, d == 0 ? Side::left : Side::bottom, d == 0 ? Side::right : Side::top))
+        continue;
       const NetworkSolution s = system.solve(state, conditions);
       Point mean_flux         = Point::Zero();
       for (unsigned c = 0; c < topology.n_channels(); ++c)

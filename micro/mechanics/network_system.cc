@@ -670,8 +670,14 @@ namespace hottear::micro
     Eigen::VectorXd x;
     try
     {
-      solver.factorize(matrix);
-      x = solver.solve(scaled_rhs).cwiseProduct(scale);
+      // Nothing to solve for (every channel bridged, grains fixed): no liquid moves.
+      if (n_rows == 0)
+        x.resize(0);
+      else
+      {
+        solver.factorize(matrix);
+        x = solver.solve(scaled_rhs).cwiseProduct(scale);
+      }
     }
     catch (const SolverError &error)
     {
@@ -773,7 +779,7 @@ namespace hottear::micro
       const unsigned k          = clusters.cluster_of[g];
       solution.grain_velocity[g] = Point(value[n_vertices + 2 * k], value[n_vertices + 2 * k + 1]);
     }
-    solution.backward_error   = solver.statistics().last_backward_error;
+    solution.backward_error   = n_rows == 0 ? 0. : solver.statistics().last_backward_error;
     solution.n_sealed_pockets = n_sealed;
     for (const double p : solution.vertex_pressure)
       if (!std::isfinite(p))

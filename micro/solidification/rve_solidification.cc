@@ -209,7 +209,8 @@ namespace hottear::micro
       }
       record();
     }
-    result.reached = rve.solid_fraction() >= target - 1e-6;
+    // A target beyond the last liquid (the eutectic jump) is not reached.
+    result.reached = std::abs(rve.solid_fraction() - target) <= 1e-6;
     for (std::size_t k = 1; k < result.history.size(); ++k)
     {
       const auto &a = result.history[k - 1], &b = result.history[k];

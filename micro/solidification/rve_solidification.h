@@ -163,7 +163,7 @@ namespace hottear::micro
   struct CoolingResult
   {
     std::vector<SolidificationRecord> history;
-    /** The target was reached (false: the eutectic came first). */
+    /** The target was reached to 1e-6 (false: the eutectic came first and jumped past it). */
     bool reached = false;
     /** Solid fraction at which 1 % of the liquid channels are isolated (NaN if never), interpolated. */
     double gs_1pct_isolated = std::numeric_limits<double>::quiet_NaN();

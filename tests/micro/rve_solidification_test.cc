@@ -246,3 +246,18 @@ TEST(RveSolidification, DeformingWhileSolidifyingConservesMassWithTheShrinkageSo
               t.final_strain / t.strain_rate, 1e-9);
   EXPECT_GT(cooling_run.history[1].feeding_rate, frozen.history[1].feeding_rate);
 }
+
+TEST(RveSolidification, PastTheEutecticNothingFlowsAndTheTargetIsNotReached)
+{
+  const Topology topology = random_rve(60);
+  RveSolidification rve(topology, RveSolidificationParameters());
+  CoolingParameters cooling;
+  cooling.target_solid_fraction = 0.99999; // beyond the last liquid: the eutectic jumps past it
+  const CoolingResult r         = cool_to_solid_fraction(rve, cooling);
+  EXPECT_TRUE(rve.eutectic_reached());
+  EXPECT_FALSE(r.reached);
+  EXPECT_EQ(rve.n_bridges(), topology.n_channels());
+  const PermeabilityResult K = compute_permeability(topology, rve.solid_state(), MechanicsParameters(), 1.0,
+                                                    { { true, true } }, rve.bridged());
+  EXPECT_EQ(K.K.norm(), 0.0) << "no liquid: exactly zero, not round-off";
+}
