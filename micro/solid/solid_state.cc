@@ -46,48 +46,6 @@ namespace hottear::micro
     return solid / topology.box.area();
   }
 
-  std::vector<Point>
-  solid_polygon(const Topology &topology, const SolidState &state, const unsigned grain_index)
-  {
-    assert(state.channel_solid_fraction.size() == topology.n_channels() &&
-           state.face_solid_fraction.size() == topology.n_boundary_faces());
-    const Grain &grain  = topology.grains[grain_index];
-    const std::size_t m = grain.corners.size();
-    std::vector<Point> normals(m);
-    std::vector<double> offsets(m);
-    for (std::size_t k = 0; k < m; ++k)
-    {
-      const Point d    = grain.corners[(k + 1) % m] - grain.corners[k];
-      normals[k]       = Point(d.y(), -d.x()).normalized();
-      const auto &edge = grain.edges[k];
-      const double gk  = edge.is_boundary ? state.face_solid_fraction[edge.index]
-                                          : state.channel_solid_fraction[edge.index];
-      const double H   = normals[k].dot(grain.corners[k] - grain.nucleus);
-      offsets[k]       = std::sqrt(gk) * H;
-    }
-    std::vector<Point> polygon(m);
-    for (std::size_t k = 0; k < m; ++k)
-    {
-      // Corner k joins edge k-1 and edge k: solve n_a.x = o_a, n_b.x = o_b
-      // (x relative to the nucleus).
-      const std::size_t a = (k + m - 1) % m, b = k;
-      const double det = normals[a].x() * normals[b].y() - normals[a].y() * normals[b].x();
-      if (std::abs(det) < 1e-12)
-      {
-        // Straight corner: both offset lines pass through the scaled corner.
-        const double scale = std::abs(offsets[a]) > 0
-                                 ? offsets[a] / normals[a].dot(grain.corners[k] - grain.nucleus)
-                                 : 0;
-        polygon[k]         = grain.nucleus + scale * (grain.corners[k] - grain.nucleus);
-        continue;
-      }
-      const Point x((offsets[a] * normals[b].y() - offsets[b] * normals[a].y()) / det,
-                    (normals[a].x() * offsets[b] - normals[b].x() * offsets[a]) / det);
-      polygon[k] = grain.nucleus + x;
-    }
-    return polygon;
-  }
-
   namespace
   {
     /** A convex polygon whose edge k (from point k to k+1) carries a face label. */
@@ -125,17 +83,19 @@ namespace hottear::micro
       }
       return out;
     }
-  } // namespace
 
-  SolidFaces
-  solid_faces(const Topology &topology, const SolidState &state)
-  {
-    assert(state.channel_solid_fraction.size() == topology.n_channels() &&
-           state.face_solid_fraction.size() == topology.n_boundary_faces());
-    SolidFaces faces;
-    faces.channel.assign(topology.n_channels(), {});
-    faces.boundary_length.assign(topology.n_boundary_faces(), 0);
-    for (unsigned gi = 0; gi < topology.n_grains(); ++gi)
+    /**
+     * The faces of grain @p gi's solid: the cell clipped by the half-planes
+     * at sqrt(g_k) H_k from the nucleus. @p segment[k] is face k (start,
+     * end, counter-clockwise) when @p present[k]; a face whose offset line
+     * lies beyond its neighbours' intersection has vanished.
+     */
+    void
+    solid_segments(const Topology &topology,
+                   const SolidState &state,
+                   const unsigned gi,
+                   std::vector<std::array<Point, 2>> &segment,
+                   std::vector<char> &present)
     {
       const Grain &grain  = topology.grains[gi];
       const std::size_t m = grain.corners.size();
@@ -154,15 +114,32 @@ namespace hottear::micro
         solid = clip(solid, grain.nucleus, n, std::sqrt(g) * H, static_cast<unsigned>(k));
       }
       // Each face k is at most one edge of the convex solid.
-      std::vector<std::array<Point, 2>> segment(m);
-      std::vector<char> present(m, 0);
+      segment.assign(m, { Point::Zero(), Point::Zero() });
+      present.assign(m, 0);
       const std::size_t s = solid.points.size();
       for (std::size_t e = 0; e < s; ++e)
-        if (solid.labels[e] != invalid_index)
-        {
-          segment[solid.labels[e]] = { solid.points[e], solid.points[(e + 1) % s] };
-          present[solid.labels[e]] = 1;
-        }
+      {
+        segment[solid.labels[e]] = { solid.points[e], solid.points[(e + 1) % s] };
+        present[solid.labels[e]] = 1;
+      }
+    }
+  } // namespace
+
+  SolidFaces
+  solid_faces(const Topology &topology, const SolidState &state)
+  {
+    assert(state.channel_solid_fraction.size() == topology.n_channels() &&
+           state.face_solid_fraction.size() == topology.n_boundary_faces());
+    SolidFaces faces;
+    faces.channel.assign(topology.n_channels(), {});
+    faces.boundary_length.assign(topology.n_boundary_faces(), 0);
+    for (unsigned gi = 0; gi < topology.n_grains(); ++gi)
+    {
+      const Grain &grain  = topology.grains[gi];
+      const std::size_t m = grain.corners.size();
+      std::vector<std::array<Point, 2>> segment;
+      std::vector<char> present;
+      solid_segments(topology, state, gi, segment, present);
       for (std::size_t k = 0; k < m; ++k)
       {
         const auto &edge = grain.edges[k];
@@ -195,5 +172,20 @@ namespace hottear::micro
       }
     }
     return faces;
+  }
+
+  std::vector<Point>
+  solid_polygon(const Topology &topology, const SolidState &state, const unsigned grain_index)
+  {
+    assert(state.channel_solid_fraction.size() == topology.n_channels() &&
+           state.face_solid_fraction.size() == topology.n_boundary_faces());
+    std::vector<std::array<Point, 2>> segment;
+    std::vector<char> present;
+    solid_segments(topology, state, grain_index, segment, present);
+    std::vector<Point> polygon;
+    for (std::size_t k = 0; k < segment.size(); ++k)
+      if (present[k])
+        polygon.push_back(segment[k][0]);
+    return polygon;
   }
 } // namespace hottear::micro

@@ -43,7 +43,9 @@ namespace hottear::micro
   /**
    * The solid part of grain @p g: the polygon bounded by its faces offset
    * to distance sqrt(g_k) H_k from the nucleus (counter-clockwise, in the
-   * grain's unwrapped frame). Its face lengths close the solid contour.
+   * grain's unwrapped frame): corner k starts face k, the same clipping
+   * as solid_faces(). Its face lengths close the solid contour; a face that
+   * vanished (strongly non-uniform g) contributes no corner.
    */
   std::vector<Point>
   solid_polygon(const Topology &topology, const SolidState &state, unsigned grain);

@@ -3,6 +3,7 @@
 // Nuclei on regular lattices for the tests.
 
 #include <micro/microstructure/nuclei.h>
+#include <micro/tessellation/tessellation.h>
 
 #include <cmath>
 
@@ -59,6 +60,16 @@ namespace hottear::micro::testing
           nuclei.positions.emplace_back((i + 0.5) * a, (j + 0.5) * a);
     nuclei.orientations = random_orientations(nuclei.n_nuclei(), 1);
     return nuclei;
+  }
+
+  /** A box RVE of @p n random hard-core grains (D_av = 100 um) from @p seed. */
+  inline Topology
+  random_box_rve(const unsigned n, const std::uint64_t seed)
+  {
+    RandomNucleiParameters p;
+    p.n_grains = n;
+    p.seed     = seed;
+    return tessellate(generate_random_nuclei(p), BoundaryKind::box);
   }
 
   /** Runs @p f and returns the message of the exception of type E it throws ("" if none). */

@@ -20,12 +20,9 @@ using hottear::micro::testing::square_lattice;
 namespace
 {
   Topology
-  random_rve(const unsigned n_grains, const std::uint64_t seed = 3)
+  random_rve(const unsigned n, const std::uint64_t seed = 3)
   {
-    RandomNucleiParameters p;
-    p.n_grains = n_grains;
-    p.seed     = seed;
-    return tessellate(generate_random_nuclei(p), BoundaryKind::box);
+    return hottear::micro::testing::random_box_rve(n, seed);
   }
 
   double

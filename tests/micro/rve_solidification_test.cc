@@ -22,10 +22,7 @@ namespace
   Topology
   random_rve(const unsigned n, const std::uint64_t seed = 2)
   {
-    RandomNucleiParameters p;
-    p.n_grains = n;
-    p.seed     = seed;
-    return tessellate(generate_random_nuclei(p), BoundaryKind::box);
+    return hottear::micro::testing::random_box_rve(n, seed);
   }
 
   /** Grains in a row along x, 50 um apart, orientations as given. */
