@@ -86,8 +86,8 @@ namespace
     std::string csv_directory;
     std::vector<unsigned> sizes = { 2000, 20000, 200000 };
     /** Closure fraction of the Heun reference of `steps` (checked against twice it). */
-    double reference_fraction = 0.01;
-    bool million                = true;
+    double reference_fraction     = 0.01;
+    bool million                  = true;
     SolverBackend million_backend = SolverBackend::automatic;
     std::vector<std::string> positional;
   };
@@ -164,7 +164,10 @@ namespace
 
   /** Linear interpolation of the run's sigma_xx at @p strain (constant beyond its ends). */
   double
-  interpolate(const std::vector<TensionRecord> &run, const std::size_t first, const std::size_t last, const double strain)
+  interpolate(const std::vector<TensionRecord> &run,
+              const std::size_t first,
+              const std::size_t last,
+              const double strain)
   {
     if (first == last)
       return run[first].stress_xx;
@@ -180,7 +183,9 @@ namespace
 
   /** The part of two curves compared: up to @p limit and the last strain both recorded. */
   double
-  compared_strain(const std::vector<TensionRecord> &run, const std::vector<TensionRecord> &reference, const double limit)
+  compared_strain(const std::vector<TensionRecord> &run,
+                  const std::vector<TensionRecord> &reference,
+                  const double limit)
   {
     return std::min({ run.back().strain, reference.back().strain, limit }) * (1 + 1e-12);
   }
@@ -193,7 +198,9 @@ namespace
    * of 1e-7 off already costs the whole jump.
    */
   double
-  max_error(const std::vector<TensionRecord> &run, const std::vector<TensionRecord> &reference, const double limit = INFINITY)
+  max_error(const std::vector<TensionRecord> &run,
+            const std::vector<TensionRecord> &reference,
+            const double limit = INFINITY)
   {
     const double last = compared_strain(run, reference, limit);
     double largest = 0, error = 0;
@@ -204,11 +211,12 @@ namespace
         break;
       while (k + 2 < run.size() && run[k + 1].strain < r.strain)
         ++k;
-      largest = std::max(largest, std::abs(r.stress_xx));
+      largest               = std::max(largest, std::abs(r.stress_xx));
       const std::size_t end = std::min(k + 1, run.size() - 1);
-      const double value =
-        r.strain <= run[k].strain ? run[k].stress_xx : interpolate(run, k, end, std::min(r.strain, run[end].strain));
-      error = std::max(error, std::abs(value - r.stress_xx));
+      const double value    = r.strain <= run[k].strain
+                                  ? run[k].stress_xx
+                                  : interpolate(run, k, end, std::min(r.strain, run[end].strain));
+      error                 = std::max(error, std::abs(value - r.stress_xx));
     }
     return error / largest;
   }
@@ -239,11 +247,12 @@ namespace
     {
       if (r.strain > last)
         break;
-      largest       = std::max(largest, std::abs(r.stress_xx));
-      const auto it = branch.find(r.n_bridges);
-      const double value = it == branch.end() ? interpolate(run, 0, run.size() - 1, r.strain)
-                                              : interpolate(run, it->second.first, it->second.second, r.strain);
-      error = std::max(error, std::abs(value - r.stress_xx));
+      largest            = std::max(largest, std::abs(r.stress_xx));
+      const auto it      = branch.find(r.n_bridges);
+      const double value = it == branch.end()
+                               ? interpolate(run, 0, run.size() - 1, r.strain)
+                               : interpolate(run, it->second.first, it->second.second, r.strain);
+      error              = std::max(error, std::abs(value - r.stress_xx));
     }
     return error / largest;
   }
@@ -260,7 +269,8 @@ namespace
   ClosureComparison
   compare_closures(const TensionResult &run, const TensionResult &reference)
   {
-    const double last = std::min(run.history.back().strain, reference.history.back().strain) * (1 + 1e-9);
+    const double last =
+        std::min(run.history.back().strain, reference.history.back().strain) * (1 + 1e-9);
     std::map<unsigned, double> in_run, in_reference;
     for (const auto &[channel, strain] : run.closures)
       if (strain <= last)
@@ -292,14 +302,17 @@ namespace
                  "default steps (closure 0.2, forward Euler), median of "
               << options.repeat << "\n";
     print_load_average();
-    std::cout << "| feeding | wall (s), tessellation + test | tessellation (s) | run_tension_test (s) | steps | "
-                 "rejected | solves | analyses | analysis (s) | factorization (s) | solve (s) | assembly (s) | "
+    std::cout << "| feeding | wall (s), tessellation + test | tessellation (s) | run_tension_test "
+                 "(s) | steps | "
+                 "rejected | solves | analyses | analysis (s) | factorization (s) | solve (s) | "
+                 "assembly (s) | "
                  "end strain | bridges | ended early |\n"
                  "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-    std::ofstream csv = open_csv(options,
-                                 "mechanics_reference.csv",
-                                 "feeding,repeat,wall_s,tessellation_s,test_s,steps,rejected,solves,analyses,"
-                                 "analysis_s,factorization_s,solve_s,assembly_s,end_strain,bridges");
+    std::ofstream csv =
+        open_csv(options,
+                 "mechanics_reference.csv",
+                 "feeding,repeat,wall_s,tessellation_s,test_s,steps,rejected,solves,analyses,"
+                 "analysis_s,factorization_s,solve_s,assembly_s,end_strain,bridges");
     std::string notes;
     for (const bool feeding : { true, false })
     {
@@ -307,12 +320,16 @@ namespace
       TensionResult last;
       for (unsigned r = 0; r < options.repeat; ++r)
       {
-        const auto t0 = Clock::now();
-        const Rve rve = make_rve(200);
-        const auto t1 = Clock::now();
-        TensionResult result = run_tension_test(
-          rve.topology, rve.solid, MechanicsParameters(), tension(feeding), StepParameters(), reference_state(rve.topology));
-        const auto t2 = Clock::now();
+        const auto t0        = Clock::now();
+        const Rve rve        = make_rve(200);
+        const auto t1        = Clock::now();
+        TensionResult result = run_tension_test(rve.topology,
+                                                rve.solid,
+                                                MechanicsParameters(),
+                                                tension(feeding),
+                                                StepParameters(),
+                                                reference_state(rve.topology));
+        const auto t2        = Clock::now();
         wall.push_back(std::chrono::duration<double>(t2 - t0).count());
         tessellation.push_back(std::chrono::duration<double>(t1 - t0).count());
         test.push_back(std::chrono::duration<double>(t2 - t1).count());
@@ -321,14 +338,16 @@ namespace
         solve.push_back(result.solver.solve_seconds);
         assembly.push_back(result.assembly_seconds);
         if (csv)
-          csv << feeding_name(feeding) << "," << r << "," << wall.back() << "," << tessellation.back() << ","
-              << test.back() << "," << result.n_steps << "," << result.n_rejected << "," << result.n_solves << ","
-              << result.solver.n_analyses << "," << analysis.back() << "," << factorization.back() << ","
-              << solve.back() << "," << assembly.back() << "," << end_strain(result) << ","
-              << result.closures.size() << "\n";
+          csv << feeding_name(feeding) << "," << r << "," << wall.back() << ","
+              << tessellation.back() << "," << test.back() << "," << result.n_steps << ","
+              << result.n_rejected << "," << result.n_solves << "," << result.solver.n_analyses
+              << "," << analysis.back() << "," << factorization.back() << "," << solve.back() << ","
+              << assembly.back() << "," << end_strain(result) << "," << result.closures.size()
+              << "\n";
         last = std::move(result);
       }
-      std::printf("| %s | %.3f | %.4f | %.3f | %u | %u | %u | %u | %.4f | %.3f | %.3f | %.3f | %.5f | %zu | %s |\n",
+      std::printf("| %s | %.3f | %.4f | %.3f | %u | %u | %u | %u | %.4f | %.3f | %.3f | %.3f | "
+                  "%.5f | %zu | %s |\n",
                   feeding_name(feeding),
                   median(wall),
                   median(tessellation),
@@ -346,10 +365,12 @@ namespace
                   last.ended_early ? "yes" : "no");
       std::ostringstream note;
       if (last.ended_early)
-        note << "  " << feeding_name(feeding) << " feeding ended early: " << last.end_reason << "\n";
+        note << "  " << feeding_name(feeding) << " feeding ended early: " << last.end_reason
+             << "\n";
       if (feeding)
-        note << "  target <= 0.3 s end to end with ideal feeding: " << (median(wall) <= 0.3 ? "met" : "MISSED") << " ("
-             << median(wall) << " s, backend " << last.solver.backend << ")\n";
+        note << "  target <= 0.3 s end to end with ideal feeding: "
+             << (median(wall) <= 0.3 ? "met" : "MISSED") << " (" << median(wall) << " s, backend "
+             << last.solver.backend << ")\n";
       notes += note.str();
     }
     std::cout << "\n" << notes;
@@ -400,14 +421,24 @@ namespace
 
   /** Runs @p steps up to @p repeat times (once if a run exceeds 20 s); median wall time. */
   TensionResult
-  timed_run(const Rve &rve, const bool feeding, const StepParameters &steps, const unsigned repeat, double &wall, unsigned &n_runs)
+  timed_run(const Rve &rve,
+            const bool feeding,
+            const StepParameters &steps,
+            const unsigned repeat,
+            double &wall,
+            unsigned &n_runs)
   {
     std::vector<double> times;
     TensionResult result;
     for (unsigned r = 0; r < repeat; ++r)
     {
       const auto t0 = Clock::now();
-      result = run_tension_test(rve.topology, rve.solid, MechanicsParameters(), tension(feeding), steps, reference_state(rve.topology));
+      result        = run_tension_test(rve.topology,
+                                rve.solid,
+                                MechanicsParameters(),
+                                tension(feeding),
+                                steps,
+                                reference_state(rve.topology));
       times.push_back(seconds_since(t0));
       if (times.back() > 20)
         break;
@@ -418,28 +449,34 @@ namespace
   }
 
   void
-  write_curve(std::ofstream &csv, const bool feeding, const std::string &run, const TensionResult &r)
+  write_curve(std::ofstream &csv,
+              const bool feeding,
+              const std::string &run,
+              const TensionResult &r)
   {
     if (!csv)
       return;
     for (const TensionRecord &record : r.history)
-      csv << feeding_name(feeding) << "," << run << "," << record.strain << "," << record.stress_xx << ","
-          << record.n_bridges << "\n";
+      csv << feeding_name(feeding) << "," << run << "," << record.strain << "," << record.stress_xx
+          << "," << record.n_bridges << "\n";
   }
 
   void
   run_steps(const Options &options)
   {
-    const Rve rve = make_rve(200);
-    std::ofstream csv = open_csv(options,
-                                 "mechanics_steps.csv",
-                                 "feeding,control,scheme,parameter,steps,rejected,solves,wall_s,repeats,max_error,"
-                                 "branch_error,closure_strain_error,different_bridges,end_strain,end_strain_error,end");
-    std::ofstream curves = open_csv(options, "mechanics_curves.csv", "feeding,run,strain,stress_xx,bridges");
+    const Rve rve     = make_rve(200);
+    std::ofstream csv = open_csv(
+        options,
+        "mechanics_steps.csv",
+        "feeding,control,scheme,parameter,steps,rejected,solves,wall_s,repeats,max_error,"
+        "branch_error,closure_strain_error,different_bridges,end_strain,end_strain_error,end");
+    std::ofstream curves =
+        open_csv(options, "mechanics_curves.csv", "feeding,run,strain,stress_xx,bridges");
     for (const bool feeding : { true, false })
     {
       std::cout << "\n### Work-precision, " << feeding_name(feeding)
-                << " feeding: 200 grains, g = 0.92, to 4 % strain; wall = run_tension_test alone, median of "
+                << " feeding: 200 grains, g = 0.92, to 4 % strain; wall = run_tension_test alone, "
+                   "median of "
                 << options.repeat << " (a run > 20 s once)\n";
       print_load_average();
       // Reference: Heun with a very fine closure bound, checked against twice that bound.
@@ -448,55 +485,59 @@ namespace
       fine.control          = StepControl::closure;
       fine.closure_fraction = options.reference_fraction;
       double wall_reference = 0, wall_check = 0;
-      unsigned runs         = 0;
+      unsigned runs                 = 0;
       const TensionResult reference = timed_run(rve, feeding, fine, 1, wall_reference, runs);
-      StepParameters check   = fine;
-      check.closure_fraction = 2 * options.reference_fraction;
-      const TensionResult coarser = timed_run(rve, feeding, check, 1, wall_check, runs);
-      const double e_reference    = end_strain(reference);
+      StepParameters check          = fine;
+      check.closure_fraction        = 2 * options.reference_fraction;
+      const TensionResult coarser   = timed_run(rve, feeding, check, 1, wall_check, runs);
+      const double e_reference      = end_strain(reference);
       // Without feeding the stress diverges as the RVE approaches locking:
       // the branch error is taken up to 0.9 of the reference's locking strain.
-      const double limit = reference.ended_early ? 0.9 * e_reference : INFINITY;
+      const double limit         = reference.ended_early ? 0.9 * e_reference : INFINITY;
       const ClosureComparison cc = compare_closures(coarser, reference);
-      std::printf("Reference: heun + closure %g: %u steps, %u solves, %.2f s, %zu bridges, end strain %.7f%s. "
-                  "Heun + closure %g against it (%u steps, %.2f s): max error %.2e, branch error %.2e%s, "
-                  "closure strain error %.1e (%u bridges differ), end strain %.7f (difference %.1e).\n\n",
-                  fine.closure_fraction,
-                  reference.n_steps,
-                  reference.n_solves,
-                  wall_reference,
-                  reference.closures.size(),
-                  e_reference,
-                  reference.ended_early ? " (locked)" : "",
-                  check.closure_fraction,
-                  coarser.n_steps,
-                  wall_check,
-                  max_error(coarser.history, reference.history),
-                  branch_error(coarser.history, reference.history, limit),
-                  reference.ended_early ? " (to 0.9 eps_lock)" : "",
-                  cc.strain_error,
-                  cc.n_different,
-                  end_strain(coarser),
-                  std::abs(end_strain(coarser) - e_reference));
+      std::printf(
+          "Reference: heun + closure %g: %u steps, %u solves, %.2f s, %zu bridges, end strain "
+          "%.7f%s. "
+          "Heun + closure %g against it (%u steps, %.2f s): max error %.2e, branch error %.2e%s, "
+          "closure strain error %.1e (%u bridges differ), end strain %.7f (difference %.1e).\n\n",
+          fine.closure_fraction,
+          reference.n_steps,
+          reference.n_solves,
+          wall_reference,
+          reference.closures.size(),
+          e_reference,
+          reference.ended_early ? " (locked)" : "",
+          check.closure_fraction,
+          coarser.n_steps,
+          wall_check,
+          max_error(coarser.history, reference.history),
+          branch_error(coarser.history, reference.history, limit),
+          reference.ended_early ? " (to 0.9 eps_lock)" : "",
+          cc.strain_error,
+          cc.n_different,
+          end_strain(coarser),
+          std::abs(end_strain(coarser) - e_reference));
       {
         std::ostringstream name;
         name << "reference heun closure " << fine.closure_fraction;
         write_curve(curves, feeding, name.str(), reference);
       }
-      std::cout << "| control | scheme | parameter | steps | rejected | solves | wall (s) | runs | max error | "
+      std::cout << "| control | scheme | parameter | steps | rejected | solves | wall (s) | runs | "
+                   "max error | "
                 << (reference.ended_early ? "branch error to 0.9 eps_lock" : "branch error")
                 << " | closure strain error | bridges differing |"
                 << (reference.ended_early ? " locking strain | locking strain error |\n" : "\n")
-                << "|---|---|---|---|---|---|---|---|---|---|---|---|" << (reference.ended_early ? "---|---|\n" : "\n");
+                << "|---|---|---|---|---|---|---|---|---|---|---|---|"
+                << (reference.ended_early ? "---|---|\n" : "\n");
       std::ostringstream notes;
       for (const ControlRun &c : step_controls())
       {
-        double wall = 0;
+        double wall           = 0;
         const TensionResult r = timed_run(rve, feeding, c.steps, options.repeat, wall, runs);
         const double error    = max_error(r.history, reference.history);
         const double branch   = branch_error(r.history, reference.history, limit);
         const ClosureComparison closures = compare_closures(r, reference);
-        const double e        = end_strain(r);
+        const double e                   = end_strain(r);
         std::printf("| %s | %s | %g | %u | %u | %u | %.3f | %u | %.1e | %.1e | %.1e | %u |",
                     c.control.c_str(),
                     c.scheme.c_str(),
@@ -515,14 +556,16 @@ namespace
         std::printf("\n");
         std::fflush(stdout);
         if (csv)
-          csv << feeding_name(feeding) << "," << c.control << "," << c.scheme << "," << c.parameter << "," << r.n_steps
-              << "," << r.n_rejected << "," << r.n_solves << "," << wall << "," << runs << "," << error << "," << branch
-              << "," << closures.strain_error << "," << closures.n_different << "," << e << ","
-              << std::abs(e - e_reference) << "," << end_kind(r) << "\n";
+          csv << feeding_name(feeding) << "," << c.control << "," << c.scheme << "," << c.parameter
+              << "," << r.n_steps << "," << r.n_rejected << "," << r.n_solves << "," << wall << ","
+              << runs << "," << error << "," << branch << "," << closures.strain_error << ","
+              << closures.n_different << "," << e << "," << std::abs(e - e_reference) << ","
+              << end_kind(r) << "\n";
         if (end_kind(r) != end_kind(reference))
-          notes << "  " << c.control << " " << c.scheme << " " << c.parameter << " ended by '" << end_kind(r)
-                << "' (" << r.end_reason << ")\n";
-        if ((c.control == "closure" && c.parameter == 0.2) || (c.control == "adaptive" && c.parameter == 1e-2) ||
+          notes << "  " << c.control << " " << c.scheme << " " << c.parameter << " ended by '"
+                << end_kind(r) << "' (" << r.end_reason << ")\n";
+        if ((c.control == "closure" && c.parameter == 0.2) ||
+            (c.control == "adaptive" && c.parameter == 1e-2) ||
             (c.control == "fixed" && c.parameter == 1e-3))
         {
           std::ostringstream name;
@@ -551,29 +594,33 @@ namespace
   void
   run_constraints(const Options &options)
   {
-    std::cout << "\n### Elimination against penalty: one solve on the reference state, tension conditions "
+    std::cout << "\n### Elimination against penalty: one solve on the reference state, tension "
+                 "conditions "
                  "(P_0 = 0), backend automatic; time per solve = median of "
               << options.repeat << " after a first solve (which includes the analysis)\n";
     print_load_average();
-    std::cout << "| grains | feeding | constraints | backend | unknowns | velocity rel. diff | right reaction rel. diff | "
+    std::cout << "| grains | feeding | constraints | backend | unknowns | velocity rel. diff | "
+                 "right reaction rel. diff | "
                  "backward error | first solve (s) | time per solve (s) |\n"
                  "|---|---|---|---|---|---|---|---|---|---|\n";
-    std::ofstream csv = open_csv(options,
-                                 "mechanics_constraints.csv",
-                                 "grains,feeding,constraints,penalty_factor,backend,unknowns,velocity_difference,"
-                                 "reaction_difference,backward_error,first_solve_s,solve_s");
+    std::ofstream csv =
+        open_csv(options,
+                 "mechanics_constraints.csv",
+                 "grains,feeding,constraints,penalty_factor,backend,unknowns,velocity_difference,"
+                 "reaction_difference,backward_error,first_solve_s,solve_s");
     for (const unsigned n : { 200u, 20000u })
     {
       const Rve rve            = make_rve(n);
       const NetworkState state = reference_state(rve.topology);
       for (const bool feeding : { true, false })
       {
-        const BoundaryConditions conditions = tension_conditions(rve.topology.box, tension(feeding));
+        const BoundaryConditions conditions =
+            tension_conditions(rve.topology.box, tension(feeding));
         NetworkSolution reference;
         for (const double factor : { 0.0, 1e8, 1e10, 1e14 })
         {
           MechanicsParameters p;
-          p.constraints    = factor == 0 ? ConstraintMethod::elimination : ConstraintMethod::penalty;
+          p.constraints = factor == 0 ? ConstraintMethod::elimination : ConstraintMethod::penalty;
           p.penalty_factor = factor;
           NetworkSystem system(rve.topology, rve.solid, p);
           auto t0                  = Clock::now();
@@ -589,9 +636,11 @@ namespace
           if (factor == 0)
             reference = solution;
           const double dv = relative_difference(solution.grain_velocity, reference.grain_velocity);
-          const double right_reference = reference.side_reaction[static_cast<unsigned>(Side::right)];
-          const double dr =
-            std::abs(solution.side_reaction[static_cast<unsigned>(Side::right)] - right_reference) / std::abs(right_reference);
+          const double right_reference =
+              reference.side_reaction[static_cast<unsigned>(Side::right)];
+          const double dr = std::abs(solution.side_reaction[static_cast<unsigned>(Side::right)] -
+                                     right_reference) /
+                            std::abs(right_reference);
           std::ostringstream name;
           if (factor == 0)
             name << "elimination";
@@ -610,9 +659,11 @@ namespace
                       median(times));
           std::fflush(stdout);
           if (csv)
-            csv << n << "," << feeding_name(feeding) << "," << (factor == 0 ? "elimination" : "penalty") << ","
-                << factor << "," << system.solver_statistics().backend << "," << system.n_unknowns() << "," << dv << ","
-                << dr << "," << solution.backward_error << "," << first << "," << median(times) << "\n";
+            csv << n << "," << feeding_name(feeding) << ","
+                << (factor == 0 ? "elimination" : "penalty") << "," << factor << ","
+                << system.solver_statistics().backend << "," << system.n_unknowns() << "," << dv
+                << "," << dr << "," << solution.backward_error << "," << first << ","
+                << median(times) << "\n";
         }
       }
     }
@@ -623,7 +674,10 @@ namespace
   SolverBackend
   parse_backend(const std::string &name)
   {
-    for (const SolverBackend b : { SolverBackend::automatic, SolverBackend::mumps, SolverBackend::klu, SolverBackend::umfpack })
+    for (const SolverBackend b : { SolverBackend::automatic,
+                                   SolverBackend::mumps,
+                                   SolverBackend::klu,
+                                   SolverBackend::umfpack })
       if (to_string(b) == name)
         return b;
     throw std::invalid_argument("unknown backend '" + name + "' (automatic, mumps, klu, umfpack)");
@@ -635,10 +689,13 @@ namespace
    * "RESULT key=value ..." line with medians.
    */
   void
-  run_one_step(const unsigned n, const SolverBackend backend, const MatrixSymmetry symmetry, const unsigned repeat)
+  run_one_step(const unsigned n,
+               const SolverBackend backend,
+               const MatrixSymmetry symmetry,
+               const unsigned repeat)
   {
-    auto t0                  = Clock::now();
-    const Rve rve            = make_rve(n);
+    auto t0                   = Clock::now();
+    const Rve rve             = make_rve(n);
     const double tessellation = seconds_since(t0);
     MechanicsParameters p;
     p.solver.backend  = backend;
@@ -660,7 +717,7 @@ namespace
       const double assembly_before  = system.assembly_seconds();
       const auto phases_before      = system.phase_times();
       t0                            = Clock::now();
-      solution                      = system.solve(state, conditions);
+      system.solve(state, conditions, {}, solution); // into the kept solution, as a time loop does
       wall.push_back(seconds_since(t0));
       const SolverStatistics &after = system.solver_statistics();
       factorization.push_back(after.factorization_seconds - before.factorization_seconds);
@@ -675,27 +732,31 @@ namespace
                   phases.scaling - phases_before.scaling,
                   phases.balances - phases_before.balances);
     }
-    std::printf("RESULT n=%u backend=%s symmetry=%s unknowns=%u nnz=%ld tessellation=%.6g first=%.6g analysis=%.6g "
-                "first_factorization=%.6g wall=%.6g factorization=%.6g solve=%.6g assembly=%.6g analysis_after=%.6g "
-                "analyses=%u repeats=%u backward_error=%.3g rss_mib=%.1f\n",
-                n,
-                system.solver_statistics().backend.c_str(),
-                symmetry == MatrixSymmetry::symmetric_indefinite ? "symmetric" : "unsymmetric",
-                system.n_unknowns(),
-                static_cast<long>(system.scaled_matrix().nonZeros()),
-                tessellation,
-                first,
-                analysis,
-                first_factorization,
-                median(wall),
-                median(factorization),
-                median(solve),
-                median(assembly),
-                median(analysis_after),
-                system.solver_statistics().n_analyses,
-                n_runs,
-                solution.backward_error,
-                peak_rss_mib());
+    std::printf(
+        "RESULT n=%u backend=%s symmetry=%s unknowns=%u nnz=%ld tessellation=%.6g first=%.6g "
+        "analysis=%.6g "
+        "first_factorization=%.6g wall=%.6g factorization=%.6g solve=%.6g assembly=%.6g "
+        "analysis_after=%.6g "
+        "analyses=%u repeats=%u backward_error=%.3g rss_mib=%.1f mumps_factorization_mb=%.0f\n",
+        n,
+        system.solver_statistics().backend.c_str(),
+        symmetry == MatrixSymmetry::symmetric_indefinite ? "symmetric" : "unsymmetric",
+        system.n_unknowns(),
+        static_cast<long>(system.scaled_matrix().nonZeros()),
+        tessellation,
+        first,
+        analysis,
+        first_factorization,
+        median(wall),
+        median(factorization),
+        median(solve),
+        median(assembly),
+        median(analysis_after),
+        system.solver_statistics().n_analyses,
+        n_runs,
+        solution.backward_error,
+        peak_rss_mib(),
+        system.solver_statistics().last_factorization_memory_mib);
     std::fflush(stdout);
   }
 
@@ -707,10 +768,14 @@ namespace
 
   /** Runs `bench_mechanics step ...` in a child process; empty map if it failed. */
   std::map<std::string, std::string>
-  run_child_step(const unsigned n, const std::string &backend, const std::string &symmetry, const unsigned repeat)
+  run_child_step(const unsigned n,
+                 const std::string &backend,
+                 const std::string &symmetry,
+                 const unsigned repeat)
   {
     std::ostringstream command;
-    command << "'" << self_path() << "' step " << n << " " << backend << " " << symmetry << " " << repeat << " 2>&1";
+    command << "'" << self_path() << "' step " << n << " " << backend << " " << symmetry << " "
+            << repeat << " 2>&1";
     std::fflush(stdout);
     FILE *pipe = popen(command.str().c_str(), "r");
     std::map<std::string, std::string> values;
@@ -736,8 +801,8 @@ namespace
     }
     const int status = pclose(pipe);
     if (status != 0)
-      std::cout << "  (child, N = " << n << ", " << backend << ", " << symmetry << " exited with status " << status
-                << ")\n";
+      std::cout << "  (child, N = " << n << ", " << backend << ", " << symmetry
+                << " exited with status " << status << ")\n";
     return values;
   }
 
@@ -753,7 +818,8 @@ namespace
   {
     const double wall          = value(v, "wall");
     const double factorization = value(v, "factorization");
-    std::printf("| %s | %s | %s | %s | %s | %.3f | %.3f | %.3f | %.3f | %.3f | %s | %.0f %% | %.0f | %.1e |\n",
+    std::printf("| %s | %s | %s | %s | %s | %.3f | %.3f | %.3f | %.3f | %.3f | %s | %.0f %% | %.0f "
+                "| %.1e |\n",
                 v.at("n").c_str(),
                 v.at("backend").c_str(),
                 v.at("symmetry").c_str(),
@@ -770,21 +836,24 @@ namespace
                 value(v, "backward_error"));
     std::fflush(stdout);
     if (csv)
-      csv << v.at("n") << "," << v.at("backend") << "," << v.at("symmetry") << "," << v.at("unknowns") << ","
-          << v.at("nnz") << "," << v.at("tessellation") << "," << v.at("first") << "," << v.at("analysis") << ","
-          << v.at("first_factorization") << "," << v.at("factorization") << "," << v.at("solve") << ","
-          << v.at("assembly") << "," << v.at("wall") << "," << v.at("repeats") << "," << v.at("analysis_after") << ","
+      csv << v.at("n") << "," << v.at("backend") << "," << v.at("symmetry") << ","
+          << v.at("unknowns") << "," << v.at("nnz") << "," << v.at("tessellation") << ","
+          << v.at("first") << "," << v.at("analysis") << "," << v.at("first_factorization") << ","
+          << v.at("factorization") << "," << v.at("solve") << "," << v.at("assembly") << ","
+          << v.at("wall") << "," << v.at("repeats") << "," << v.at("analysis_after") << ","
           << v.at("rss_mib") << "," << v.at("backward_error") << "\n";
   }
 
-  const char *step_header =
-    "| grains | backend | symmetry | unknowns | nnz | analysis (s) | factorization (s) | solve (s) | "
-    "assembly + geometry (s) | step (s) | runs | outside factorization | peak RSS (MiB) | backward error |\n"
-    "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  const char *step_header = "| grains | backend | symmetry | unknowns | nnz | analysis (s) | "
+                            "factorization (s) | solve (s) | "
+                            "assembly + geometry (s) | step (s) | runs | outside factorization | "
+                            "peak RSS (MiB) | backward error |\n"
+                            "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
 
-  const char *step_csv_header = "grains,backend,symmetry,unknowns,nnz,tessellation_s,first_solve_s,analysis_s,"
-                                "first_factorization_s,factorization_s,solve_s,assembly_s,step_s,repeats,"
-                                "analysis_per_step_s,peak_rss_mib,backward_error";
+  const char *step_csv_header =
+      "grains,backend,symmetry,unknowns,nnz,tessellation_s,first_solve_s,analysis_s,"
+      "first_factorization_s,factorization_s,solve_s,assembly_s,step_s,repeats,"
+      "analysis_per_step_s,peak_rss_mib,backward_error";
 
   /** Least-squares slope of log(y) against log(x). */
   double
@@ -819,7 +888,8 @@ namespace
     }
     std::cout << step_header;
     print_step_row(v, csv);
-    std::printf("\n  tessellation %.1f s, first solve (with analysis) %.1f s; target peak RSS < 8 GB: %s (%.2f GiB)\n",
+    std::printf("\n  tessellation %.1f s, first solve (with analysis) %.1f s; target peak RSS < 8 "
+                "GB: %s (%.2f GiB)\n",
                 value(v, "tessellation"),
                 value(v, "first"),
                 value(v, "rss_mib") < 8 * 1000 * 1000 * 1000. / (1024 * 1024) ? "met" : "MISSED",
@@ -829,7 +899,8 @@ namespace
   void
   run_scaling(const Options &options)
   {
-    std::cout << "\n### Time per step: one NetworkSystem::solve on the reference state, tension conditions "
+    std::cout << "\n### Time per step: one NetworkSystem::solve on the reference state, tension "
+                 "conditions "
                  "(ideal feeding), after a warm-up solve; median of "
               << options.repeat << "; each configuration in its own process\n";
     print_load_average();
@@ -839,8 +910,9 @@ namespace
     std::map<std::string, std::map<std::string, std::string>> largest;
     for (const unsigned n : options.sizes)
     {
-      std::vector<std::pair<std::string, std::string>> configurations = { { "klu", "symmetric" },
-                                                                           { "mumps", "symmetric" } };
+      std::vector<std::pair<std::string, std::string>> configurations = {
+        { "klu", "symmetric" }, { "mumps", "symmetric" }
+      };
       if (n == 20000)
         configurations.emplace_back("mumps", "unsymmetric");
       for (const auto &[backend, symmetry] : configurations)
@@ -868,12 +940,14 @@ namespace
       if (x.size() < 2)
         continue;
       const std::vector<double> &y = steps[backend];
-      std::printf("  %s: time per step ~ N^%.2f (least squares over N = %g..%g); N^%.2f from the last two sizes\n",
+      std::printf("  %s: time per step ~ N^%.2f (least squares over N = %g..%g); N^%.2f from the "
+                  "last two sizes\n",
                   backend.c_str(),
                   log_log_slope(x, y),
                   x.front(),
                   x.back(),
-                  std::log(y[y.size() - 1] / y[y.size() - 2]) / std::log(x[x.size() - 1] / x[x.size() - 2]));
+                  std::log(y[y.size() - 1] / y[y.size() - 2]) /
+                      std::log(x[x.size() - 1] / x[x.size() - 2]));
       if (y.back() < fastest_step)
       {
         fastest_step = y.back();
@@ -884,12 +958,13 @@ namespace
       return;
     // Estimate the 10^6 run from the largest size measured: tessellation ~ N^1.1,
     // the solver parts with the measured exponent.
-    const auto &v        = largest[fastest];
-    const double n       = value(v, "n");
-    const double ratio   = 1e6 / n;
-    const double slope   = log_log_slope(sizes[fastest], steps[fastest]);
-    const double estimate = value(v, "tessellation") * std::pow(ratio, 1.1) +
-                            (value(v, "first") + 2 * value(v, "wall")) * std::pow(ratio, std::max(slope, 1.0));
+    const auto &v      = largest[fastest];
+    const double n     = value(v, "n");
+    const double ratio = 1e6 / n;
+    const double slope = log_log_slope(sizes[fastest], steps[fastest]);
+    const double estimate =
+        value(v, "tessellation") * std::pow(ratio, 1.1) +
+        (value(v, "first") + 2 * value(v, "wall")) * std::pow(ratio, std::max(slope, 1.0));
     std::printf("  estimated 10^6-grain run with %s: %.0f s\n", fastest.c_str(), estimate);
     if (estimate > 180)
     {
@@ -901,7 +976,8 @@ namespace
 
   // ---------------------------------------------------------------- driver
 
-  /** `all`: each part in a process of its own (MUMPS initializes MPI, and peak RSS is per process). */
+  /** `all`: each part in a process of its own (MUMPS initializes MPI, and peak RSS is per process).
+   */
   int
   run_all(const std::vector<std::string> &forwarded)
   {
@@ -983,8 +1059,9 @@ main(int argc, char **argv)
       run_scaling(options);
     else if (options.mode == "million")
       run_million(options,
-                  to_string(options.million_backend == SolverBackend::automatic ? SolverBackend::mumps
-                                                                                : options.million_backend));
+                  to_string(options.million_backend == SolverBackend::automatic
+                                ? SolverBackend::mumps
+                                : options.million_backend));
     else if (options.mode == "step" && options.positional.size() == 4)
       run_one_step(std::stoul(options.positional[0]),
                    parse_backend(options.positional[1]),
@@ -993,7 +1070,8 @@ main(int argc, char **argv)
                    std::stoul(options.positional[3]));
     else
     {
-      std::cerr << "usage: bench_mechanics [all|reference|steps|constraints|scaling|million] [--repeat R] "
+      std::cerr << "usage: bench_mechanics [all|reference|steps|constraints|scaling|million] "
+                   "[--repeat R] "
                    "[--csv DIR] [--sizes N...] [--no-million] [--backend B] [--reference F]\n"
                    "       bench_mechanics step N BACKEND symmetric|unsymmetric R\n";
       return 2;

@@ -20,14 +20,19 @@ namespace hottear::micro
       for (unsigned c = 0; c < topology.n_channels(); ++c)
       {
         const Channel &ch = topology.channels[c];
-        rate[c] = 0.5 * (solution.grain_velocity[ch.grains[1]] - solution.grain_velocity[ch.grains[0]]).dot(ch.normal);
+        rate[c] =
+            0.5 * (solution.grain_velocity[ch.grains[1]] - solution.grain_velocity[ch.grains[0]])
+                      .dot(ch.normal);
       }
       return rate;
     }
 
     /** Is some vertex on side @p to reached from side @p from through liquid channels and films? */
     bool
-    liquid_connects(const Topology &topology, const std::vector<char> &bridged, const Side from, const Side to)
+    liquid_connects(const Topology &topology,
+                    const std::vector<char> &bridged,
+                    const Side from,
+                    const Side to)
     {
       UnionFind sets(topology.n_vertices());
       for (unsigned c = 0; c < topology.n_channels(); ++c)
@@ -68,11 +73,11 @@ namespace hottear::micro
     {
       const Box &box = topology.box;
       TensionRecord r;
-      r.time      = time;
-      r.strain    = strain_rate * time;
-      r.stress_xx = solution.side_reaction[static_cast<unsigned>(Side::right)] / box.height;
-      r.stress_yy = -solution.side_reaction[static_cast<unsigned>(Side::bottom)] / box.width;
-      r.n_steps   = n_steps;
+      r.time           = time;
+      r.strain         = strain_rate * time;
+      r.stress_xx      = solution.side_reaction[static_cast<unsigned>(Side::right)] / box.height;
+      r.stress_yy      = -solution.side_reaction[static_cast<unsigned>(Side::bottom)] / box.width;
+      r.n_steps        = n_steps;
       r.solid_fraction = micro::solid_fraction(topology, solid);
 
       // External forces on the grains: boundary pressures and the constraint
@@ -83,7 +88,7 @@ namespace hottear::micro
       std::vector<std::array<char, 2>> carries(topology.n_grains(), { 0, 0 });
       for (unsigned f = 0; f < topology.n_boundary_faces(); ++f)
       {
-        const BoundaryFace &face = topology.boundary_faces[f];
+        const BoundaryFace &face  = topology.boundary_faces[f];
         const SideCondition &side = conditions[face.side];
         const double L            = faces.boundary_length[f];
         const unsigned d          = (face.side == Side::left || face.side == Side::right) ? 0 : 1;
@@ -102,11 +107,12 @@ namespace hottear::micro
             force[g][d] += solution.cluster_reaction[k][d] / carriers[k][d];
           }
       for (unsigned g = 0; g < topology.n_grains(); ++g)
-        r.average_stress += force[g] * (topology.grains[g].nucleus + state.displacement[g]).transpose();
+        r.average_stress +=
+            force[g] * (topology.grains[g].nucleus + state.displacement[g]).transpose();
       r.average_stress /= box.area();
       r.stress_xy = 0.5 * (r.average_stress(0, 1) + r.average_stress(1, 0));
 
-      r.n_clusters = clusters.n_clusters();
+      r.n_clusters   = clusters.n_clusters();
       r.min_pressure = std::numeric_limits<double>::infinity();
       r.max_pressure = -std::numeric_limits<double>::infinity();
       for (unsigned v = 0; v < topology.n_vertices(); ++v)
@@ -127,7 +133,8 @@ namespace hottear::micro
         const double h    = solution.channel_half_width[c];
         widest            = std::max(widest, h);
         r.liquid_area += h * (faces.channel[c][0].length() + faces.channel[c][1].length());
-        const double p = 0.5 * (solution.vertex_pressure[ch.vertices[0]] + solution.vertex_pressure[ch.vertices[1]]);
+        const double p = 0.5 * (solution.vertex_pressure[ch.vertices[0]] +
+                                solution.vertex_pressure[ch.vertices[1]]);
         if (p < -mechanics.impregnation_factor / h)
           ++r.n_cavitating;
       }
@@ -188,25 +195,30 @@ namespace hottear::micro
     const double f                      = steps.closure_fraction;
 
     if (solidifying && !(cooling_rate < 0))
-      throw InputError("a tension test that solidifies during the load needs a cooling rate < 0 K/s");
+      throw InputError(
+          "a tension test that solidifies during the load needs a cooling rate < 0 K/s");
     NetworkSystem system(topology, solidifying ? solidifying->solid_state() : solid, mechanics);
     std::vector<double> shrinkage;
     TensionResult result;
-    result.final_state = initial;
+    result.final_state  = initial;
     NetworkState &state = result.final_state;
     double t            = 0;
 
-    const auto finish = [&]() {
-      result.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const auto finish = [&]()
+    {
+      result.wall_seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       result.assembly_seconds = system.assembly_seconds();
       result.solver           = system.solver_statistics();
       return result;
     };
-    const auto solve_at = [&](const NetworkState &s) {
+    // Solutions are solved into (their storage reused: no page faults per step).
+    const auto solve_at = [&](const NetworkState &s, NetworkSolution &into)
+    {
       ++result.n_solves;
       try
       {
-        return system.solve(s, conditions, shrinkage);
+        system.solve(s, conditions, shrinkage, into);
       }
       catch (const MechanicsError &e)
       {
@@ -214,10 +226,10 @@ namespace hottear::micro
       }
     };
 
-    NetworkSolution solution;
+    NetworkSolution solution, second;
     try
     {
-      solution = solve_at(state);
+      solve_at(state, solution);
     }
     catch (const LockedError &e)
     {
@@ -225,8 +237,16 @@ namespace hottear::micro
       result.end_reason  = e.what();
       return finish();
     }
-    result.history.push_back(
-      make_record(topology, system.solid_state(), system.faces(), mechanics, conditions, state, solution, t, tension.strain_rate, 0));
+    result.history.push_back(make_record(topology,
+                                         system.solid_state(),
+                                         system.faces(),
+                                         mechanics,
+                                         conditions,
+                                         state,
+                                         solution,
+                                         t,
+                                         tension.strain_rate,
+                                         0));
     if (solidifying)
       result.history.back().temperature = solidifying->temperature();
     if (on_step)
@@ -244,8 +264,11 @@ namespace hottear::micro
       std::vector<double> rate1 = closure_rates(topology, solution);
       if (solidifying)
         for (unsigned c = 0; c < topology.n_channels(); ++c)
-          rate1[c] -= shrinkage.empty() ? 0. : shrinkage[c] / std::max(solidifying->parameters().alloy.shrinkage, 1e-300);
-      const std::vector<double> &h1   = solution.channel_half_width;
+          rate1[c] -=
+              shrinkage.empty()
+                  ? 0.
+                  : shrinkage[c] / std::max(solidifying->parameters().alloy.shrinkage, 1e-300);
+      const std::vector<double> &h1 = solution.channel_half_width;
 
       // Step length: control, closure guard, events.
       double dt = std::min(dt_next, t_final - t);
@@ -271,10 +294,9 @@ namespace hottear::micro
         NetworkState predictor = state;
         for (unsigned g = 0; g < topology.n_grains(); ++g)
           predictor.displacement[g] += dt * solution.grain_velocity[g];
-        NetworkSolution second;
         try
         {
-          second = solve_at(predictor);
+          solve_at(predictor, second);
         }
         catch (const LockedError &e)
         {
@@ -283,7 +305,8 @@ namespace hottear::micro
           break;
         }
         for (unsigned g = 0; g < topology.n_grains(); ++g)
-          next.displacement[g] += 0.5 * dt * (solution.grain_velocity[g] + second.grain_velocity[g]);
+          next.displacement[g] +=
+              0.5 * dt * (solution.grain_velocity[g] + second.grain_velocity[g]);
         rate2 = closure_rates(topology, second);
         for (unsigned c = 0; c < topology.n_channels(); ++c)
           if (!state.bridged[c])
@@ -298,7 +321,8 @@ namespace hottear::micro
       for (unsigned c = 0; c < topology.n_channels() && accepted; ++c)
         if (!state.bridged[c])
         {
-          const double h = channel_geometry(topology, system.solid_state(), system.faces(), next, c).h;
+          const double h =
+              channel_geometry(topology, system.solid_state(), system.faces(), next, c).h;
           if (h <= 0)
             accepted = false;
           else if (h <= closed * (1 + 1e-9))
@@ -307,10 +331,13 @@ namespace hottear::micro
       if (!accepted)
       {
         ++result.n_rejected;
-        dt_next = steps.control == StepControl::adaptive ? dt * std::max(0.2, 0.9 / std::sqrt(error)) : 0.5 * dt;
+        dt_next = steps.control == StepControl::adaptive
+                      ? dt * std::max(0.2, 0.9 / std::sqrt(error))
+                      : 0.5 * dt;
         if (dt_next < 1e-14 * t_final)
-          throw MechanicsError(at_step(result.n_steps, tension.strain_rate * t) +
-                               "the step length underflowed: films close faster than the step control can follow");
+          throw MechanicsError(
+              at_step(result.n_steps, tension.strain_rate * t) +
+              "the step length underflowed: films close faster than the step control can follow");
         continue;
       }
 
@@ -332,7 +359,8 @@ namespace hottear::micro
         for (unsigned c = 0; c < topology.n_channels(); ++c)
           if (!state.bridged[c] &&
               (solidifying->bridged()[c] ||
-               channel_geometry(topology, system.solid_state(), system.faces(), state, c).h <= closed * (1 + 1e-9)))
+               channel_geometry(topology, system.solid_state(), system.faces(), state, c).h <=
+                   closed * (1 + 1e-9)))
           {
             state.bridged[c] = 1;
             result.closures.emplace_back(c, tension.strain_rate * t);
@@ -347,14 +375,16 @@ namespace hottear::micro
       for (unsigned c = 0; c < topology.n_channels() && !result.ended_early; ++c)
         if (!state.bridged[c])
         {
-          const ChannelGeometry g = channel_geometry(topology, system.solid_state(), system.faces(), state, c);
+          const ChannelGeometry g =
+              channel_geometry(topology, system.solid_state(), system.faces(), state, c);
           const double slip = std::abs(g.relative_displacement.dot(topology.channels[c].tangent));
           if (slip > std::max(g.overlap.L, 0.25 * mechanics.material.mean_grain_diameter))
           {
             std::ostringstream m;
-            m << "grains " << topology.channels[c].grains[0] << " and " << topology.channels[c].grains[1]
-              << " have slid past each other at strain " << tension.strain_rate * t << " (tangential displacement "
-              << slip << " m, face length " << g.overlap.L
+            m << "grains " << topology.channels[c].grains[0] << " and "
+              << topology.channels[c].grains[1] << " have slid past each other at strain "
+              << tension.strain_rate * t << " (tangential displacement " << slip
+              << " m, face length " << g.overlap.L
               << " m, a quarter grain diameter): the neighbours have changed";
             result.ended_early = true;
             result.end_reason  = m.str();
@@ -364,7 +394,7 @@ namespace hottear::micro
         break;
       try
       {
-        solution = solve_at(state);
+        solve_at(state, solution);
       }
       catch (const LockedError &e)
       {
@@ -374,8 +404,16 @@ namespace hottear::micro
         result.end_reason  = m.str();
         break;
       }
-      result.history.push_back(make_record(
-        topology, system.solid_state(), system.faces(), mechanics, conditions, state, solution, t, tension.strain_rate, result.n_steps));
+      result.history.push_back(make_record(topology,
+                                           system.solid_state(),
+                                           system.faces(),
+                                           mechanics,
+                                           conditions,
+                                           state,
+                                           solution,
+                                           t,
+                                           tension.strain_rate,
+                                           result.n_steps));
       if (solidifying)
         result.history.back().temperature = solidifying->temperature();
       if (on_step)
@@ -403,8 +441,8 @@ namespace hottear::micro
         throw std::invalid_argument("compute_permeability: one bridged flag per channel expected");
       state.bridged = bridged;
     }
-    const Box &box           = topology.box;
-    const double mu          = mechanics.material.viscosity;
+    const Box &box  = topology.box;
+    const double mu = mechanics.material.viscosity;
     PermeabilityResult result;
     for (unsigned d = 0; d < 2; ++d)
     {
@@ -417,7 +455,8 @@ namespace hottear::micro
         conditions.pressure_gradient[d] = -pressure_drop / length;
       else
       {
-        const Side inlet = d == 0 ? Side::left : Side::bottom, outlet = d == 0 ? Side::right : Side::top;
+        const Side inlet                = d == 0 ? Side::left : Side::bottom,
+                   outlet               = d == 0 ? Side::right : Side::top;
         conditions[inlet].fix_pressure  = true;
         conditions[inlet].pressure      = pressure_drop;
         conditions[outlet].fix_pressure = true;
@@ -426,7 +465,10 @@ namespace hottear::micro
       // A box RVE whose liquid no longer connects the inlet to the outlet
       // side has K = 0 exactly (the solve would return round-off).
       if (topology.boundary != BoundaryKind::periodic &&
-          !liquid_connects(topology, state.bridged, d == 0 ? Side::left : Side::bottom, d == 0 ? Side::right : Side::top))
+          !liquid_connects(topology,
+                           state.bridged,
+                           d == 0 ? Side::left : Side::bottom,
+                           d == 0 ? Side::right : Side::top))
         continue;
       const NetworkSolution s = system.solve(state, conditions);
       Point mean_flux         = Point::Zero();
@@ -439,8 +481,8 @@ namespace hottear::micro
       for (unsigned f = 0; f < topology.n_boundary_faces(); ++f)
       {
         const BoundaryFace &face = topology.boundary_faces[f];
-        mean_flux += s.face_flux[f] *
-                     (topology.vertices[face.vertices[1]].position - topology.vertices[face.vertices[0]].position);
+        mean_flux += s.face_flux[f] * (topology.vertices[face.vertices[1]].position -
+                                       topology.vertices[face.vertices[0]].position);
       }
       mean_flux /= box.area();
       result.K.col(d) = mu * mean_flux * length / pressure_drop;
@@ -450,7 +492,7 @@ namespace hottear::micro
         for (unsigned v = 0; v < topology.n_vertices(); ++v)
           if (topology.vertices[v].sides & side_bit(d == 0 ? Side::left : Side::bottom))
             inflow += s.vertex_supply[v];
-        const double width            = d == 0 ? box.height : box.width;
+        const double width             = d == 0 ? box.height : box.width;
         result.K_from_boundary_flux[d] = mu * inflow * length / (pressure_drop * width);
       }
       result.mass_imbalance   = std::max(result.mass_imbalance, s.mass_imbalance);

@@ -52,7 +52,9 @@ namespace hottear::micro
      * structure (two 2x2 rotations): about 100 flops instead of 864.
      */
     void
-    rotate_to_global(const Channel &c, const Eigen::Matrix<double, 6, 6> &E, Eigen::Matrix<double, 6, 6> &K)
+    rotate_to_global(const Channel &c,
+                     const Eigen::Matrix<double, 6, 6> &E,
+                     Eigen::Matrix<double, 6, 6> &K)
     {
       const double nx = c.normal.x(), ny = c.normal.y(), tx = c.tangent.x(), ty = c.tangent.y();
       // M = E T: global columns from the local ones.
@@ -102,11 +104,13 @@ namespace hottear::micro
     const Channel &c = topology.channels[channel];
     const double g   = solid.channel_solid_fraction[channel];
     ChannelGeometry geometry;
-    geometry.relative_displacement =
-      state.displacement[c.grains[1]] - state.displacement[c.grains[0]] + state.displacement_gradient * c.offset;
-    geometry.h = half_width(c.height, g) + 0.5 * geometry.relative_displacement.dot(c.normal);
-    geometry.overlap = channel_overlap(
-      faces.channel[channel][0], faces.channel[channel][1], geometry.relative_displacement.dot(c.tangent));
+    geometry.relative_displacement = state.displacement[c.grains[1]] -
+                                     state.displacement[c.grains[0]] +
+                                     state.displacement_gradient * c.offset;
+    geometry.h       = half_width(c.height, g) + 0.5 * geometry.relative_displacement.dot(c.normal);
+    geometry.overlap = channel_overlap(faces.channel[channel][0],
+                                       faces.channel[channel][1],
+                                       geometry.relative_displacement.dot(c.tangent));
     // Both faces vanished (strongly non-uniform g): the minimum overlap of
     // the L_c -> 0 rule is taken from the edge instead.
     if (geometry.overlap.L <= 0)
@@ -142,12 +146,15 @@ namespace hottear::micro
   NetworkSystem::NetworkSystem(const Topology &topology,
                                const SolidState &solid,
                                const MechanicsParameters &parameters)
-    : topo(topology), solid(solid), parameters(parameters), solver(parameters.solver)
+      : topo(topology), solid(solid), parameters(parameters), solver(parameters.solver)
   {
     if (solid.channel_solid_fraction.size() != topology.n_channels() ||
         solid.face_solid_fraction.size() != topology.n_boundary_faces())
-      throw std::invalid_argument("NetworkSystem: the solid state does not belong to this topology");
+      throw std::invalid_argument(
+          "NetworkSystem: the solid state does not belong to this topology");
     solid_faces_ = solid_faces(topology, solid);
+    // Start the backend (MPI for MUMPS) before any large buffer is written.
+    solver.prepare(topology.n_vertices() + 2 * topology.n_grains());
   }
 
   void
@@ -155,7 +162,8 @@ namespace hottear::micro
   {
     if (new_solid.channel_solid_fraction.size() != topo.n_channels() ||
         new_solid.face_solid_fraction.size() != topo.n_boundary_faces())
-      throw std::invalid_argument("NetworkSystem: the solid state does not belong to this topology");
+      throw std::invalid_argument(
+          "NetworkSystem: the solid state does not belong to this topology");
     solid        = new_solid;
     solid_faces_ = solid_faces(topo, solid);
   }
@@ -172,12 +180,13 @@ namespace hottear::micro
     const unsigned n_vertices = topo.n_vertices();
     const bool periodic       = topo.boundary == BoundaryKind::periodic;
     if (periodic && !conditions.fix_all_grains)
-      throw MechanicsError("moving grains in a periodic RVE need a macroscopic strain rate, which is not "
-                           "implemented yet: periodic RVEs support fixed grains (permeability) only");
+      throw MechanicsError(
+          "moving grains in a periodic RVE need a macroscopic strain rate, which is not "
+          "implemented yet: periodic RVEs support fixed grains (permeability) only");
 
-    clusters          = find_clusters(topo, state);
-    bridged_in_layout = state.bridged;
-    layout_fix_all_grains = conditions.fix_all_grains;
+    clusters                  = find_clusters(topo, state);
+    bridged_in_layout         = state.bridged;
+    layout_fix_all_grains     = conditions.fix_all_grains;
     const unsigned n_clusters = clusters.n_clusters();
     const unsigned n_extended = n_vertices + 2 * n_clusters;
 
@@ -200,7 +209,8 @@ namespace hottear::micro
       {
         const BoundaryFace &face = topo.boundary_faces[f];
         if ((conditions.fix_all_grains || conditions[face.side].fix_velocity) &&
-            half_width(face.height, solid.face_solid_fraction[f]) > 0 && solid_faces_.boundary_length[f] > 0)
+            half_width(face.height, solid.face_solid_fraction[f]) > 0 &&
+            solid_faces_.boundary_length[f] > 0)
         {
           boundary_films.push_back(f);
           for (const unsigned v : face.vertices)
@@ -215,14 +225,15 @@ namespace hottear::micro
     if (!periodic)
       for (unsigned v = 0; v < n_vertices; ++v)
         for (const Side s : all_sides)
-          if ((topo.vertices[v].sides & side_bit(s)) && conditions[s].fix_pressure && is_liquid_vertex[v])
+          if ((topo.vertices[v].sides & side_bit(s)) && conditions[s].fix_pressure &&
+              is_liquid_vertex[v])
           {
             if (is_imposed[v] && imposed_value[v] != conditions[s].pressure)
             {
               std::ostringstream m;
               m << "vertex " << v << " lies on two sides with different imposed pressures ("
-                << imposed_value[v] << " Pa and " << conditions[s].pressure << " Pa on the " << side_name(s)
-                << " side)";
+                << imposed_value[v] << " Pa and " << conditions[s].pressure << " Pa on the "
+                << side_name(s) << " side)";
               throw InputError(m.str());
             }
             is_imposed[v]    = 1;
@@ -241,10 +252,13 @@ namespace hottear::micro
         if (is_imposed[u] && imposed_value[u] != side.velocity)
         {
           std::ostringstream m;
-          const Side first = static_cast<Side>(std::min<int>(imposing_side[u], static_cast<int>(f.side)));
-          const Side second = static_cast<Side>(std::max<int>(imposing_side[u], static_cast<int>(f.side)));
-          m << "the RVE has locked: " << grain_label(clusters, k) << " spans the " << side_name(first)
-            << " and " << side_name(second) << " sides, which impose different velocities";
+          const Side first =
+              static_cast<Side>(std::min<int>(imposing_side[u], static_cast<int>(f.side)));
+          const Side second =
+              static_cast<Side>(std::max<int>(imposing_side[u], static_cast<int>(f.side)));
+          m << "the RVE has locked: " << grain_label(clusters, k) << " spans the "
+            << side_name(first) << " and " << side_name(second)
+            << " sides, which impose different velocities";
           throw LockedError(m.str());
         }
         is_imposed[u]    = 1;
@@ -332,19 +346,18 @@ namespace hottear::micro
     // elements each row belongs to (no triplet list: at 10^6 grains that
     // would be 1.7 GB). Symmetric, so the column lists are the row lists.
     element_unknowns.resize(liquid_channels.size());
-    element_matrix.resize(liquid_channels.size());
-    element_offset.resize(liquid_channels.size());
     auto &extended = element_unknowns;
     for (std::size_t e = 0; e < liquid_channels.size(); ++e)
     {
-      const Channel &c = topo.channels[liquid_channels[e]];
+      const Channel &c  = topo.channels[liquid_channels[e]];
       const unsigned ka = clusters.cluster_of[c.grains[0]], kb = clusters.cluster_of[c.grains[1]];
-      extended[e] = { c.vertices[0], c.vertices[1], n_vertices + 2 * ka, n_vertices + 2 * ka + 1,
-                      n_vertices + 2 * kb, n_vertices + 2 * kb + 1 };
+      extended[e] = { c.vertices[0],           c.vertices[1],       n_vertices + 2 * ka,
+                      n_vertices + 2 * ka + 1, n_vertices + 2 * kb, n_vertices + 2 * kb + 1 };
     }
     // Cliques: element e (channel) or n_elements + f (boundary film), as lists of rows.
     const std::size_t n_elements = liquid_channels.size();
-    const auto clique           = [&](const std::size_t e, std::array<int, 6> &rows) {
+    const auto clique            = [&](const std::size_t e, std::array<int, 6> &rows)
+    {
       unsigned n = 0;
       if (e < n_elements)
         for (const unsigned u : extended[e])
@@ -372,7 +385,8 @@ namespace hottear::micro
       {
         const unsigned n = clique(e, rows);
         for (unsigned k = 0; k < n; ++k)
-          if (rows[k] >= 0 && std::find(rows.begin(), rows.begin() + k, rows[k]) == rows.begin() + k)
+          if (rows[k] >= 0 &&
+              std::find(rows.begin(), rows.begin() + k, rows[k]) == rows.begin() + k)
             member[fill[rows[k]]++] = static_cast<unsigned>(e);
       }
     }
@@ -397,10 +411,11 @@ namespace hottear::micro
     std::vector<unsigned>().swap(member);
     std::vector<double> zeros(inner.size(), 0.);
     matrix = Eigen::Map<const Eigen::SparseMatrix<double>>(
-      n_rows, n_rows, static_cast<int>(inner.size()), outer.data(), inner.data(), zeros.data());
+        n_rows, n_rows, static_cast<int>(inner.size()), outer.data(), inner.data(), zeros.data());
     matrix.makeCompressed();
 
-    const auto slot = [&](const int r, const int q) -> int {
+    const auto slot = [&](const int r, const int q) -> int
+    {
       const int *inner = matrix.innerIndexPtr();
       const int begin = matrix.outerIndexPtr()[q], end = matrix.outerIndexPtr()[q + 1];
       return static_cast<int>(std::lower_bound(inner + begin, inner + end, r) - inner);
@@ -418,8 +433,8 @@ namespace hottear::micro
       for (unsigned r = 0; r < 2; ++r)
         for (unsigned q = 0; q < 2; ++q)
         {
-          const int R = row_of[topo.boundary_faces[boundary_films[e]].vertices[r]];
-          const int Q = row_of[topo.boundary_faces[boundary_films[e]].vertices[q]];
+          const int R              = row_of[topo.boundary_faces[boundary_films[e]].vertices[r]];
+          const int Q              = row_of[topo.boundary_faces[boundary_films[e]].vertices[q]];
           film_slots[e][2 * r + q] = (R >= 0 && Q >= 0) ? slot(R, Q) : -1;
         }
     diagonal_slot.resize(n_rows);
@@ -427,19 +442,72 @@ namespace hottear::micro
       diagonal_slot[r] = slot(static_cast<int>(r), static_cast<int>(r));
   }
 
+  double
+  NetworkSystem::element(const NetworkState &state,
+                         const BoundaryConditions &conditions,
+                         const std::vector<double> &shrinkage_velocity,
+                         const std::size_t e,
+                         Eigen::Matrix<double, 6, 6> &K,
+                         Eigen::Matrix<double, 6, 1> &offset) const
+  {
+    const unsigned c_index         = liquid_channels[e];
+    const Channel &c               = topo.channels[c_index];
+    const ChannelGeometry geometry = channel_geometry(topo, solid, solid_faces_, state, c_index);
+    if (!(geometry.h > 0))
+    {
+      std::ostringstream m;
+      m << "channel " << c_index << " between grains " << c.grains[0] << " and " << c.grains[1]
+        << " has closed through (half-width " << geometry.h << " m): the grains interpenetrate";
+      throw MechanicsError(m.str());
+    }
+    const ChannelCoefficients coefficients =
+        channel_coefficients(geometry.h, geometry.overlap, parameters.material);
+    const Eigen::Matrix<double, 6, 6> E =
+        channel_matrix(geometry.h, geometry.overlap, coefficients);
+    rotate_to_global(c, E, K);
+    // Known local offsets: shrinkage of the faces, the mean pressure field.
+    Eigen::Matrix<double, 6, 1> s = Eigen::Matrix<double, 6, 1>::Zero();
+    if (!shrinkage_velocity.empty())
+    {
+      s[2] = -shrinkage_velocity[c_index];
+      s[3] = shrinkage_velocity[c_index];
+    }
+    s[0] = conditions.pressure_gradient.dot(c.end_points[0]);
+    s[1] = conditions.pressure_gradient.dot(c.end_points[1]);
+    if (s.isZero(0))
+      offset.setZero();
+    else
+      offset = local_from_global(c).transpose() * (E * s);
+    return geometry.h;
+  }
+
   NetworkSolution
   NetworkSystem::solve(const NetworkState &state,
                        const BoundaryConditions &conditions,
                        const std::vector<double> &shrinkage_velocity)
   {
+    NetworkSolution solution;
+    solve(state, conditions, shrinkage_velocity, solution);
+    return solution;
+  }
+
+  void
+  NetworkSystem::solve(const NetworkState &state,
+                       const BoundaryConditions &conditions,
+                       const std::vector<double> &shrinkage_velocity,
+                       NetworkSolution &solution)
+  {
     const auto start = Clock::now();
     if (state.displacement.size() != topo.n_grains() || state.bridged.size() != topo.n_channels())
-      throw std::invalid_argument("NetworkSystem::solve: the state does not belong to this topology");
+      throw std::invalid_argument(
+          "NetworkSystem::solve: the state does not belong to this topology");
     if (!shrinkage_velocity.empty() && shrinkage_velocity.size() != topo.n_channels())
-      throw std::invalid_argument("NetworkSystem::solve: one shrinkage velocity per channel expected");
+      throw std::invalid_argument(
+          "NetworkSystem::solve: one shrinkage velocity per channel expected");
     if (topo.boundary != BoundaryKind::periodic && conditions.pressure_gradient.squaredNorm() != 0)
-      throw std::invalid_argument("NetworkSystem::solve: a mean pressure gradient needs a periodic RVE; "
-                                  "impose side pressures on a box RVE");
+      throw std::invalid_argument(
+          "NetworkSystem::solve: a mean pressure gradient needs a periodic RVE; "
+          "impose side pressures on a box RVE");
 
     bool rebuild = row_of.empty() || state.bridged != bridged_in_layout ||
                    conditions.fix_all_grains != layout_fix_all_grains;
@@ -467,7 +535,8 @@ namespace hottear::micro
     // taking it out keeps large P_0 from swamping the viscous pressures in
     // rounding (exact Terzaghi invariance).
     const double reference = conditions.reference_pressure;
-    Eigen::VectorXd known = Eigen::VectorXd::Zero(n_extended);
+    Eigen::VectorXd &known = work.known;
+    known.setZero(n_extended);
     for (unsigned v = 0; v < n_vertices; ++v)
     {
       known[v] = 0; // the reference pressure, in the gauge below
@@ -476,12 +545,14 @@ namespace hottear::micro
           if ((topo.vertices[v].sides & side_bit(s)) && conditions[s].fix_pressure)
             known[v] = conditions[s].pressure - reference;
     }
-    Eigen::VectorXd applied = Eigen::VectorXd::Zero(n_extended);
+    Eigen::VectorXd &applied = work.applied;
+    applied.setZero(n_extended);
     if (!conditions.vertex_supply.empty())
     {
       if (conditions.vertex_supply.size() != n_vertices)
         throw std::invalid_argument("NetworkSystem::solve: one vertex supply per vertex expected");
-      std::vector<double> pocket_supply(n_vertices, 0);
+      std::vector<double> &pocket_supply = work.pocket_supply;
+      pocket_supply.assign(n_vertices, 0);
       for (unsigned v = 0; v < n_vertices; ++v)
       {
         const double q = conditions.vertex_supply[v];
@@ -490,7 +561,8 @@ namespace hottear::micro
         if (!is_liquid_vertex[v])
         {
           std::ostringstream m;
-          m << "vertex " << v << " is supplied " << q << " m^2/s of liquid but has no liquid channel";
+          m << "vertex " << v << " is supplied " << q
+            << " m^2/s of liquid but has no liquid channel";
           throw MechanicsError(m.str());
         }
         applied[v] = q;
@@ -501,8 +573,9 @@ namespace hottear::micro
         if (pocket_supply[v] != 0)
         {
           std::ostringstream m;
-          m << "the liquid pocket of vertex " << v << " is sealed (its pressure moves no grain) but is supplied "
-            << pocket_supply[v] << " m^2/s of liquid: no solution";
+          m << "the liquid pocket of vertex " << v
+            << " is sealed (its pressure moves no grain) but is supplied " << pocket_supply[v]
+            << " m^2/s of liquid: no solution";
           throw MechanicsError(m.str());
         }
     }
@@ -528,79 +601,57 @@ namespace hottear::micro
           known[n_vertices + 2 * k + normal_component(face.side)] = side.velocity;
         // In the gauge p - P_ref every boundary face also carries +P_ref L_b n
         // (the closed contour moves the uniform part to the boundary).
-        const Point force =
-          -(side.grain_pressure - reference) * solid_faces_.boundary_length[f] * outward_normal(face.side);
+        const Point force = -(side.grain_pressure - reference) * solid_faces_.boundary_length[f] *
+                            outward_normal(face.side);
         applied[n_vertices + 2 * k] += force.x();
         applied[n_vertices + 2 * k + 1] += force.y();
       }
 
     // Assemble. Mass rows are negated in the symmetric form.
     std::fill(matrix.valuePtr(), matrix.valuePtr() + matrix.nonZeros(), 0.);
-    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n_rows);
+    Eigen::VectorXd &rhs = work.rhs;
+    rhs.setZero(n_rows);
     for (unsigned u = 0; u < n_extended; ++u)
       if (row_of[u] >= 0)
         rhs[row_of[u]] = (symmetric && u < n_vertices ? -1 : 1) * applied[u];
 
-    // Element buffers live as long as the layout: no allocation per solve.
-    const std::size_t n_elements = liquid_channels.size();
-    auto &element                = element_matrix;
-    auto &offset                 = element_offset;
-    const auto &extended         = element_unknowns;
-    std::vector<double> half_widths(topo.n_channels(), 0);
+    // Element matrices are not stored (at 10^6 grains they would be 0.9 GB):
+    // the balance pass after the solve computes them again.
+    const std::size_t n_elements     = liquid_channels.size();
+    const auto &extended             = element_unknowns;
+    std::vector<double> &half_widths = solution.channel_half_width;
+    half_widths.assign(topo.n_channels(), 0);
     for (unsigned c = 0; c < topo.n_channels(); ++c)
       if (state.bridged[c])
         half_widths[c] = channel_geometry(topo, solid, solid_faces_, state, c).h;
+    double *values = matrix.valuePtr();
+    Eigen::Matrix<double, 6, 6> K;
+    Eigen::Matrix<double, 6, 1> offset;
     for (std::size_t e = 0; e < n_elements; ++e)
     {
-      const unsigned c_index = liquid_channels[e];
-      const Channel &c       = topo.channels[c_index];
-      const ChannelGeometry geometry = channel_geometry(topo, solid, solid_faces_, state, c_index);
-      half_widths[c_index]           = geometry.h;
-      if (!(geometry.h > 0))
-      {
-        std::ostringstream m;
-        m << "channel " << c_index << " between grains " << c.grains[0] << " and " << c.grains[1]
-          << " has closed through (half-width " << geometry.h << " m): the grains interpenetrate";
-        throw MechanicsError(m.str());
-      }
-      const ChannelCoefficients coefficients = channel_coefficients(geometry.h, geometry.overlap, parameters.material);
-      const Eigen::Matrix<double, 6, 6> E    = channel_matrix(geometry.h, geometry.overlap, coefficients);
-      rotate_to_global(c, E, element[e]);
-      // Known local offsets: shrinkage of the faces, the mean pressure field.
-      Eigen::Matrix<double, 6, 1> s = Eigen::Matrix<double, 6, 1>::Zero();
-      if (!shrinkage_velocity.empty())
-      {
-        s[2] = -shrinkage_velocity[c_index];
-        s[3] = shrinkage_velocity[c_index];
-      }
-      s[0]      = conditions.pressure_gradient.dot(c.end_points[0]);
-      s[1]      = conditions.pressure_gradient.dot(c.end_points[1]);
-      if (s.isZero(0))
-        offset[e].setZero();
-      else
-        offset[e] = local_from_global(c).transpose() * (E * s);
-
-      double *values = matrix.valuePtr();
+      half_widths[liquid_channels[e]] =
+          element(state, conditions, shrinkage_velocity, e, K, offset);
       for (unsigned r = 0; r < 6; ++r)
       {
         const int R = row_of[extended[e][r]];
         if (R < 0)
           continue;
         const double sign = (symmetric && r < 2) ? -1 : 1;
-        rhs[R] -= sign * offset[e][r];
+        rhs[R] -= sign * offset[r];
         for (unsigned q = 0; q < 6; ++q)
         {
           const int slot = slots[e][6 * r + q];
           if (slot >= 0)
-            values[slot] += sign * element[e](r, q);
+            values[slot] += sign * K(r, q);
           else if (is_imposed[extended[e][q]] && !penalty)
-            rhs[R] -= sign * element[e](r, q) * known[extended[e][q]];
+            rhs[R] -= sign * K(r, q) * known[extended[e][q]];
         }
       }
     }
 
     // Boundary films: Poiseuille flow in half a channel of half-width h_b, h_b^3 / (3 mu L_b).
-    std::vector<double> film_conductance(boundary_films.size());
+    std::vector<double> &film_conductance = work.film_conductance;
+    film_conductance.resize(boundary_films.size());
     for (std::size_t e = 0; e < boundary_films.size(); ++e)
     {
       const unsigned f         = boundary_films[e];
@@ -608,8 +659,9 @@ namespace hottear::micro
       const double g           = solid.face_solid_fraction[f];
       const double h           = half_width(face.height, g);
       const double L_b         = solid_faces_.boundary_length[f];
-      film_conductance[e]      = (h > 0 && L_b > 0) ? h * h * h / (3 * parameters.material.viscosity * L_b) : 0.;
-      const double sign        = symmetric ? -1 : 1;
+      film_conductance[e] =
+          (h > 0 && L_b > 0) ? h * h * h / (3 * parameters.material.viscosity * L_b) : 0.;
+      const double sign = symmetric ? -1 : 1;
       for (unsigned r = 0; r < 2; ++r)
       {
         const int R = row_of[face.vertices[r]];
@@ -620,7 +672,7 @@ namespace hottear::micro
           const double k = (r == q ? 1 : -1) * film_conductance[e];
           const int slot = film_slots[e][2 * r + q];
           if (slot >= 0)
-            matrix.valuePtr()[slot] += sign * k;
+            values[slot] += sign * k;
           else if (is_imposed[face.vertices[q]] && !penalty)
             rhs[R] -= sign * k * known[face.vertices[q]];
         }
@@ -631,7 +683,6 @@ namespace hottear::micro
     phases.elements += std::chrono::duration<double>(after_elements - after_layout).count();
 
     // Free unknowns with nothing on their diagonal cannot be solved for.
-    double *values = matrix.valuePtr();
     for (unsigned u = 0; u < n_extended; ++u)
     {
       const int R = row_of[u];
@@ -657,17 +708,19 @@ namespace hottear::micro
         }
 
     // Symmetric diagonal scaling to unit diagonal: the nondimensional system.
-    Eigen::VectorXd scale(n_rows);
+    Eigen::VectorXd &scale = work.scale;
+    scale.resize(n_rows);
     for (unsigned r = 0; r < n_rows; ++r)
       scale[r] = 1 / std::sqrt(std::abs(values[diagonal_slot[r]]));
     for (int q = 0; q < matrix.outerSize(); ++q)
       for (int p = matrix.outerIndexPtr()[q]; p < matrix.outerIndexPtr()[q + 1]; ++p)
         values[p] *= scale[matrix.innerIndexPtr()[p]] * scale[q];
-    const Eigen::VectorXd scaled_rhs = rhs.cwiseProduct(scale);
+    Eigen::VectorXd &scaled_rhs = work.scaled_rhs;
+    scaled_rhs                  = rhs.cwiseProduct(scale);
     assembly_time += seconds_since(start);
     phases.scaling += seconds_since(after_elements);
 
-    Eigen::VectorXd x;
+    Eigen::VectorXd &x = work.x;
     try
     {
       // Nothing to solve for (every channel bridged, grains fixed): no liquid moves.
@@ -675,8 +728,9 @@ namespace hottear::micro
         x.resize(0);
       else
       {
-        solver.factorize(matrix);
-        x = solver.solve(scaled_rhs).cwiseProduct(scale);
+        solver.factorize_borrowed(matrix); // kept unchanged until the next solve
+        solver.solve(scaled_rhs, x);
+        x.array() *= scale.array();
       }
     }
     catch (const SolverError &error)
@@ -698,33 +752,38 @@ namespace hottear::micro
     const auto after_solve = Clock::now();
 
     // Extended solution and the balances, channel by channel.
-    Eigen::VectorXd value = known;
+    Eigen::VectorXd &value = work.value;
+    value                  = known;
     for (unsigned u = 0; u < n_extended; ++u)
       if (row_of[u] >= 0)
         value[u] = x[row_of[u]];
-    Eigen::VectorXd total = -applied, magnitude = applied.cwiseAbs();
-    NetworkSolution solution;
+    Eigen::VectorXd &total = work.total, &magnitude = work.magnitude;
+    total                    = -applied;
+    magnitude                = applied.cwiseAbs();
+    solution.dissipation     = 0;
+    solution.mass_imbalance  = 0;
+    solution.force_imbalance = 0;
+    solution.side_reaction   = { { 0, 0, 0, 0 } };
     solution.channel_flux.assign(topo.n_channels(), { 0, 0 });
     solution.channel_force.assign(topo.n_channels(), { Point::Zero(), Point::Zero() });
-    solution.channel_half_width = half_widths;
     solution.face_flux.assign(topo.n_boundary_faces(), 0);
     for (std::size_t e = 0; e < n_elements; ++e)
     {
       const unsigned c_index = liquid_channels[e];
+      element(state, conditions, shrinkage_velocity, e, K, offset);
       Eigen::Matrix<double, 6, 1> local;
       for (unsigned r = 0; r < 6; ++r)
         local[r] = value[extended[e][r]];
-      const Eigen::Matrix<double, 6, 1> w = element[e] * local + offset[e];
-      const Eigen::Matrix<double, 6, 1> terms =
-        element[e].cwiseAbs() * local.cwiseAbs() + offset[e].cwiseAbs();
+      const Eigen::Matrix<double, 6, 1> w     = K * local + offset;
+      const Eigen::Matrix<double, 6, 1> terms = K.cwiseAbs() * local.cwiseAbs() + offset.cwiseAbs();
       for (unsigned r = 0; r < 6; ++r)
       {
         total[extended[e][r]] += w[r];
         magnitude[extended[e][r]] += terms[r];
       }
-      solution.channel_flux[c_index]  = { w[0], w[1] };
+      solution.channel_flux[c_index] = { w[0], w[1] };
       // Back from the gauge: the reference pressure on both faces.
-      const Channel &c = topo.channels[c_index];
+      const Channel &c                = topo.channels[c_index];
       solution.channel_force[c_index] = {
         Point(w[2], w[3]) + reference * solid_faces_.channel[c_index][0].length() * c.normal,
         Point(w[4], w[5]) - reference * solid_faces_.channel[c_index][1].length() * c.normal
@@ -736,7 +795,7 @@ namespace hottear::micro
     {
       const BoundaryFace &face = topo.boundary_faces[boundary_films[e]];
       const double p0 = value[face.vertices[0]], p1 = value[face.vertices[1]];
-      const double q  = film_conductance[e] * (p0 - p1);
+      const double q                        = film_conductance[e] * (p0 - p1);
       solution.face_flux[boundary_films[e]] = q;
       total[face.vertices[0]] += q;
       total[face.vertices[1]] -= q;
@@ -757,7 +816,8 @@ namespace hottear::micro
       if (is_imposed[v] && !sealed_vertex[v])
         solution.vertex_supply[v] = total[v];
       else if (magnitude[v] > 0)
-        solution.mass_imbalance = std::max(solution.mass_imbalance, std::abs(total[v]) / magnitude[v]);
+        solution.mass_imbalance =
+            std::max(solution.mass_imbalance, std::abs(total[v]) / magnitude[v]);
     }
     solution.cluster_reaction.assign(n_clusters, Point::Zero());
     for (unsigned k = 0; k < n_clusters; ++k)
@@ -771,12 +831,13 @@ namespace hottear::micro
             solution.side_reaction[imposing_side[u]] += total[u];
         }
         else if (magnitude[u] > 0)
-          solution.force_imbalance = std::max(solution.force_imbalance, std::abs(total[u]) / magnitude[u]);
+          solution.force_imbalance =
+              std::max(solution.force_imbalance, std::abs(total[u]) / magnitude[u]);
       }
     solution.grain_velocity.resize(topo.n_grains());
     for (unsigned g = 0; g < topo.n_grains(); ++g)
     {
-      const unsigned k          = clusters.cluster_of[g];
+      const unsigned k           = clusters.cluster_of[g];
       solution.grain_velocity[g] = Point(value[n_vertices + 2 * k], value[n_vertices + 2 * k + 1]);
     }
     solution.backward_error   = n_rows == 0 ? 0. : solver.statistics().last_backward_error;
@@ -786,6 +847,5 @@ namespace hottear::micro
         throw MechanicsError("non-finite pressure after the solve");
     assembly_time += seconds_since(after_solve);
     phases.balances += seconds_since(after_solve);
-    return solution;
   }
 } // namespace hottear::micro

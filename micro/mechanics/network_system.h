@@ -41,7 +41,7 @@ namespace hottear::micro
     /** Interaction distance d: a film whose half-width reaches d/2 closes into a bridge, m. */
     double coalescence_distance = 5e-9;
     /** Impregnation factor I = gamma_gs - gamma_sl: cavitation pressure p_c = -I/h, J/m^2. */
-    double impregnation_factor = 1.0;
+    double impregnation_factor   = 1.0;
     ConstraintMethod constraints = ConstraintMethod::elimination;
     /** Penalty factor (relative to the row's diagonal) for ConstraintMethod::penalty. */
     double penalty_factor = 1e14;
@@ -119,15 +119,18 @@ namespace hottear::micro
   {
     /** Velocity of every grain (its cluster's), m/s. */
     std::vector<Point> grain_velocity;
-    /** Liquid pressure at every vertex, Pa; vertices with no liquid channel hold reference_pressure. */
+    /** Liquid pressure at every vertex, Pa; vertices with no liquid channel hold
+     * reference_pressure. */
     std::vector<double> vertex_pressure;
     /** Per vertex: is it a pressure node (at least one liquid channel)? */
     std::vector<char> vertex_is_liquid;
-    /** Liquid supplied to each vertex from outside (imposed-pressure vertices), m^2/s per unit depth. */
+    /** Liquid supplied to each vertex from outside (imposed-pressure vertices), m^2/s per unit
+     * depth. */
     std::vector<double> vertex_supply;
     /** Per channel: fluxes drawn from its vertices i and j (zero for bridges), m^2/s. */
     std::vector<std::array<double, 2>> channel_flux;
-    /** Per boundary face: flux along its film from its vertex 0 to vertex 1 (zero without film), m^2/s. */
+    /** Per boundary face: flux along its film from its vertex 0 to vertex 1 (zero without film),
+     * m^2/s. */
     std::vector<double> face_flux;
     /** Per channel: forces of grains a and b on the liquid, global frame, N/m. */
     std::vector<std::array<Point, 2>> channel_force;
@@ -163,7 +166,9 @@ namespace hottear::micro
   class NetworkSystem
   {
   public:
-    NetworkSystem(const Topology &topology, const SolidState &solid, const MechanicsParameters &parameters);
+    NetworkSystem(const Topology &topology,
+                  const SolidState &solid,
+                  const MechanicsParameters &parameters);
 
     /**
      * Solves for the velocities and pressures of @p state under @p conditions,
@@ -175,6 +180,18 @@ namespace hottear::micro
     solve(const NetworkState &state,
           const BoundaryConditions &conditions,
           const std::vector<double> &shrinkage_velocity = {});
+
+    /**
+     * The same, into @p solution, reusing its storage: a time loop that
+     * keeps one NetworkSolution allocates nothing per step (at 200k grains
+     * a fresh solution is 47 MB of new pages, 0.3 s of page faults per
+     * step on this machine). On a throw, @p solution is unspecified.
+     */
+    void
+    solve(const NetworkState &state,
+          const BoundaryConditions &conditions,
+          const std::vector<double> &shrinkage_velocity,
+          NetworkSolution &solution);
 
     /** Statistics of the underlying sparse solver. */
     const SolverStatistics &
@@ -190,13 +207,15 @@ namespace hottear::micro
     /** Seconds outside the solver by phase, cumulative. */
     struct PhaseTimes
     {
-      /** Clusters, unknowns, pattern and element slots (only when bridges or constraints change). */
+      /** Clusters, unknowns, pattern and element slots (only when bridges or constraints change).
+       */
       double layout = 0;
-      /** Geometry, element matrices and their scatter, boundary terms. */
+      /** Geometry, element matrices rotated to the global frame, their scatter, boundary films. */
       double elements = 0;
       /** Checks, penalty, diagonal scaling. */
       double scaling = 0;
-      /** Fluxes, forces, reactions and balances after the solve. */
+      /** Fluxes, forces, reactions and balances after the solve (element matrices computed again).
+       */
       double balances = 0;
     };
     const PhaseTimes &
@@ -251,6 +270,19 @@ namespace hottear::micro
     void
     build_layout(const NetworkState &state, const BoundaryConditions &conditions);
 
+    /**
+     * The element matrix @p K of liquid channel @p e rotated to the global
+     * frame and its known offset (shrinkage, mean pressure gradient);
+     * returns the half-width. Throws MechanicsError if the film closed through.
+     */
+    double
+    element(const NetworkState &state,
+            const BoundaryConditions &conditions,
+            const std::vector<double> &shrinkage_velocity,
+            std::size_t e,
+            Eigen::Matrix<double, 6, 6> &K,
+            Eigen::Matrix<double, 6, 1> &offset) const;
+
     /** The network (not copied: it must outlive this object). */
     const Topology &topo;
     /** A copy of the solid fractions, and the solid faces they give. */
@@ -271,21 +303,27 @@ namespace hottear::micro
     std::vector<unsigned> boundary_films;
     std::vector<std::array<int, 4>> film_slots;
     std::vector<int> imposing_side; ///< per extended velocity unknown: side imposing it, or -1
-    unsigned n_rows = 0;
+    unsigned n_rows   = 0;
     unsigned n_sealed = 0;
     std::vector<char> sealed_vertex;
-    /** Per vertex: the smallest vertex of its sealed pocket, invalid_index outside sealed pockets. */
+    /** Per vertex: the smallest vertex of its sealed pocket, invalid_index outside sealed pockets.
+     */
     std::vector<unsigned> sealed_root;
     Eigen::SparseMatrix<double> matrix;
-    /** Per liquid channel, 36 positions in matrix.valuePtr() (-1 where row or column is imposed). */
+    /** Per liquid channel, 36 positions in matrix.valuePtr() (-1 where row or column is imposed).
+     */
     std::vector<std::array<int, 36>> slots;
-    /** Per liquid channel: its 6 extended unknowns, rotated element matrix and known offset. */
+    /** Per liquid channel: its 6 extended unknowns. */
     std::vector<std::array<unsigned, 6>> element_unknowns;
-    std::vector<Eigen::Matrix<double, 6, 6>> element_matrix;
-    std::vector<Eigen::Matrix<double, 6, 1>> element_offset;
     /** Per row, position of its diagonal. */
     std::vector<int> diagonal_slot;
     std::vector<unsigned> layout_signature;
+    /** Per-solve vectors kept between solves (no allocation, no page faults per step). */
+    struct Workspace
+    {
+      Eigen::VectorXd known, applied, rhs, scale, scaled_rhs, x, value, total, magnitude;
+      std::vector<double> film_conductance, pocket_supply;
+    } work;
     double assembly_time = 0;
     PhaseTimes phases;
   };

@@ -44,6 +44,14 @@ namespace hottear::micro
     {
       return 0;
     }
+
+    /** Memory the backend's last factorization used, MiB (MUMPS INFOG(22); 0 where not reported).
+     */
+    virtual double
+    memory_mib() const
+    {
+      return 0;
+    }
   };
 
   /** MUMPS on MPI_COMM_SELF (initializes MPI if the program has not). */

@@ -67,7 +67,7 @@ namespace hottear::micro
     {
     public:
       MumpsFactorization(const MatrixSymmetry symmetry, const bool backend_scaling)
-        : symmetric(symmetry == MatrixSymmetry::symmetric_indefinite)
+          : symmetric(symmetry == MatrixSymmetry::symmetric_indefinite)
       {
         ensure_mpi_initialized();
         id.sym          = symmetric ? 2 : 0;
@@ -75,12 +75,12 @@ namespace hottear::micro
         id.comm_fortran = static_cast<MUMPS_INT>(MPI_Comm_c2f(MPI_COMM_SELF));
         call(job_initialize, "initialization");
 
-        id.icntl[index(1)] = -1; // error messages
-        id.icntl[index(2)] = -1; // diagnostics and warnings
-        id.icntl[index(3)] = -1; // global information
-        id.icntl[index(4)] = 0;  // print level
-        id.icntl[index(5)]  = 0; // assembled matrix
-        id.icntl[index(18)] = 0; // centralized on the host
+        id.icntl[index(1)]  = -1;                       // error messages
+        id.icntl[index(2)]  = -1;                       // diagnostics and warnings
+        id.icntl[index(3)]  = -1;                       // global information
+        id.icntl[index(4)]  = 0;                        // print level
+        id.icntl[index(5)]  = 0;                        // assembled matrix
+        id.icntl[index(18)] = 0;                        // centralized on the host
         id.icntl[index(8)]  = backend_scaling ? 77 : 0; // automatic scaling or none
         id.icntl[index(24)] = 1; // null pivot detection: report singular matrices
         initialized         = true;
@@ -92,10 +92,10 @@ namespace hottear::micro
         int finalized = 0;
         MPI_Finalized(&finalized);
         if (initialized && !finalized)
-          {
-            id.job = job_terminate;
-            dmumps_c(&id);
-          }
+        {
+          id.job = job_terminate;
+          dmumps_c(&id);
+        }
       }
 
       MumpsFactorization(const MumpsFactorization &) = delete;
@@ -108,27 +108,23 @@ namespace hottear::micro
         const int n = static_cast<int>(matrix.rows());
         rows.clear();
         columns.clear();
-        entries.clear();
         for (int j = 0; j < n; ++j)
           for (int k = matrix.outerIndexPtr()[j]; k < matrix.outerIndexPtr()[j + 1]; ++k)
-            {
-              const int i = matrix.innerIndexPtr()[k];
-              // SYM = 2 takes one triangle; duplicates would be summed.
-              if (symmetric && i < j)
-                continue;
-              rows.push_back(i + 1);
-              columns.push_back(j + 1);
-              entries.push_back(k);
-            }
-        values.resize(entries.size());
+          {
+            const int i = matrix.innerIndexPtr()[k];
+            // SYM = 2 takes one triangle; duplicates would be summed.
+            if (symmetric && i < j)
+              continue;
+            rows.push_back(i + 1);
+            columns.push_back(j + 1);
+          }
         copy_values(matrix);
 
         id.n   = n;
-        id.nnz = static_cast<MUMPS_INT8>(entries.size());
-        id.nz  = static_cast<MUMPS_INT>(entries.size());
+        id.nnz = static_cast<MUMPS_INT8>(rows.size());
+        id.nz  = static_cast<MUMPS_INT>(rows.size());
         id.irn = rows.data();
         id.jcn = columns.data();
-        id.a   = values.data();
         call(job_analyse, "analysis");
       }
 
@@ -136,27 +132,26 @@ namespace hottear::micro
       factorize(const SparseMatrixCSC &matrix) override
       {
         copy_values(matrix);
-        id.a = values.data();
         id.job = job_factorize;
         dmumps_c(&id);
         const int code = id.infog[index(1)];
         if (code == -8 || code == -9)
-          {
-            // The analysis underestimated the workspace (delayed pivots):
-            // grow the relaxation and keep it for later factorizations.
-            id.icntl[index(14)] = std::max(4 * id.icntl[index(14)], 80);
-            id.job              = job_factorize;
-            dmumps_c(&id);
-          }
+        {
+          // The analysis underestimated the workspace (delayed pivots):
+          // grow the relaxation and keep it for later factorizations.
+          id.icntl[index(14)] = std::max(4 * id.icntl[index(14)], 80);
+          id.job              = job_factorize;
+          dmumps_c(&id);
+        }
         check("factorization");
         const int n_null_pivots = id.infog[index(28)];
         if (n_null_pivots > 0)
-          {
-            throw SolverError("MUMPS factorization failed: INFOG(28) = " +
-                                std::to_string(n_null_pivots) +
-                                " null pivots (numerically singular matrix)" + first_null_pivot(),
-                              first_null_pivot_unknown());
-          }
+        {
+          throw SolverError(
+              "MUMPS factorization failed: INFOG(28) = " + std::to_string(n_null_pivots) +
+                  " null pivots (numerically singular matrix)" + first_null_pivot(),
+              first_null_pivot_unknown());
+        }
       }
 
       void
@@ -175,12 +170,30 @@ namespace hottear::micro
         return id.infog[index(13)];
       }
 
+      double
+      memory_mib() const override
+      {
+        return id.infog[index(22)]; // MB effectively used by the factorization
+      }
+
     private:
       void
       copy_values(const SparseMatrixCSC &matrix)
       {
-        for (std::size_t e = 0; e < entries.size(); ++e)
-          values[e] = matrix.valuePtr()[entries[e]];
+        // Unsymmetric: MUMPS reads the matrix's own values (same order as
+        // rows/columns). Symmetric: the lower triangle, column by column.
+        if (!symmetric)
+        {
+          id.a = const_cast<double *>(matrix.valuePtr());
+          return;
+        }
+        values.resize(rows.size());
+        std::size_t e = 0;
+        for (int j = 0; j < matrix.outerSize(); ++j)
+          for (int k = matrix.outerIndexPtr()[j]; k < matrix.outerIndexPtr()[j + 1]; ++k)
+            if (matrix.innerIndexPtr()[k] >= j)
+              values[e++] = matrix.valuePtr()[k];
+        id.a = values.data();
       }
 
       void
@@ -198,17 +211,16 @@ namespace hottear::micro
         const int code = id.infog[index(1)];
         if (code >= 0)
           return;
-        std::string message = std::string("MUMPS ") + phase +
-                              " failed: INFOG(1) = " + std::to_string(code) + " (" +
-                              describe_error(code) + "), INFO(2) = " +
-                              std::to_string(id.info[index(2)]);
+        std::string message =
+            std::string("MUMPS ") + phase + " failed: INFOG(1) = " + std::to_string(code) + " (" +
+            describe_error(code) + "), INFO(2) = " + std::to_string(id.info[index(2)]);
         if (code == -8 || code == -9)
           message += ", even with ICNTL(14) = " + std::to_string(id.icntl[index(14)]);
         if (code == -10)
-          {
-            message += first_null_pivot();
-            throw SolverError(message, first_null_pivot_unknown());
-          }
+        {
+          message += first_null_pivot();
+          throw SolverError(message, first_null_pivot_unknown());
+        }
         throw SolverError(message);
       }
 
@@ -230,13 +242,12 @@ namespace hottear::micro
         return ", first null pivot at unknown " + std::to_string(unknown);
       }
 
-      const bool     symmetric;
-      bool           initialized = false;
+      const bool symmetric;
+      bool initialized = false;
       DMUMPS_STRUC_C id{};
       /** Pattern handed to MUMPS (1-based; lower triangle for SYM = 2). */
       std::vector<MUMPS_INT> rows, columns;
       /** Position in the caller's value array of each entry handed to MUMPS. */
-      std::vector<int>    entries;
       std::vector<double> values;
     };
   } // namespace

@@ -1,5 +1,6 @@
 #include <micro/base/format.h>
 #include <micro/solver/factorization.h>
+#include <micro/solver/mpi_session.h>
 #include <micro/solver/sparse_solver.h>
 
 #include <algorithm>
@@ -17,8 +18,9 @@ namespace hottear::micro
     {
     public:
       explicit ScopedTimer(double &seconds)
-        : seconds(seconds), start(std::chrono::steady_clock::now())
-      {}
+          : seconds(seconds), start(std::chrono::steady_clock::now())
+      {
+      }
 
       ~ScopedTimer()
       {
@@ -26,7 +28,7 @@ namespace hottear::micro
       }
 
     private:
-      double                               &seconds;
+      double &seconds;
       std::chrono::steady_clock::time_point start;
     };
 
@@ -73,6 +75,31 @@ namespace hottear::micro
              std::equal(a.innerIndexPtr(), a.innerIndexPtr() + a.nonZeros(), b.innerIndexPtr());
     }
 
+    /** A sparsity pattern without values: column starts and row indices. */
+    struct Pattern
+    {
+      std::vector<int> outer, inner;
+    };
+
+    /** The pattern of compressed @p matrix. */
+    Pattern
+    pattern_of(const SparseMatrixCSC &matrix)
+    {
+      return { std::vector<int>(matrix.outerIndexPtr(), matrix.outerIndexPtr() + matrix.cols() + 1),
+               std::vector<int>(matrix.innerIndexPtr(),
+                                matrix.innerIndexPtr() + matrix.nonZeros()) };
+    }
+
+    bool
+    same_pattern(const SparseMatrixCSC &a, const Pattern &p)
+    {
+      return a.isCompressed() && a.rows() == a.cols() &&
+             p.outer.size() == std::size_t(a.cols()) + 1 &&
+             p.inner.size() == std::size_t(a.nonZeros()) &&
+             std::equal(p.outer.begin(), p.outer.end(), a.outerIndexPtr()) &&
+             std::equal(p.inner.begin(), p.inner.end(), a.innerIndexPtr());
+    }
+
     /**
      * Throws if an entry of @p matrix is not finite, or if a row or a column
      * holds no nonzero value: the matrix is singular whatever the backend,
@@ -82,39 +109,39 @@ namespace hottear::micro
     void
     check_matrix_values(const SparseMatrixCSC &matrix)
     {
-      const int         n = static_cast<int>(matrix.cols());
+      const int n = static_cast<int>(matrix.cols());
       std::vector<char> row_has_value(n, 0);
       for (int j = 0; j < n; ++j)
+      {
+        bool column_has_value = false;
+        for (SparseMatrixCSC::InnerIterator entry(matrix, j); entry; ++entry)
         {
-          bool column_has_value = false;
-          for (SparseMatrixCSC::InnerIterator entry(matrix, j); entry; ++entry)
-            {
-              if (!std::isfinite(entry.value()))
-                throw SolverError("sparse solver: non-finite matrix entry (" +
-                                    std::to_string(entry.row()) + ", " + std::to_string(j) +
-                                    ") = " + format_number(entry.value()),
-                                  static_cast<unsigned>(j));
-              if (entry.value() != 0)
-                {
-                  column_has_value           = true;
-                  row_has_value[entry.row()] = 1;
-                }
-            }
-          if (!column_has_value)
-            throw SolverError("sparse solver: singular matrix, column " + std::to_string(j) +
+          if (!std::isfinite(entry.value()))
+            throw SolverError("sparse solver: non-finite matrix entry (" +
+                                  std::to_string(entry.row()) + ", " + std::to_string(j) +
+                                  ") = " + format_number(entry.value()),
+                              static_cast<unsigned>(j));
+          if (entry.value() != 0)
+          {
+            column_has_value           = true;
+            row_has_value[entry.row()] = 1;
+          }
+        }
+        if (!column_has_value)
+          throw SolverError("sparse solver: singular matrix, column " + std::to_string(j) +
                                 " has no nonzero entry (unknown " + std::to_string(j) +
                                 " does not appear in any equation)",
-                              static_cast<unsigned>(j));
-        }
+                            static_cast<unsigned>(j));
+      }
       const auto zero_row = std::find(row_has_value.begin(), row_has_value.end(), 0);
       if (zero_row != row_has_value.end())
-        {
-          const auto i = static_cast<unsigned>(zero_row - row_has_value.begin());
-          throw SolverError("sparse solver: singular matrix, row " + std::to_string(i) +
+      {
+        const auto i = static_cast<unsigned>(zero_row - row_has_value.begin());
+        throw SolverError("sparse solver: singular matrix, row " + std::to_string(i) +
                               " has no nonzero entry (equation " + std::to_string(i) +
                               " involves no unknown)",
-                            i);
-        }
+                          i);
+      }
     }
 
     /** ||A||_inf, the largest absolute row sum. */
@@ -137,7 +164,7 @@ namespace hottear::micro
         return true;
       const SparseMatrixCSC transpose  = matrix.transpose();
       const SparseMatrixCSC difference = matrix - transpose;
-      const double          largest    = matrix.coeffs().abs().maxCoeff();
+      const double largest             = matrix.coeffs().abs().maxCoeff();
       return difference.nonZeros() == 0 || difference.coeffs().abs().maxCoeff() <= 1e-12 * largest;
     }
 #endif
@@ -152,13 +179,15 @@ namespace hottear::micro
     }
 
     void
-    factorize(const Eigen::SparseMatrix<double> &new_matrix);
+    factorize(const Eigen::SparseMatrix<double> &new_matrix, bool borrow);
 
-    Eigen::VectorXd
-    solve(const Eigen::VectorXd &rhs);
+    void
+    solve(const Eigen::VectorXd &rhs, Eigen::VectorXd &x);
 
     const SolverSettings settings;
-    SolverStatistics     statistics;
+    /** Residual and |A| |x| of the last solve, kept to allocate nothing per solve. */
+    Eigen::VectorXd residual, magnitude;
+    SolverStatistics statistics;
 
   private:
     /** Normwise and componentwise backward errors of @p x into the statistics. */
@@ -166,17 +195,21 @@ namespace hottear::micro
     record_backward_errors(const Eigen::VectorXd &x, const Eigen::VectorXd &rhs);
 
     /** The backend actually used (never automatic once something was factorized). */
-    SolverBackend                  backend = SolverBackend::automatic;
+    SolverBackend backend = SolverBackend::automatic;
     std::unique_ptr<Factorization> factorization;
-    /** Copy of the matrix last passed: the pattern analysed, the values factorized. */
-    SparseMatrixCSC matrix;
-    double          matrix_norm = 0;
-    bool            analysed    = false;
-    bool            factorized  = false;
+    /** The matrix factorized: owned (a copy of the one passed) or borrowed from the caller. */
+    const SparseMatrixCSC *matrix_in_use = nullptr;
+    SparseMatrixCSC owned;
+    /** The pattern analysed. */
+    Pattern pattern;
+    double matrix_norm = 0;
+    bool analysed      = false;
+    bool factorized    = false;
   };
 
   void
-  SparseSolver::Implementation::factorize(const Eigen::SparseMatrix<double> &new_matrix)
+  SparseSolver::Implementation::factorize(const Eigen::SparseMatrix<double> &new_matrix,
+                                          const bool borrow)
   {
     if (new_matrix.rows() != new_matrix.cols())
       throw SolverError("sparse solver: the matrix is not square (" +
@@ -184,60 +217,82 @@ namespace hottear::micro
                         std::to_string(new_matrix.cols()) + " columns)");
     if (new_matrix.rows() == 0)
       throw SolverError("sparse solver: the matrix is empty (0 unknowns)");
-    assert((settings.symmetry != MatrixSymmetry::symmetric_indefinite ||
-            is_symmetric(new_matrix)) &&
-           "symmetric_indefinite needs a symmetric matrix (both triangles)");
+    assert(
+        (settings.symmetry != MatrixSymmetry::symmetric_indefinite || is_symmetric(new_matrix)) &&
+        "symmetric_indefinite needs a symmetric matrix (both triangles)");
 
     factorized = false;
-    const SolverBackend wanted = resolve_backend(settings, static_cast<unsigned>(new_matrix.rows()));
+    const SolverBackend wanted =
+        resolve_backend(settings, static_cast<unsigned>(new_matrix.rows()));
     if (factorization == nullptr || wanted != backend)
-      {
-        factorization.reset();
-        analysed           = false;
-        factorization      = make_factorization(wanted, settings);
-        backend            = wanted;
-        statistics.backend = to_string(backend);
-      }
+    {
+      factorization.reset();
+      analysed           = false;
+      factorization      = make_factorization(wanted, settings);
+      backend            = wanted;
+      statistics.backend = to_string(backend);
+    }
+    if (borrow && new_matrix.isCompressed())
+    {
+      // The caller keeps the matrix alive and unchanged until the last
+      // solve: no copy (at 10^6 grains the copy was 0.7 GB). Only the
+      // pattern is kept, to see whether the analysis still holds.
+      if (analysed && !same_pattern(new_matrix, pattern))
+        analysed = false;
+      if (!analysed)
+        pattern = pattern_of(new_matrix);
+      matrix_in_use = &new_matrix;
+      owned.resize(0, 0);
+      owned.data().squeeze();
+    }
     // Same pattern (the common case in time stepping): copy the values into
     // the kept matrix, no allocation (first touch of a fresh copy costs
     // ~0.5 s at 10^7 nonzeros on this VM).
-    if (analysed && new_matrix.isCompressed() && same_pattern(new_matrix, matrix))
-      std::copy(new_matrix.valuePtr(), new_matrix.valuePtr() + new_matrix.nonZeros(), matrix.valuePtr());
+    else if (analysed && matrix_in_use == &owned && new_matrix.isCompressed() &&
+             same_pattern(new_matrix, owned))
+      std::copy(
+          new_matrix.valuePtr(), new_matrix.valuePtr() + new_matrix.nonZeros(), owned.valuePtr());
     else
-      {
-        SparseMatrixCSC copy(new_matrix);
-        copy.makeCompressed();
-        if (analysed && !same_pattern(copy, matrix))
-          analysed = false;
-        matrix = std::move(copy);
-      }
+    {
+      SparseMatrixCSC copy(new_matrix);
+      copy.makeCompressed();
+      if (analysed && !same_pattern(copy, pattern))
+        analysed = false;
+      owned         = std::move(copy);
+      matrix_in_use = &owned;
+      if (!analysed)
+        pattern = pattern_of(owned);
+    }
+    const SparseMatrixCSC &matrix = *matrix_in_use;
 
     check_matrix_values(matrix);
     if (!analysed)
+    {
       {
-        {
-          ScopedTimer timer(statistics.analysis_seconds);
-          factorization->analyse(matrix);
-        }
-        analysed = true;
-        ++statistics.n_analyses;
+        ScopedTimer timer(statistics.analysis_seconds);
+        factorization->analyse(matrix);
       }
+      analysed = true;
+      ++statistics.n_analyses;
+    }
     {
       ScopedTimer timer(statistics.factorization_seconds);
       factorization->factorize(matrix);
     }
     ++statistics.n_factorizations;
-    statistics.last_delayed_pivots = factorization->delayed_pivots();
-    matrix_norm                    = infinity_norm(matrix);
-    factorized                     = true;
+    statistics.last_delayed_pivots           = factorization->delayed_pivots();
+    statistics.last_factorization_memory_mib = factorization->memory_mib();
+    matrix_norm                              = infinity_norm(matrix);
+    factorized                               = true;
   }
 
-  Eigen::VectorXd
-  SparseSolver::Implementation::solve(const Eigen::VectorXd &rhs)
+  void
+  SparseSolver::Implementation::solve(const Eigen::VectorXd &rhs, Eigen::VectorXd &x)
   {
     if (!factorized)
       throw SolverError("sparse solver: solve without a successful factorization (call "
                         "factorize first; the last one failed or none was done)");
+    const SparseMatrixCSC &matrix = *matrix_in_use;
     if (rhs.size() != matrix.rows())
       throw SolverError("sparse solver: the right-hand side has " + std::to_string(rhs.size()) +
                         " entries, the matrix " + std::to_string(matrix.rows()) + " rows");
@@ -245,10 +300,10 @@ namespace hottear::micro
     for (Eigen::Index i = 0; i < rhs.size(); ++i)
       if (!std::isfinite(rhs[i]))
         throw SolverError("sparse solver: non-finite right-hand side entry " + std::to_string(i) +
-                            " (" + format_number(rhs[i]) + ")",
+                              " (" + format_number(rhs[i]) + ")",
                           static_cast<unsigned>(i));
 
-    Eigen::VectorXd x = rhs;
+    x = rhs;
     {
       ScopedTimer timer(statistics.solve_seconds);
       factorization->solve(matrix, x);
@@ -258,11 +313,10 @@ namespace hottear::micro
     for (Eigen::Index i = 0; i < x.size(); ++i)
       if (!std::isfinite(x[i]))
         throw SolverError(display_name(backend) + " solve failed: non-finite solution at unknown " +
-                            std::to_string(i) + " (" + format_number(x[i]) + ")",
+                              std::to_string(i) + " (" + format_number(x[i]) + ")",
                           static_cast<unsigned>(i));
 
     record_backward_errors(x, rhs);
-    return x;
   }
 
   void
@@ -270,18 +324,19 @@ namespace hottear::micro
                                                        const Eigen::VectorXd &rhs)
   {
     // One pass over the matrix for the residual A x - b and for |A| |x|.
-    Eigen::VectorXd residual = -rhs;
-    Eigen::VectorXd magnitude = rhs.cwiseAbs();
+    const SparseMatrixCSC &matrix = *matrix_in_use;
+    residual                      = -rhs;
+    magnitude                     = rhs.cwiseAbs();
     for (int j = 0; j < matrix.outerSize(); ++j)
       for (SparseMatrixCSC::InnerIterator entry(matrix, j); entry; ++entry)
-        {
-          residual[entry.row()] += entry.value() * x[j];
-          magnitude[entry.row()] += std::abs(entry.value() * x[j]);
-        }
+      {
+        residual[entry.row()] += entry.value() * x[j];
+        magnitude[entry.row()] += std::abs(entry.value() * x[j]);
+      }
     const double normwise_denominator =
-      matrix_norm * x.lpNorm<Eigen::Infinity>() + rhs.lpNorm<Eigen::Infinity>();
+        matrix_norm * x.lpNorm<Eigen::Infinity>() + rhs.lpNorm<Eigen::Infinity>();
     const double normwise =
-      normwise_denominator > 0 ? residual.lpNorm<Eigen::Infinity>() / normwise_denominator : 0.;
+        normwise_denominator > 0 ? residual.lpNorm<Eigen::Infinity>() / normwise_denominator : 0.;
     double componentwise = 0;
     for (Eigen::Index i = 0; i < residual.size(); ++i)
       if (magnitude[i] > 0)
@@ -291,25 +346,47 @@ namespace hottear::micro
     statistics.max_backward_error  = std::max(statistics.max_backward_error, normwise);
     statistics.last_componentwise_backward_error = componentwise;
     statistics.max_componentwise_backward_error =
-      std::max(statistics.max_componentwise_backward_error, componentwise);
+        std::max(statistics.max_componentwise_backward_error, componentwise);
   }
 
   SparseSolver::SparseSolver(const SolverSettings &settings)
-    : implementation(std::make_unique<Implementation>(settings))
-  {}
+      : implementation(std::make_unique<Implementation>(settings))
+  {
+  }
+
+  void
+  SparseSolver::prepare(const unsigned expected_unknowns)
+  {
+    if (resolve_backend(implementation->settings, expected_unknowns) == SolverBackend::mumps)
+      ensure_mpi_initialized();
+  }
 
   SparseSolver::~SparseSolver() = default;
 
   void
   SparseSolver::factorize(const Eigen::SparseMatrix<double> &matrix)
   {
-    implementation->factorize(matrix);
+    implementation->factorize(matrix, false);
+  }
+
+  void
+  SparseSolver::factorize_borrowed(const Eigen::SparseMatrix<double> &matrix)
+  {
+    implementation->factorize(matrix, true);
   }
 
   Eigen::VectorXd
   SparseSolver::solve(const Eigen::VectorXd &rhs)
   {
-    return implementation->solve(rhs);
+    Eigen::VectorXd x;
+    implementation->solve(rhs, x);
+    return x;
+  }
+
+  void
+  SparseSolver::solve(const Eigen::VectorXd &rhs, Eigen::VectorXd &x)
+  {
+    implementation->solve(rhs, x);
   }
 
   const SolverStatistics &

@@ -34,7 +34,7 @@ namespace hottear::micro
 
   struct SolverSettings
   {
-    SolverBackend  backend  = SolverBackend::automatic;
+    SolverBackend backend   = SolverBackend::automatic;
     MatrixSymmetry symmetry = MatrixSymmetry::symmetric_indefinite;
     /** Let the backend scale the matrix too (MUMPS ICNTL(8) = 77, KLU/UMFPACK scaling). */
     bool backend_scaling = true;
@@ -54,12 +54,12 @@ namespace hottear::micro
   {
     /** Backend in use: "mumps", "klu", "umfpack" ("automatic" before the first factorize). */
     std::string backend;
-    unsigned n_analyses       = 0;
-    unsigned n_factorizations = 0;
-    unsigned n_solves         = 0;
-    double   analysis_seconds      = 0;
-    double   factorization_seconds = 0;
-    double   solve_seconds         = 0;
+    unsigned n_analyses          = 0;
+    unsigned n_factorizations    = 0;
+    unsigned n_solves            = 0;
+    double analysis_seconds      = 0;
+    double factorization_seconds = 0;
+    double solve_seconds         = 0;
     /**
      * Normwise backward error of the last solve,
      * ||A x - b||_inf / (||A||_inf ||x||_inf + ||b||_inf).
@@ -78,6 +78,9 @@ namespace hottear::micro
     double max_componentwise_backward_error = 0;
     /** Delayed pivots of the last factorization (MUMPS INFOG(13); 0 for others). */
     long last_delayed_pivots = 0;
+    /** Memory used by the last factorization, MB (MUMPS INFOG(22); 0 for backends that do not
+     * report it). */
+    double last_factorization_memory_mib = 0;
   };
 
   /**
@@ -92,8 +95,9 @@ namespace hottear::micro
     static constexpr unsigned invalid_unknown = static_cast<unsigned>(-1);
 
     SolverError(const std::string &message, unsigned unknown = invalid_unknown)
-      : std::runtime_error(message), unknown_(unknown)
-    {}
+        : std::runtime_error(message), unknown_(unknown)
+    {
+    }
 
     unsigned
     unknown() const
@@ -123,9 +127,30 @@ namespace hottear::micro
     SparseSolver &
     operator=(const SparseSolver &) = delete;
 
+    /**
+     * Starts, before the caller allocates its large buffers, what the
+     * backend chosen for systems of about @p expected_unknowns needs: MPI
+     * for MUMPS. OpenMPI's singleton start forks a helper process, after
+     * which every page the program had already written costs a
+     * copy-on-write fault at its next write (measured: 50,000 faults,
+     * 1.2 s, in the first step after the start at 200k grains). Optional:
+     * the first factorize() starts it otherwise. Throws SolverError.
+     */
+    void
+    prepare(unsigned expected_unknowns);
+
     /** Analyses (when the pattern changed) and factorizes @p matrix. Throws SolverError. */
     void
     factorize(const Eigen::SparseMatrix<double> &matrix);
+
+    /**
+     * The same without copying @p matrix when it is compressed: the caller
+     * keeps it alive and unchanged until the last solve() with this
+     * factorization (the solves use it for their backward errors). Saves
+     * one copy of the matrix (0.7 GB at 10^6 grains).
+     */
+    void
+    factorize_borrowed(const Eigen::SparseMatrix<double> &matrix);
 
     /**
      * Solves with the last factorization and records the backward error.
@@ -133,6 +158,10 @@ namespace hottear::micro
      */
     Eigen::VectorXd
     solve(const Eigen::VectorXd &rhs);
+
+    /** The same into @p x, reusing its storage. */
+    void
+    solve(const Eigen::VectorXd &rhs, Eigen::VectorXd &x);
 
     const SolverStatistics &
     statistics() const;

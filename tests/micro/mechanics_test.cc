@@ -58,7 +58,7 @@ TEST(Mechanics, MassAndForceBalanceAfterEverySolve)
     TensionParameters t = tension(feeding, -20e3);
     t.final_strain      = 0.004;
     const TensionResult r =
-      run_tension_test(topology, solid, mechanics, t, steps, reference_state(topology));
+        run_tension_test(topology, solid, mechanics, t, steps, reference_state(topology));
     ASSERT_FALSE(r.ended_early) << r.end_reason;
     ASSERT_GT(r.history.size(), 3u);
     for (const TensionRecord &record : r.history)
@@ -98,15 +98,16 @@ TEST(Mechanics, TerzaghiUniformPressureShiftMovesNoGrain)
     // rests on the closed contours and the element alone.
     BoundaryConditions shifted = tension_conditions(topology.box, tension(feeding, 1e5));
     shifted.reference_pressure = 0;
-    const NetworkSolution a    = system.solve(state, tension_conditions(topology.box, tension(feeding, 0)));
-    const NetworkSolution b    = system.solve(state, shifted);
+    const NetworkSolution a =
+        system.solve(state, tension_conditions(topology.box, tension(feeding, 0)));
+    const NetworkSolution b = system.solve(state, shifted);
     EXPECT_LT(relative_difference(a.grain_velocity, b.grain_velocity), 1e-8);
     double pressure_scale = 0;
     for (const double p : a.vertex_pressure)
       pressure_scale = std::max(pressure_scale, std::abs(p));
     for (unsigned v = 0; v < topology.n_vertices(); ++v)
       EXPECT_NEAR(b.vertex_pressure[v] - a.vertex_pressure[v], 1e5, 1e-9 * (pressure_scale + 1e5))
-        << "vertex " << v;
+          << "vertex " << v;
   }
 }
 
@@ -126,15 +127,19 @@ TEST(Mechanics, TerzaghiHoldsForNonUniformSolidFractions)
   const NetworkState state = reference_state(topology);
   for (const bool feeding : { true, false })
   {
-    const NetworkSolution a = system.solve(state, tension_conditions(topology.box, tension(feeding, 0)));
-    const NetworkSolution b = system.solve(state, tension_conditions(topology.box, tension(feeding, 1e5)));
-    EXPECT_LT(relative_difference(a.grain_velocity, b.grain_velocity), 1e-12) << "in the gauge p - P_0";
+    const NetworkSolution a =
+        system.solve(state, tension_conditions(topology.box, tension(feeding, 0)));
+    const NetworkSolution b =
+        system.solve(state, tension_conditions(topology.box, tension(feeding, 1e5)));
+    EXPECT_LT(relative_difference(a.grain_velocity, b.grain_velocity), 1e-12)
+        << "in the gauge p - P_0";
     EXPECT_LT(b.force_imbalance, 1e-10);
     // In absolute pressures the invariance holds to the rounding of 1e5 Pa
     // against viscous pressures of ~1 Pa (measured 2e-7).
     BoundaryConditions absolute = tension_conditions(topology.box, tension(feeding, 1e5));
     absolute.reference_pressure = 0;
-    EXPECT_LT(relative_difference(a.grain_velocity, system.solve(state, absolute).grain_velocity), 1e-5);
+    EXPECT_LT(relative_difference(a.grain_velocity, system.solve(state, absolute).grain_velocity),
+              1e-5);
   }
 }
 
@@ -144,19 +149,22 @@ TEST(Mechanics, ResponseIsLinearInStrainRate)
   const SolidState solid  = uniform_solid_state(topology, 0.92);
   MechanicsParameters mechanics;
   StepParameters steps;
-  steps.control = StepControl::fixed;
+  steps.control              = StepControl::fixed;
   steps.max_strain_increment = 5e-4;
   TensionParameters slow = tension(false), fast = tension(false);
   slow.final_strain = fast.final_strain = 0.01;
-  slow.strain_rate  = 1e-3;
-  fast.strain_rate  = 1e-1;
-  const TensionResult a = run_tension_test(topology, solid, mechanics, slow, steps, reference_state(topology));
-  const TensionResult b = run_tension_test(topology, solid, mechanics, fast, steps, reference_state(topology));
+  slow.strain_rate                      = 1e-3;
+  fast.strain_rate                      = 1e-1;
+  const TensionResult a =
+      run_tension_test(topology, solid, mechanics, slow, steps, reference_state(topology));
+  const TensionResult b =
+      run_tension_test(topology, solid, mechanics, fast, steps, reference_state(topology));
   ASSERT_EQ(a.history.size(), b.history.size());
   for (std::size_t k = 1; k < a.history.size(); ++k)
   {
     EXPECT_NEAR(a.history[k].strain, b.history[k].strain, 1e-12);
-    EXPECT_NEAR(a.history[k].stress_xx / slow.strain_rate, b.history[k].stress_xx / fast.strain_rate,
+    EXPECT_NEAR(a.history[k].stress_xx / slow.strain_rate,
+                b.history[k].stress_xx / fast.strain_rate,
                 1e-9 * std::abs(a.history[k].stress_xx / slow.strain_rate));
   }
 }
@@ -169,7 +177,8 @@ TEST(Mechanics, NoFeedingConservesTheLiquidArea)
   StepParameters steps;
   TensionParameters t = tension(false, -50e3);
   t.final_strain      = 0.01;
-  const TensionResult r = run_tension_test(topology, solid, mechanics, t, steps, reference_state(topology));
+  const TensionResult r =
+      run_tension_test(topology, solid, mechanics, t, steps, reference_state(topology));
   ASSERT_GT(r.history.size(), 5u);
   const double A0 = r.history.front().liquid_area;
   for (const TensionRecord &record : r.history)
@@ -181,7 +190,7 @@ TEST(Mechanics, NoFeedingConservesTheLiquidArea)
   }
   // With ideal feeding the pull draws liquid in.
   const TensionResult fed =
-    run_tension_test(topology, solid, mechanics, tension(true), steps, reference_state(topology));
+      run_tension_test(topology, solid, mechanics, tension(true), steps, reference_state(topology));
   EXPECT_GT(fed.history.back().liquid_area, 1.001 * A0);
   EXPECT_GT(fed.history[1].feeding_rate, 0);
 }
@@ -191,8 +200,8 @@ TEST(Mechanics, HexagonalArrayPermeabilityClosedForm)
   const double s = 100e-6;
   for (const double g : { 0.8, 0.92, 0.96 })
   {
-    const Topology topology = tessellate(hexagonal_lattice(10, 12, s, false), BoundaryKind::box);
-    const SolidState solid  = uniform_solid_state(topology, g);
+    const Topology topology    = tessellate(hexagonal_lattice(10, 12, s, false), BoundaryKind::box);
+    const SolidState solid     = uniform_solid_state(topology, g);
     const PermeabilityResult r = compute_permeability(topology, solid, MechanicsParameters());
     const double K             = hexagonal_permeability(s, g);
     EXPECT_NEAR(r.K(0, 0), K, 1e-8 * K) << "g = " << g;
@@ -209,17 +218,19 @@ TEST(Mechanics, RandomPermeabilityIsSymmetricAndFollowsKozenyCarmanTrend)
 {
   const Topology topology = random_rve(400);
   RandomNucleiParameters p;
-  p.n_grains = 400;
-  p.seed     = 3;
+  p.n_grains              = 400;
+  p.seed                  = 3;
   const Topology periodic = tessellate(generate_random_nuclei(p), BoundaryKind::periodic);
   double previous         = INFINITY;
   for (const double g : { 0.85, 0.9, 0.95 })
   {
-    const PermeabilityResult r = compute_permeability(periodic, uniform_solid_state(periodic, g), MechanicsParameters());
+    const PermeabilityResult r =
+        compute_permeability(periodic, uniform_solid_state(periodic, g), MechanicsParameters());
     EXPECT_NEAR(r.K(0, 1), r.K(1, 0), 1e-8 * r.K.norm()) << "Onsager symmetry of a periodic RVE";
     EXPECT_LT(r.K(0, 0), previous);
     previous = r.K(0, 0);
-    const PermeabilityResult b = compute_permeability(topology, uniform_solid_state(topology, g), MechanicsParameters());
+    const PermeabilityResult b =
+        compute_permeability(topology, uniform_solid_state(topology, g), MechanicsParameters());
     EXPECT_NEAR(b.K_from_boundary_flux[0], b.K(0, 0), 1e-9 * b.K(0, 0));
     // Same order as the hexagonal array of the same grain size.
     const double hex = hexagonal_permeability(100e-6 * std::sqrt(M_PI / (2 * std::sqrt(3.))), g);
@@ -235,9 +246,9 @@ TEST(Mechanics, ShrinkageFlowIsFedThroughTheBoundary)
   MechanicsParameters mechanics;
   NetworkSystem system(topology, solid, mechanics);
   BoundaryConditions c;
-  c.fix_all_grains        = true;
+  c.fix_all_grains          = true;
   c[Side::top].fix_pressure = true;
-  const double w           = 1e-8; // beta v*, m/s
+  const double w            = 1e-8; // beta v*, m/s
   std::vector<double> shrinkage(topology.n_channels(), w);
   const NetworkSolution s = system.solve(reference_state(topology), c, shrinkage);
   double demand = 0, supply = 0;
@@ -255,17 +266,20 @@ TEST(Mechanics, ShrinkageFlowIsFedThroughTheBoundary)
 
 TEST(Mechanics, SolversAndFormsAgree)
 {
-  const Topology topology = random_rve(300);
-  const SolidState solid  = uniform_solid_state(topology, 0.94);
-  const NetworkState state = reference_state(topology);
+  const Topology topology             = random_rve(300);
+  const SolidState solid              = uniform_solid_state(topology, 0.94);
+  const NetworkState state            = reference_state(topology);
   const BoundaryConditions conditions = tension_conditions(topology.box, tension(false, -30e3));
   MechanicsParameters reference_parameters;
   reference_parameters.solver.backend = SolverBackend::klu;
   NetworkSystem reference(topology, solid, reference_parameters);
   const NetworkSolution r = reference.solve(state, conditions);
-  for (const SolverBackend backend : { SolverBackend::klu, SolverBackend::mumps, SolverBackend::umfpack })
-    for (const MatrixSymmetry symmetry : { MatrixSymmetry::symmetric_indefinite, MatrixSymmetry::unsymmetric })
-      for (const ConstraintMethod method : { ConstraintMethod::elimination, ConstraintMethod::penalty })
+  for (const SolverBackend backend :
+       { SolverBackend::klu, SolverBackend::mumps, SolverBackend::umfpack })
+    for (const MatrixSymmetry symmetry :
+         { MatrixSymmetry::symmetric_indefinite, MatrixSymmetry::unsymmetric })
+      for (const ConstraintMethod method :
+           { ConstraintMethod::elimination, ConstraintMethod::penalty })
       {
         MechanicsParameters p;
         p.solver.backend  = backend;
@@ -275,8 +289,10 @@ TEST(Mechanics, SolversAndFormsAgree)
         const NetworkSolution s = system.solve(state, conditions);
         const double tolerance  = method == ConstraintMethod::penalty ? 1e-8 : 1e-9;
         EXPECT_LT(relative_difference(r.grain_velocity, s.grain_velocity), tolerance)
-          << to_string(backend) << " " << static_cast<int>(symmetry) << " " << static_cast<int>(method);
-        EXPECT_NEAR(s.side_reaction[1], r.side_reaction[1], tolerance * std::abs(r.side_reaction[1]));
+            << to_string(backend) << " " << static_cast<int>(symmetry) << " "
+            << static_cast<int>(method);
+        EXPECT_NEAR(
+            s.side_reaction[1], r.side_reaction[1], tolerance * std::abs(r.side_reaction[1]));
         EXPECT_LT(s.backward_error, 1e-12);
       }
 }
@@ -293,10 +309,12 @@ TEST(Mechanics, ClosingFilmsBecomeBridgesAtTheLocatedStrain)
   t.final_strain                 = 0.2;
   StepParameters steps;
   steps.closure_fraction = 0.2;
-  const TensionResult r = run_tension_test(topology, solid, mechanics, t, steps, reference_state(topology));
+  const TensionResult r =
+      run_tension_test(topology, solid, mechanics, t, steps, reference_state(topology));
   ASSERT_FALSE(r.closures.empty()) << "films closed";
   const auto [channel, strain] = r.closures.front();
-  EXPECT_NEAR(std::abs(topology.channels[channel].normal.y()), 1.0, 1e-12) << "a horizontal film closes";
+  EXPECT_NEAR(std::abs(topology.channels[channel].normal.y()), 1.0, 1e-12)
+      << "a horizontal film closes";
   // The record at the closure strain has the channel bridged and its grains moving together.
   bool found = false;
   for (const TensionRecord &record : r.history)
@@ -307,18 +325,21 @@ TEST(Mechanics, ClosingFilmsBecomeBridgesAtTheLocatedStrain)
     }
   EXPECT_TRUE(found);
   const Channel &c = topology.channels[channel];
-  EXPECT_EQ(r.final_solution.grain_velocity[c.grains[0]], r.final_solution.grain_velocity[c.grains[1]]);
+  EXPECT_EQ(r.final_solution.grain_velocity[c.grains[0]],
+            r.final_solution.grain_velocity[c.grains[1]]);
   // A finer closure bound locates the same closure strain to its accuracy.
-  StepParameters fine = steps;
+  StepParameters fine   = steps;
   fine.closure_fraction = 0.02;
-  const TensionResult f = run_tension_test(topology, solid, mechanics, t, fine, reference_state(topology));
+  const TensionResult f =
+      run_tension_test(topology, solid, mechanics, t, fine, reference_state(topology));
   ASSERT_FALSE(f.closures.empty());
   EXPECT_NEAR(f.closures.front().second, strain, 0.05 * strain);
   // Adaptive Heun agrees as well.
   StepParameters adaptive = steps;
-  adaptive.scheme  = TimeScheme::heun;
-  adaptive.control = StepControl::adaptive;
-  const TensionResult h = run_tension_test(topology, solid, mechanics, t, adaptive, reference_state(topology));
+  adaptive.scheme         = TimeScheme::heun;
+  adaptive.control        = StepControl::adaptive;
+  const TensionResult h =
+      run_tension_test(topology, solid, mechanics, t, adaptive, reference_state(topology));
   ASSERT_FALSE(h.closures.empty());
   EXPECT_NEAR(h.closures.front().second, f.closures.front().second, 0.05 * strain);
 }
@@ -329,7 +350,7 @@ TEST(Mechanics, ClusterSpanningThePulledSidesLocksTheRve)
   Nuclei one;
   one.box = Box{ 100e-6, 100e-6 };
   one.positions.emplace_back(50e-6, 50e-6);
-  one.orientations = { 0.1 };
+  one.orientations        = { 0.1 };
   const Topology topology = tessellate(one, BoundaryKind::box);
   const TensionResult r   = run_tension_test(topology,
                                            uniform_solid_state(topology, 0.9),
@@ -339,7 +360,8 @@ TEST(Mechanics, ClusterSpanningThePulledSidesLocksTheRve)
                                            reference_state(topology));
   EXPECT_TRUE(r.ended_early);
   EXPECT_EQ(r.end_reason,
-            "the RVE has locked: grain 0 spans the left and right sides, which impose different velocities");
+            "the RVE has locked: grain 0 spans the left and right sides, which impose different "
+            "velocities");
   EXPECT_TRUE(r.history.empty());
 }
 
@@ -348,7 +370,7 @@ TEST(Mechanics, FreeGrainIsReportedByName)
   Nuclei one;
   one.box = Box{ 100e-6, 100e-6 };
   one.positions.emplace_back(50e-6, 50e-6);
-  one.orientations = { 0.1 };
+  one.orientations        = { 0.1 };
   const Topology topology = tessellate(one, BoundaryKind::box);
   const SolidState solid  = uniform_solid_state(topology, 0.9);
   NetworkSystem system(topology, solid, MechanicsParameters());
@@ -374,7 +396,8 @@ TEST(Mechanics, SealedPocketsArePinnedNotSingular)
   ASSERT_NE(pocket, invalid_index);
   for (unsigned c = 0; c < topology.n_channels(); ++c)
     for (const unsigned v : topology.channels[pocket].vertices)
-      if (c != pocket && (topology.channels[c].vertices[0] == v || topology.channels[c].vertices[1] == v))
+      if (c != pocket &&
+          (topology.channels[c].vertices[0] == v || topology.channels[c].vertices[1] == v))
         state.bridged[c] = 1;
   const TensionParameters t = tension(true, 1e4);
   NetworkSystem system(topology, solid, MechanicsParameters());
@@ -390,7 +413,7 @@ TEST(Mechanics, SealedPocketsArePinnedNotSingular)
 
   // With all grains at rest and no side pressure the whole network is one sealed pocket.
   BoundaryConditions c;
-  c.fix_all_grains = true;
+  c.fix_all_grains           = true;
   const NetworkSolution rest = system.solve(reference_state(topology), c);
   EXPECT_EQ(rest.n_sealed_pockets, 1u);
   for (const double p : rest.vertex_pressure)
@@ -409,9 +432,9 @@ TEST(Mechanics, ImposedVertexFluxLeavesThroughTheFedSide)
   unsigned inner = 0;
   while (topology.vertices[inner].sides != 0)
     ++inner;
-  c.vertex_supply[inner] = 1e-9;
+  c.vertex_supply[inner]  = 1e-9;
   const NetworkSolution s = system.solve(reference_state(topology), c);
-  double out = 0;
+  double out              = 0;
   for (const double q : s.vertex_supply)
     out += q;
   EXPECT_NEAR(out, -1e-9, 1e-12 * 1e-9) << "what is injected leaves through the top";
@@ -419,14 +442,16 @@ TEST(Mechanics, ImposedVertexFluxLeavesThroughTheFedSide)
   for (unsigned v = 0; v < topology.n_vertices(); ++v)
     if (s.vertex_is_liquid[v])
     {
-      EXPECT_LE(s.vertex_pressure[v], s.vertex_pressure[inner] * (1 + 1e-12)) << "the source is the maximum";
+      EXPECT_LE(s.vertex_pressure[v], s.vertex_pressure[inner] * (1 + 1e-12))
+          << "the source is the maximum";
     }
 
   // A sealed network cannot take any liquid.
-  BoundaryConditions sealed = c;
+  BoundaryConditions sealed      = c;
   sealed[Side::top].fix_pressure = false;
   EXPECT_EQ(message_of<MechanicsError>([&] { system.solve(reference_state(topology), sealed); }),
-            "the liquid pocket of vertex 0 is sealed (its pressure moves no grain) but is supplied 1e-09 m^2/s of "
+            "the liquid pocket of vertex 0 is sealed (its pressure moves no grain) but is supplied "
+            "1e-09 m^2/s of "
             "liquid: no solution");
 }
 
@@ -435,18 +460,59 @@ TEST(Mechanics, ImposedGrainForceActsLinearly)
   const Topology topology = random_rve(100);
   const SolidState solid  = uniform_solid_state(topology, 0.92);
   NetworkSystem system(topology, solid, MechanicsParameters());
-  TensionParameters t = tension(false);
-  t.strain_rate       = 0; // nothing pulled: only the force loads the RVE
-  BoundaryConditions c = tension_conditions(topology.box, t);
+  TensionParameters t        = tension(false);
+  t.strain_rate              = 0; // nothing pulled: only the force loads the RVE
+  BoundaryConditions c       = tension_conditions(topology.box, t);
   const NetworkSolution rest = system.solve(reference_state(topology), c);
   c.grain_force.assign(topology.n_grains(), Point::Zero());
   c.grain_force[topology.n_grains() / 2] = Point(1e-3, -2e-3);
-  const NetworkSolution one = system.solve(reference_state(topology), c);
+  const NetworkSolution one              = system.solve(reference_state(topology), c);
   c.grain_force[topology.n_grains() / 2] *= 2;
   const NetworkSolution two = system.solve(reference_state(topology), c);
   EXPECT_LT(one.force_imbalance, 1e-10);
   EXPECT_GT(two.grain_velocity[topology.n_grains() / 2].norm(), 0);
   for (unsigned s = 0; s < 4; ++s)
-    EXPECT_NEAR(two.side_reaction[s] - rest.side_reaction[s], 2 * (one.side_reaction[s] - rest.side_reaction[s]),
+    EXPECT_NEAR(two.side_reaction[s] - rest.side_reaction[s],
+                2 * (one.side_reaction[s] - rest.side_reaction[s]),
                 1e-9 * std::abs(one.side_reaction[s]) + 1e-18);
+}
+
+// A NetworkSolution solved into again (storage reused, as the time loop does)
+// equals a fresh one, also after the layout changed (a bridge: fewer clusters,
+// fewer unknowns) and back.
+TEST(Mechanics, SolvingIntoAKeptSolutionEqualsAFreshSolve)
+{
+  const Topology topology             = random_rve(200);
+  const SolidState solid              = uniform_solid_state(topology, 0.92);
+  const BoundaryConditions conditions = tension_conditions(topology.box, tension(false, -20e3));
+  NetworkState moved                  = reference_state(topology);
+  std::mt19937 random(5);
+  std::uniform_real_distribution<double> shift(-2e-8, 2e-8);
+  for (Point &u : moved.displacement)
+    u = Point(shift(random), shift(random));
+  NetworkState bridged                       = moved;
+  bridged.bridged[topology.n_channels() / 2] = 1;
+
+  NetworkSystem kept_system(topology, solid, MechanicsParameters());
+  NetworkSolution kept;
+  for (const NetworkState *state : { &moved, &bridged, &moved })
+  {
+    kept_system.solve(*state, conditions, {}, kept);
+    NetworkSystem fresh_system(topology, solid, MechanicsParameters());
+    const NetworkSolution fresh = fresh_system.solve(*state, conditions);
+    ASSERT_EQ(kept.grain_velocity.size(), fresh.grain_velocity.size());
+    EXPECT_EQ(kept.cluster_reaction.size(), fresh.cluster_reaction.size());
+    EXPECT_EQ(relative_difference(kept.grain_velocity, fresh.grain_velocity), 0);
+    EXPECT_EQ(kept.vertex_pressure, fresh.vertex_pressure);
+    EXPECT_EQ(kept.channel_half_width, fresh.channel_half_width);
+    EXPECT_EQ(kept.side_reaction, fresh.side_reaction);
+    EXPECT_EQ(kept.dissipation, fresh.dissipation);
+    EXPECT_EQ(kept.mass_imbalance, fresh.mass_imbalance);
+    EXPECT_EQ(kept.force_imbalance, fresh.force_imbalance);
+    for (unsigned c = 0; c < topology.n_channels(); ++c)
+    {
+      EXPECT_EQ(kept.channel_flux[c], fresh.channel_flux[c]) << "channel " << c;
+      EXPECT_EQ(kept.channel_force[c][0], fresh.channel_force[c][0]) << "channel " << c;
+    }
+  }
 }
