@@ -516,3 +516,29 @@ TEST(Mechanics, SolvingIntoAKeptSolutionEqualsAFreshSolve)
     }
   }
 }
+
+// Large strain with ideal feeding: grains slide along their films until a
+// pair has moved past a quarter grain diameter; the load path then stops
+// with a message naming the two grains (the channel list is out of date),
+// and what was computed before is kept.
+TEST(Mechanics, NeighbourChangeStopsTheLoadPath)
+{
+  const Topology topology = random_rve(50);
+  const SolidState solid  = uniform_solid_state(topology, 0.80);
+  TensionParameters t     = tension(true);
+  t.final_strain          = 2.0;
+  StepParameters steps;
+  steps.max_steps       = 20000;
+  const TensionResult r = run_tension_test(
+    topology, solid, MechanicsParameters(), t, steps, reference_state(topology));
+  ASSERT_TRUE(r.ended_early);
+  EXPECT_NE(r.end_reason.find("have slid past each other at strain"), std::string::npos) << r.end_reason;
+  EXPECT_NE(r.end_reason.find("the neighbours have changed"), std::string::npos) << r.end_reason;
+  ASSERT_GT(r.history.size(), 2u);
+  EXPECT_LT(r.history.back().strain, t.final_strain);
+  // The stop happens once some slip exceeds max(L, D/4) = 25 um here, at a
+  // strain of the order of that over the grain size.
+  // (measured: grains 22 and 33 at strain 0.074, slip 26.4 um past a 26.2 um face).
+  EXPECT_GT(r.history.back().strain, 0.05);
+  EXPECT_LT(r.history.back().strain, 0.2);
+}
