@@ -715,8 +715,8 @@ namespace hottear::micro
     for (int q = 0; q < matrix.outerSize(); ++q)
       for (int p = matrix.outerIndexPtr()[q]; p < matrix.outerIndexPtr()[q + 1]; ++p)
         values[p] *= scale[matrix.innerIndexPtr()[p]] * scale[q];
-    Eigen::VectorXd &scaled_rhs = work.scaled_rhs;
-    scaled_rhs                  = rhs.cwiseProduct(scale);
+    Eigen::VectorXd &scaled_rhs = rhs; // scaled in place
+    scaled_rhs.array() *= scale.array();
     assembly_time += seconds_since(start);
     phases.scaling += seconds_since(after_elements);
 

@@ -321,7 +321,7 @@ namespace hottear::micro
     /** Per-solve vectors kept between solves (no allocation, no page faults per step). */
     struct Workspace
     {
-      Eigen::VectorXd known, applied, rhs, scale, scaled_rhs, x, value, total, magnitude;
+      Eigen::VectorXd known, applied, rhs, scale, x, value, total, magnitude;
       std::vector<double> film_conductance, pocket_supply;
     } work;
     double assembly_time = 0;

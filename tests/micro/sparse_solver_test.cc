@@ -354,6 +354,27 @@ TEST_P(SparseSolverBackend, BorrowedMatrixMatchesCopiedOne)
   EXPECT_EQ(borrowing.statistics().n_analyses, 2u);
   borrowing.solve(rhs, y);
   EXPECT_LT(relative_difference(y, reference_solution(matrix, rhs)), 1e-10);
+
+  // The same number of nonzeros in other places (the coupling moved from
+  // (i, j) to (i, k)) is a new pattern too.
+  std::vector<Eigen::Triplet<double>> entries;
+  unsigned k = j + 1;
+  while (matrix.coeff(i, k) != 0)
+    ++k;
+  for (int c = 0; c < matrix.outerSize(); ++c)
+    for (SparseMatrix::InnerIterator entry(matrix, c); entry; ++entry)
+    {
+      const auto moved = [&](const int index) { return index == int(j) ? int(k) : index; };
+      const bool coupling = (entry.row() == int(i) && c == int(j)) || (entry.row() == int(j) && c == int(i));
+      entries.emplace_back(coupling ? moved(entry.row()) : entry.row(), coupling ? moved(c) : c, entry.value());
+    }
+  SparseMatrix moved(matrix.rows(), matrix.cols());
+  moved.setFromTriplets(entries.begin(), entries.end());
+  ASSERT_EQ(moved.nonZeros(), matrix.nonZeros());
+  borrowing.factorize_borrowed(moved);
+  EXPECT_EQ(borrowing.statistics().n_analyses, 3u);
+  borrowing.solve(rhs, y);
+  EXPECT_LT(relative_difference(y, reference_solution(moved, rhs)), 1e-10);
 }
 
 TEST_P(SparseSolverBackend, UnknownWithoutEntriesIsNamed)
