@@ -85,6 +85,12 @@ namespace hottear::micro
     }
   } // namespace
 
+  double
+  cavitation_pressure(const MechanicsParameters &parameters, const double h)
+  {
+    return parameters.pore_gas_pressure - parameters.impregnation_factor / h;
+  }
+
   NetworkState
   reference_state(const Topology &topology)
   {
@@ -186,15 +192,19 @@ namespace hottear::micro
 
     clusters                  = find_clusters(topo, state);
     bridged_in_layout         = state.bridged;
+    pores_in_layout           = state.pore;
     layout_fix_all_grains     = conditions.fix_all_grains;
     const unsigned n_clusters = clusters.n_clusters();
     const unsigned n_extended = n_vertices + 2 * n_clusters;
 
     // Liquid channels and pressure nodes.
     liquid_channels.clear();
+    pore_channels.clear();
     is_liquid_vertex.assign(n_vertices, 0);
     for (unsigned c = 0; c < topo.n_channels(); ++c)
-      if (!state.bridged[c])
+      if (!state.bridged[c] && is_pore(state, c))
+        pore_channels.push_back(c);
+      else if (!state.bridged[c])
       {
         liquid_channels.push_back(c);
         for (const unsigned v : topo.channels[c].vertices)
@@ -239,6 +249,16 @@ namespace hottear::micro
             is_imposed[v]    = 1;
             imposed_value[v] = conditions[s].pressure;
           }
+    // Vertices a pore touches are held at its pressure (a fed side's
+    // pressure, the reservoir, takes precedence).
+    is_pore_vertex.assign(n_vertices, 0);
+    for (const unsigned c : pore_channels)
+      for (const unsigned v : topo.channels[c].vertices)
+        if (is_liquid_vertex[v] && !is_imposed[v])
+        {
+          is_pore_vertex[v] = 1;
+          is_imposed[v]     = 1;
+        }
     if (conditions.fix_all_grains)
       std::fill(is_imposed.begin() + n_vertices, is_imposed.end(), 1);
     else
@@ -498,7 +518,8 @@ namespace hottear::micro
                        NetworkSolution &solution)
   {
     const auto start = Clock::now();
-    if (state.displacement.size() != topo.n_grains() || state.bridged.size() != topo.n_channels())
+    if (state.displacement.size() != topo.n_grains() || state.bridged.size() != topo.n_channels() ||
+        (!state.pore.empty() && state.pore.size() != topo.n_channels()))
       throw std::invalid_argument(
           "NetworkSystem::solve: the state does not belong to this topology");
     if (!shrinkage_velocity.empty() && shrinkage_velocity.size() != topo.n_channels())
@@ -510,6 +531,7 @@ namespace hottear::micro
           "impose side pressures on a box RVE");
 
     bool rebuild = row_of.empty() || state.bridged != bridged_in_layout ||
+                   state.pore != pores_in_layout ||
                    conditions.fix_all_grains != layout_fix_all_grains;
     std::vector<unsigned> signature;
     for (const Side s : all_sides)
@@ -607,6 +629,40 @@ namespace hottear::micro
         applied[n_vertices + 2 * k + 1] += force.y();
       }
 
+    // Pores: the gas pushes both faces at the pore pressure p_gas - I/h of
+    // the channel's current half-width; a vertex touching several pores
+    // takes the highest (the least suction: the widest meniscus).
+    work.pore_assigned.assign(pore_channels.empty() ? 0 : n_vertices, 0);
+    for (const unsigned c : pore_channels)
+    {
+      const Channel &ch = topo.channels[c];
+      const double h    = channel_geometry(topo, solid, solid_faces_, state, c).h;
+      if (!(h > 0))
+      {
+        std::ostringstream m;
+        m << "pore channel " << c << " between grains " << ch.grains[0] << " and " << ch.grains[1]
+          << " has closed through (half-width " << h << " m): the grains interpenetrate";
+        throw MechanicsError(m.str());
+      }
+      const double p = cavitation_pressure(parameters, h) - reference;
+      for (const unsigned v : ch.vertices)
+        if (is_pore_vertex[v])
+        {
+          known[v]              = work.pore_assigned[v] ? std::max(known[v], p) : p;
+          work.pore_assigned[v] = 1;
+        }
+      if (!conditions.fix_all_grains)
+        for (unsigned side = 0; side < 2; ++side)
+        {
+          // Force of grain a on the gas +p L_a n, of grain b -p L_b n (as a film's).
+          const unsigned k = clusters.cluster_of[ch.grains[side]];
+          const Point on_gas =
+              (side == 0 ? 1. : -1.) * p * solid_faces_.channel[c][side].length() * ch.normal;
+          applied[n_vertices + 2 * k] -= on_gas.x();
+          applied[n_vertices + 2 * k + 1] -= on_gas.y();
+        }
+    }
+
     // Assemble. Mass rows are negated in the symmetric form.
     std::fill(matrix.valuePtr(), matrix.valuePtr() + matrix.nonZeros(), 0.);
     Eigen::VectorXd &rhs = work.rhs;
@@ -622,7 +678,7 @@ namespace hottear::micro
     std::vector<double> &half_widths = solution.channel_half_width;
     half_widths.assign(topo.n_channels(), 0);
     for (unsigned c = 0; c < topo.n_channels(); ++c)
-      if (state.bridged[c])
+      if (state.bridged[c] || is_pore(state, c))
         half_widths[c] = channel_geometry(topo, solid, solid_faces_, state, c).h;
     double *values = matrix.valuePtr();
     Eigen::Matrix<double, 6, 6> K;
@@ -764,6 +820,7 @@ namespace hottear::micro
     solution.mass_imbalance  = 0;
     solution.force_imbalance = 0;
     solution.side_reaction   = { { 0, 0, 0, 0 } };
+    solution.pore_supply     = 0;
     solution.channel_flux.assign(topo.n_channels(), { 0, 0 });
     solution.channel_force.assign(topo.n_channels(), { Point::Zero(), Point::Zero() });
     solution.face_flux.assign(topo.n_boundary_faces(), 0);
@@ -791,6 +848,15 @@ namespace hottear::micro
       solution.dissipation += local.dot(w); // U^T E U = U^T S U (A is antisymmetric)
     }
 
+    // Pores: the gas on both faces (absolute pressure, like the films' forces).
+    for (const unsigned c : pore_channels)
+    {
+      const Channel &ch         = topo.channels[c];
+      const double p            = cavitation_pressure(parameters, half_widths[c]);
+      solution.channel_force[c] = { p * solid_faces_.channel[c][0].length() * ch.normal,
+                                    -p * solid_faces_.channel[c][1].length() * ch.normal };
+    }
+
     for (std::size_t e = 0; e < boundary_films.size(); ++e)
     {
       const BoundaryFace &face = topo.boundary_faces[boundary_films[e]];
@@ -813,7 +879,9 @@ namespace hottear::micro
       solution.vertex_pressure[v] = reference + value[v] + gradient.dot(topo.vertices[v].position);
       if (!is_liquid_vertex[v])
         continue;
-      if (is_imposed[v] && !sealed_vertex[v])
+      if (is_pore_vertex[v])
+        solution.pore_supply += total[v];
+      else if (is_imposed[v] && !sealed_vertex[v])
         solution.vertex_supply[v] = total[v];
       else if (magnitude[v] > 0)
         solution.mass_imbalance =

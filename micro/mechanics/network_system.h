@@ -26,6 +26,13 @@ namespace hottear::micro
     std::vector<Point> displacement;
     /** Per channel: closed into a solid bridge (permanent; merges the two grains' clusters). */
     std::vector<char> bridged;
+    /**
+     * Per channel: holds a pore (cavitated; permanent). A pore channel
+     * carries no liquid (it no longer feeds), its gas pushes both faces at
+     * the pore pressure, and its two vertices are held at that pressure.
+     * Empty: no pores.
+     */
+    std::vector<char> pore;
     /** Macroscopic displacement gradient of periodic RVEs (unused for box RVEs). */
     Eigen::Matrix2d displacement_gradient = Eigen::Matrix2d::Zero();
   };
@@ -41,7 +48,13 @@ namespace hottear::micro
     /** Interaction distance d: a film whose half-width reaches d/2 closes into a bridge, m. */
     double coalescence_distance = 5e-9;
     /** Impregnation factor I = gamma_gs - gamma_sl: cavitation pressure p_c = -I/h, J/m^2. */
-    double impregnation_factor   = 1.0;
+    double impregnation_factor = 1.0;
+    /**
+     * Pressure of the gas in a pore, Pa (0: vacuum or a negligible hydrogen
+     * partial pressure). The liquid at a pore's meniscus, across a film of
+     * half-width h, is at pore_gas_pressure - I/h: the pore pressure.
+     */
+    double pore_gas_pressure     = 0;
     ConstraintMethod constraints = ConstraintMethod::elimination;
     /** Penalty factor (relative to the row's diagonal) for ConstraintMethod::penalty. */
     double penalty_factor = 1e14;
@@ -63,6 +76,17 @@ namespace hottear::micro
    * @p faces after Delta . t, with Delta = u_b - u_a (+ the macroscopic part
    * across periodic sides).
    */
+  /** The cavitation (and pore) pressure of a film of half-width @p h: p_gas - I/h, Pa. */
+  double
+  cavitation_pressure(const MechanicsParameters &parameters, double h);
+
+  /** Is channel @p c a pore in @p state? */
+  inline bool
+  is_pore(const NetworkState &state, const unsigned c)
+  {
+    return !state.pore.empty() && state.pore[c] != 0;
+  }
+
   ChannelGeometry
   channel_geometry(const Topology &topology,
                    const SolidState &solid,
@@ -152,6 +176,13 @@ namespace hottear::micro
     double backward_error = 0;
     /** Liquid pockets with no pressure reference and no effect on the grains (pinned). */
     unsigned n_sealed_pockets = 0;
+    /**
+     * Liquid the pores push into the network through the vertices they
+     * hold at their pressure (the gas takes its place), m^2/s per unit
+     * depth; the pores' area grows by this plus the opening of their own
+     * channels. Not part of vertex_supply.
+     */
+    double pore_supply = 0;
   };
 
   /**
@@ -294,6 +325,11 @@ namespace hottear::micro
     /** Extended unknowns: pressures of all vertices, then 2 velocities per cluster. */
     Clusters clusters;
     std::vector<char> bridged_in_layout;
+    std::vector<char> pores_in_layout;
+    /** Liquid vertices held at the pressure of a pore they touch. */
+    std::vector<char> is_pore_vertex;
+    /** Channels holding a pore (from the layout's state). */
+    std::vector<unsigned> pore_channels;
     bool layout_fix_all_grains = false;
     std::vector<int> row_of;      ///< extended -> matrix row, -1 when imposed
     std::vector<char> is_imposed; ///< extended unknown imposed (value known)
@@ -323,6 +359,7 @@ namespace hottear::micro
     {
       Eigen::VectorXd known, applied, rhs, scale, x, value, total, magnitude;
       std::vector<double> film_conductance, pocket_supply;
+      std::vector<char> pore_assigned;
     } work;
     double assembly_time = 0;
     PhaseTimes phases;

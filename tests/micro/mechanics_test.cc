@@ -528,11 +528,12 @@ TEST(Mechanics, NeighbourChangeStopsTheLoadPath)
   TensionParameters t     = tension(true);
   t.final_strain          = 2.0;
   StepParameters steps;
-  steps.max_steps       = 20000;
-  const TensionResult r = run_tension_test(
-    topology, solid, MechanicsParameters(), t, steps, reference_state(topology));
+  steps.max_steps = 20000;
+  const TensionResult r =
+      run_tension_test(topology, solid, MechanicsParameters(), t, steps, reference_state(topology));
   ASSERT_TRUE(r.ended_early);
-  EXPECT_NE(r.end_reason.find("have slid past each other at strain"), std::string::npos) << r.end_reason;
+  EXPECT_NE(r.end_reason.find("have slid past each other at strain"), std::string::npos)
+      << r.end_reason;
   EXPECT_NE(r.end_reason.find("the neighbours have changed"), std::string::npos) << r.end_reason;
   ASSERT_GT(r.history.size(), 2u);
   EXPECT_LT(r.history.back().strain, t.final_strain);
@@ -541,4 +542,74 @@ TEST(Mechanics, NeighbourChangeStopsTheLoadPath)
   // (measured: grains 22 and 33 at strain 0.074, slip 26.4 um past a 26.2 um face).
   EXPECT_GT(r.history.back().strain, 0.05);
   EXPECT_LT(r.history.back().strain, 0.2);
+}
+
+// A pore (spec section 6): its channel carries no liquid, its vertices sit
+// at the pore pressure p_gas - I/h, its gas pushes both faces, and the
+// liquid it pushes into the network is exactly the liquid area's growth
+// when nothing is fed.
+TEST(Mechanics, PoreHoldsItsVerticesAtThePorePressureAndFeedsTheLiquid)
+{
+  const Topology topology = random_rve(200);
+  const SolidState solid  = uniform_solid_state(topology, 0.92);
+  MechanicsParameters mechanics;
+  mechanics.pore_gas_pressure         = 2e3;
+  const BoundaryConditions conditions = tension_conditions(topology.box, tension(false, -20e3));
+  NetworkState state                  = reference_state(topology);
+  state.pore.assign(topology.n_channels(), 0);
+  // An interior channel away from the sides.
+  unsigned pore = 0;
+  for (unsigned c = 0; c < topology.n_channels(); ++c)
+    if (topology.vertices[topology.channels[c].vertices[0]].sides == 0 &&
+        topology.vertices[topology.channels[c].vertices[1]].sides == 0)
+    {
+      pore = c;
+      break;
+    }
+  state.pore[pore] = 1;
+  NetworkSystem system(topology, solid, mechanics);
+  const NetworkSolution s = system.solve(state, conditions);
+  const Channel &ch       = topology.channels[pore];
+  const double h          = s.channel_half_width[pore];
+  EXPECT_NEAR(h, half_width(ch.height, 0.92), 1e-18);
+  const double p_pore = 2e3 - mechanics.impregnation_factor / h;
+  for (const unsigned v : ch.vertices)
+    EXPECT_NEAR(s.vertex_pressure[v], p_pore, 1e-9 * std::abs(p_pore)) << "vertex " << v;
+  EXPECT_EQ(s.channel_flux[pore][0], 0);
+  EXPECT_EQ(s.channel_flux[pore][1], 0);
+  EXPECT_NEAR(
+      (s.channel_force[pore][0] - p_pore * system.faces().channel[pore][0].length() * ch.normal)
+          .norm(),
+      0,
+      1e-12 * std::abs(p_pore) * ch.length);
+  EXPECT_LT(s.mass_imbalance, 1e-10);
+  EXPECT_LT(s.force_imbalance, 1e-10);
+  // The pore's suction (-I/h ~ -2 MPa) draws the liquid: it pushes no
+  // liquid in, it takes it out of the network.
+  EXPECT_LT(s.pore_supply, 0);
+
+  // Liquid area rate sum over liquid channels of (L_a + L_b) dh/dt, with
+  // dh/dt = (V_b - V_a).n / 2: the pores' supply, nothing being fed.
+  double rate = 0, scale = 0;
+  for (unsigned c = 0; c < topology.n_channels(); ++c)
+    if (c != pore)
+    {
+      const Channel &k = topology.channels[c];
+      const double L =
+          system.faces().channel[c][0].length() + system.faces().channel[c][1].length();
+      const double dh =
+          0.5 * (s.grain_velocity[k.grains[1]] - s.grain_velocity[k.grains[0]]).dot(k.normal);
+      rate += L * dh;
+      scale += std::abs(L * dh);
+    }
+  double fed = 0;
+  for (const double q : s.vertex_supply)
+    fed += q;
+  EXPECT_EQ(fed, 0);
+  EXPECT_NEAR(rate, s.pore_supply, 1e-9 * scale);
+
+  // Without the pore the same RVE draws no liquid from anywhere.
+  state.pore[pore]              = 0;
+  const NetworkSolution without = system.solve(state, conditions);
+  EXPECT_EQ(without.pore_supply, 0);
 }
