@@ -16,6 +16,7 @@ add_library(hottear_micro
   output/rve_pictures.cc
   output/network_tables.cc
   output/curve_plot.cc
+  output/step_pictures.cc
   channel/channel_element.cc
   solver/sparse_solver.cc
   solver/mumps_factorization.cc

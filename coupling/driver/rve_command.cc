@@ -13,6 +13,7 @@
 
 #include <coupling/driver/commands.h>
 #include <coupling/rve/rve_scene.h>
+#include <coupling/rve/tension_steps.h>
 #include <coupling/scene/output_directory.h>
 #include <coupling/scene/scene_io.h>
 
@@ -60,17 +61,6 @@ end
     seconds_since(const Clock::time_point start)
     {
       return std::chrono::duration<double>(Clock::now() - start).count();
-    }
-
-    /** Converts the SVG to PNG when rsvg-convert is installed (optional; never an error). */
-    bool
-    try_png(const std::string &svg, const std::string &png)
-    {
-      if (std::system("command -v rsvg-convert >/dev/null 2>&1") != 0)
-        return false;
-      const std::string command = "rsvg-convert -o '" + png + ".partial' '" + svg +
-                                  "' >/dev/null 2>&1 && mv '" + png + ".partial' '" + png + "'";
-      return std::system(command.c_str()) == 0;
     }
 
     /** Extra "key": value lines of summary.json (values already JSON). */
@@ -140,6 +130,43 @@ end
       return s.backend.empty() ? "none" : s.backend.c_str();
     }
 
+    /**
+     * Plots of a tension run: stress_strain.svg (one curve per feeding mode
+     * given) and cavitation_pressure.svg (p_c of the widest film and the
+     * lowest liquid pressure against strain), with PNGs when possible.
+     */
+    void
+    write_tension_plots(const std::vector<micro::TensionRecord> &history,
+                        const bool ideal_feeding,
+                        OutputDirectory &output)
+    {
+      micro::PlotCurve stress, cavitation, lowest;
+      stress.label  = std::string("stress_xx, ") + (ideal_feeding ? "ideal feeding" : "no feeding");
+      stress.colour = ideal_feeding ? "#1f4e9e" : "#c0392b";
+      cavitation.label = "cavitation pressure -I/h of the widest film";
+      lowest.label     = "lowest liquid pressure";
+      lowest.colour    = "#c0392b";
+      for (const micro::TensionRecord &r : history)
+      {
+        stress.x.push_back(100 * r.strain);
+        stress.y.push_back(r.stress_xx);
+        cavitation.x.push_back(100 * r.strain);
+        cavitation.y.push_back(r.widest_cavitation_pressure / 1e3);
+        lowest.x.push_back(100 * r.strain);
+        lowest.y.push_back(r.min_pressure / 1e3);
+      }
+      const std::string svg = output.file("stress_strain.svg");
+      micro::write_curve_svg({ stress }, "strain (%)", "stress_xx (Pa)", "Tension test", svg);
+      try_png(svg, output.file("stress_strain.png"));
+      const std::string pc = output.file("cavitation_pressure.svg");
+      micro::write_curve_svg({ cavitation, lowest },
+                             "strain (%)",
+                             "pressure (kPa)",
+                             "Cavitation: a film cavitates where its pressure falls below -I/h",
+                             pc);
+      try_png(pc, output.file("cavitation_pressure.png"));
+    }
+
     /** The tension test: history.csv, and the summary fields. */
     JsonFields
     run_tension(const RveScene &scene,
@@ -161,8 +188,24 @@ end
           std::cout << "    step " << r.n_steps << "  strain " << r.strain << "  stress_xx " << r.stress_xx
                     << " Pa  clusters " << r.n_clusters << "  bridges " << r.n_bridges << "\n";
       };
-      const micro::TensionResult result = micro::run_tension_test(
-        topology, state, scene.mechanics, t, scene.steps, initial, progress, solidifying, scene.cooling.cooling_rate);
+      micro::TensionParameters tension = t;
+      std::optional<TensionStepWriter> step_writer;
+      if (scene.save_every > 0)
+      {
+        step_writer.emplace(scene, topology, output);
+        tension.observer = [&](const micro::TensionStep &step) { step_writer->observe(step); };
+      }
+      const micro::TensionResult result = micro::run_tension_test(topology,
+                                                                  state,
+                                                                  scene.mechanics,
+                                                                  tension,
+                                                                  scene.steps,
+                                                                  initial,
+                                                                  progress,
+                                                                  solidifying,
+                                                                  scene.cooling.cooling_rate);
+      if (step_writer)
+        step_writer->finish();
 
       micro::AtomicFile history(output.file("history.csv"));
       auto &out = history.stream();
@@ -196,26 +239,7 @@ end
       }
 
       if (scene.pictures)
-      {
-        micro::PlotCurve stress, cavitation;
-        stress.label     = "stress_xx (reaction on the pulled side)";
-        cavitation.label = "p_c of the widest film";
-        for (const micro::TensionRecord &r : result.history)
-        {
-          stress.x.push_back(100 * r.strain);
-          stress.y.push_back(r.stress_xx);
-          cavitation.x.push_back(100 * r.strain);
-          cavitation.y.push_back(r.widest_cavitation_pressure / 1e3);
-        }
-        const std::string svg = output.file("stress_strain.svg");
-        micro::write_curve_svg({ stress }, "strain (%)", "stress (Pa)", "Tension test", svg);
-        try_png(svg, output.file("stress_strain.png"));
-        micro::write_curve_svg({ cavitation },
-                               "strain (%)",
-                               "cavitation pressure -I/h_max (kPa)",
-                               "Cavitation pressure of the widest liquid film",
-                               output.file("cavitation_pressure.svg"));
-      }
+        write_tension_plots(result.history, t.ideal_feeding, output);
       const double final_strain = result.history.empty() ? 0 : result.history.back().strain;
       const double final_stress = result.history.empty() ? 0 : result.history.back().stress_xx;
       if (result.ended_early)
@@ -223,6 +247,21 @@ end
       std::cout << "    " << result.n_steps << " steps (" << result.n_rejected << " rejected), " << result.n_solves
                 << " solves, final strain " << final_strain << ", stress_xx " << final_stress << " Pa, "
                 << result.closures.size() << " bridges formed\n";
+      if (step_writer)
+      {
+        std::cout << "    saved " << step_writer->n_saved() << " steps to " << output.path() << "/"
+                  << step_writer->folder() << " (";
+        const char *separator = "";
+        for (const auto &[format, on] : { std::pair<const char *, bool>{ "svg", scene.step_svg },
+                                          { "png", scene.step_png },
+                                          { "vtu + steps.pvd", scene.step_vtu } })
+          if (on)
+          {
+            std::cout << separator << format;
+            separator = ", ";
+          }
+        std::cout << ")\n";
+      }
       std::cout << "    solver " << backend_name(result.solver) << ": analysis " << result.solver.analysis_seconds
                 << " s, factorization " << result.solver.factorization_seconds << " s, solve "
                 << result.solver.solve_seconds << " s, assembly " << result.assembly_seconds
@@ -233,7 +272,9 @@ end
                { "final_strain", json_number(final_strain) },
                { "final_stress_xx_Pa", json_number(final_stress) },
                { "n_bridges_formed", std::to_string(result.closures.size()) },
-               { "n_clusters", std::to_string(result.history.empty() ? topology.n_grains() : result.history.back().n_clusters) },
+               { "n_clusters",
+                 std::to_string(result.history.empty() ? topology.n_grains()
+                                                       : result.history.back().n_clusters) },
                { "ended_early", result.ended_early ? "true" : "false" },
                { "end_reason", json_string(result.end_reason) },
                { "solver_backend", json_string(backend_name(result.solver)) },
@@ -242,6 +283,7 @@ end
                { "factorization_time_s", json_number(result.solver.factorization_seconds) },
                { "solve_time_s", json_number(result.solver.solve_seconds) },
                { "assembly_time_s", json_number(result.assembly_seconds) },
+               { "n_saved_steps", std::to_string(step_writer ? step_writer->n_saved() : 0) },
                { "mechanics_time_s", json_number(result.wall_seconds) } };
     }
 
@@ -444,9 +486,17 @@ end
       output.commit();
 
       std::cout << "*** Output in " << output.path() << ":";
+      unsigned n_step_files = 0;
       for (const auto &f : output.files())
         if (std::ifstream(output.path() + "/" + f).good())
-          std::cout << " " << f;
+        {
+          if (f.rfind("steps/", 0) == 0)
+            ++n_step_files;
+          else
+            std::cout << " " << f;
+        }
+      if (n_step_files > 0)
+        std::cout << " steps/ (" << n_step_files << " files)";
       std::cout << "\n";
       if (command_line.verbose)
         std::cout << "    timers: tessellation " << tessellation_s << " s, output "

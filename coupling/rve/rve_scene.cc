@@ -227,12 +227,27 @@ namespace hottear::coupling
     prm.leave_subsection();
 
     prm.enter_subsection("Output");
-    prm.declare_entry("Pictures",
-                      "true",
-                      Bool(),
-                      "Write rve.svg (and rve.png when rsvg-convert "
-                      "is installed) and rve.vtu.");
+    prm.declare_entry(
+        "Pictures",
+        "true",
+        Bool(),
+        "Write rve.svg (and rve.png when rsvg-convert is installed) and rve.vtu; "
+        "tension runs also plot stress_strain.svg and cavitation_pressure.svg (and .png).");
     prm.declare_entry("Label grains", "false", Bool(), "Number the grains in rve.svg.");
+    prm.declare_entry(
+        "Save every",
+        "0",
+        Integer(0),
+        "Tension: save pictures of every N-th accepted step, and always of the first and "
+        "the last (0: none). Each saved step costs about one solve's time.");
+    prm.declare_entry(
+        "Step pictures",
+        "svg, png, vtu",
+        dealii::Patterns::MultipleSelection("svg|png|vtu"),
+        "What each saved step writes: svg (steps/step_NNNNNN.svg: clusters, velocities, "
+        "liquid flow, forces, pores), png (the same, when rsvg-convert is installed), vtu "
+        "(steps/grains_NNNNNN.vtu and steps/channels_NNNNNN.vtu, listed in steps.pvd for "
+        "ParaView); a comma-separated list.");
     prm.leave_subsection();
   }
 
@@ -343,6 +358,14 @@ namespace hottear::coupling
     prm.enter_subsection("Output");
     result.pictures     = prm.get_bool("Pictures");
     result.label_grains = prm.get_bool("Label grains");
+    result.save_every   = prm.get_integer("Save every");
+    {
+      const std::string formats = prm.get("Step pictures");
+      for (const auto &[name, flag] : { std::pair<const char *, bool *>{ "svg", &result.step_svg },
+                                        { "png", &result.step_png },
+                                        { "vtu", &result.step_vtu } })
+        *flag = formats.find(name) != std::string::npos;
+    }
     prm.leave_subsection();
 
     // Checks that a pattern cannot express, each naming its entries.
@@ -390,6 +413,19 @@ namespace hottear::coupling
     }
     if (result.load_case == "permeability")
       positive("Load/Pressure drop", result.permeability_pressure_drop, "Pa");
+    if (result.save_every > 0)
+    {
+      const std::string entry = "Output/Save every = " + std::to_string(result.save_every);
+      if (result.load_case != "tension")
+        fail(entry + " saves the steps of a tension test, but Load/Case = " + result.load_case +
+             ": set Load/Case = tension or Output/Save every = 0.");
+      if (!result.pictures)
+        fail(entry +
+             " asks for step pictures, but Output/Pictures = false: set Output/Pictures = true "
+             "or Output/Save every = 0.");
+      if (!result.step_svg && !result.step_png && !result.step_vtu)
+        fail(entry + " needs at least one of svg, png, vtu in Output/Step pictures.");
+    }
     if (result.model != "uniform")
     {
       if (!(result.cooling.cooling_rate < 0))

@@ -64,6 +64,10 @@ namespace hottear::coupling
     // subsection Output
     bool pictures     = true;
     bool label_grains = false;
+    /** Tension: save every this many accepted steps, and the first and last (0: none). */
+    unsigned save_every = 0;
+    /** What a saved step writes. */
+    bool step_svg = true, step_png = true, step_vtu = true;
   };
 
   /** Declares every RVE scene entry with default, pattern and documentation (units). */

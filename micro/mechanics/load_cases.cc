@@ -231,6 +231,8 @@ namespace hottear::micro
       result.history.back().temperature = solidifying->temperature();
     if (on_step)
       on_step(result.history.back());
+    if (tension.observer)
+      tension.observer({ 0, 0., state, solution, system.solid_state(), result.history.back() });
 
     double dt_next = steps.control == StepControl::adaptive ? 0.1 * dt_max : dt_max;
     while (t < t_final * (1 - 1e-12))
@@ -380,6 +382,13 @@ namespace hottear::micro
         result.history.back().temperature = solidifying->temperature();
       if (on_step)
         on_step(result.history.back());
+      if (tension.observer)
+        tension.observer({ result.n_steps,
+                           result.history.back().strain,
+                           state,
+                           solution,
+                           system.solid_state(),
+                           result.history.back() });
     }
     result.final_solution = solution;
     return finish();

@@ -11,6 +11,24 @@
 
 namespace hottear::micro
 {
+  struct TensionRecord;
+
+  /**
+   * What an observer of the tension test sees at the start (step 0) and
+   * after every accepted step. The references live only during the call.
+   */
+  struct TensionStep
+  {
+    /** Accepted steps so far (0: the initial state). */
+    unsigned step;
+    double strain;
+    const NetworkState &state;
+    const NetworkSolution &solution;
+    /** The solid fractions in use (they change when the RVE solidifies during the load). */
+    const SolidState &solid;
+    const TensionRecord &record;
+  };
+
   /** The tension test of spec section 4. */
   struct TensionParameters
   {
@@ -22,6 +40,8 @@ namespace hottear::micro
     bool ideal_feeding = true;
     /** Pressure P_0 on the top side (on its grains, and on the liquid when fed), Pa. */
     double pressure = 0;
+    /** Called at the start and after every accepted step (pictures, output); optional. */
+    std::function<void(const TensionStep &)> observer;
   };
 
   /** How grain positions advance between solves. */

@@ -1,5 +1,6 @@
 #include <micro/output/atomic_file.h>
 #include <micro/output/rve_pictures.h>
+#include <micro/output/svg_style.h>
 #include <micro/tessellation/union_find.h>
 
 #include <array>
@@ -10,36 +11,13 @@ namespace hottear::micro
 {
   namespace
   {
-    /** Scale-bar length: 1, 2 or 5 times a power of ten, about a fifth of @p extent. */
-    double
-    nice_length(const double extent)
-    {
-      const double target = extent / 5;
-      const double power  = std::pow(10., std::floor(std::log10(target)));
-      for (const double f : { 5., 2., 1. })
-        if (f * power <= target)
-          return f * power;
-      return power;
-    }
+    using svg_style::nice_length;
 
     /** Fill colour of a grain from its orientation (a muted hue wheel over [0, pi/3)). */
     std::string
     grain_colour(const double orientation)
     {
-      const double h = orientation / (M_PI / 3.) * 6.; // 0..6
-      const double c = 0.35, base = 0.55;
-      const double x                                   = c * (1 - std::abs(std::fmod(h, 2.) - 1));
-      std::array<double, 3> rgb                        = { 0, 0, 0 };
-      const int sector                                 = static_cast<int>(h) % 6;
-      const std::array<std::array<double, 3>, 6> table = {
-        { { c, x, 0 }, { x, c, 0 }, { 0, c, x }, { 0, x, c }, { x, 0, c }, { c, 0, x } }
-      };
-      rgb = table[sector];
-      std::ostringstream s;
-      s << "rgb(";
-      for (int k = 0; k < 3; ++k)
-        s << static_cast<int>(255 * (base + rgb[k])) << (k < 2 ? "," : ")");
-      return s.str();
+      return svg_style::hue_colour(orientation / (M_PI / 3.));
     }
   } // namespace
 
@@ -106,9 +84,8 @@ namespace hottear::micro
       if (!by_cluster)
         return grain_colour(topology.grains[g].orientation);
       if (cluster_size[cluster[g]] < 2)
-        return "rgb(215,215,215)";
-      // Golden-ratio hues over the cluster's smallest grain: neighbours differ.
-      return grain_colour(std::fmod(cluster[g] * 0.6180339887498949, 1.0) * (M_PI / 3.));
+        return svg_style::single_grain_fill();
+      return svg_style::cluster_fill(cluster[g]);
     };
     unsigned n_clusters = 0, largest = 0;
     for (unsigned g = 0; g < topology.n_grains() && by_cluster; ++g)

@@ -6,6 +6,7 @@ hottear_add_gtest(micro_tests micro
   solid_state_test.cc
   solidification_test.cc
   output_test.cc
+  step_pictures_test.cc
   sparse_solver_test.cc
   channel_element_test.cc
   mechanics_test.cc
