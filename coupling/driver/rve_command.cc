@@ -130,53 +130,85 @@ end
       return s.backend.empty() ? "none" : s.backend.c_str();
     }
 
+    /** One tension run's records and its feeding mode, for the plots. */
+    struct TensionCurve
+    {
+      std::vector<micro::TensionRecord> history;
+      bool ideal_feeding = true;
+    };
+
     /**
-     * Plots of a tension run: stress_strain.svg (one curve per feeding mode
-     * given) and cavitation_pressure.svg (p_c of the widest film and the
-     * lowest liquid pressure against strain), with PNGs when possible.
+     * Plots of the tension runs (one or, with Load/Feeding = both, ideal and
+     * no feeding on one chart): stress_strain.svg, and cavitation_pressure.svg
+     * with the suction I/h of the widest film (solid) and the largest
+     * suction -p_min (dashed) against strain: a film can cavitate only
+     * where the dashed curve is above the solid one. Axes spanning more
+     * than three decades are logarithmic. PNGs when possible.
      */
     void
-    write_tension_plots(const std::vector<micro::TensionRecord> &history,
-                        const bool ideal_feeding,
-                        OutputDirectory &output)
+    write_tension_plots(const std::vector<TensionCurve> &runs, OutputDirectory &output)
     {
-      micro::PlotCurve stress, cavitation, lowest;
-      stress.label  = std::string("stress_xx, ") + (ideal_feeding ? "ideal feeding" : "no feeding");
-      stress.colour = ideal_feeding ? "#1f4e9e" : "#c0392b";
-      cavitation.label = "cavitation pressure -I/h of the widest film";
-      lowest.label     = "lowest liquid pressure";
-      lowest.colour    = "#c0392b";
-      for (const micro::TensionRecord &r : history)
+      std::vector<micro::PlotCurve> stress, suction;
+      for (const TensionCurve &run : runs)
       {
-        stress.x.push_back(100 * r.strain);
-        stress.y.push_back(r.stress_xx);
-        cavitation.x.push_back(100 * r.strain);
-        cavitation.y.push_back(r.widest_cavitation_pressure / 1e3);
-        lowest.x.push_back(100 * r.strain);
-        lowest.y.push_back(r.min_pressure / 1e3);
+        const std::string feeding = run.ideal_feeding ? "ideal feeding" : "no feeding";
+        const std::string colour  = run.ideal_feeding ? "#1f4e9e" : "#c0392b";
+        micro::PlotCurve s, pc, lowest;
+        s.label      = "stress_xx, " + feeding;
+        pc.label     = "I/h of the widest film (-p_c,max), " + feeding;
+        lowest.label = "largest suction -p_min, " + feeding;
+        s.colour = pc.colour = lowest.colour = colour;
+        lowest.dash                          = "6,4";
+        for (const micro::TensionRecord &r : run.history)
+        {
+          s.x.push_back(100 * r.strain);
+          s.y.push_back(r.stress_xx);
+          pc.x.push_back(100 * r.strain);
+          pc.y.push_back(-r.widest_cavitation_pressure / 1e3);
+          lowest.x.push_back(100 * r.strain);
+          lowest.y.push_back(-r.min_pressure / 1e3);
+        }
+        stress.push_back(s);
+        suction.push_back(pc);
+        suction.push_back(lowest);
       }
+      micro::PlotOptions options;
+      options.log_y         = micro::spans_decades(stress);
       const std::string svg = output.file("stress_strain.svg");
-      micro::write_curve_svg({ stress }, "strain (%)", "stress_xx (Pa)", "Tension test", svg);
-      try_png(svg, output.file("stress_strain.png"));
-      const std::string pc = output.file("cavitation_pressure.svg");
-      micro::write_curve_svg({ cavitation, lowest },
+      micro::write_curve_svg(stress,
                              "strain (%)",
-                             "pressure (kPa)",
-                             "Cavitation: a film cavitates where its pressure falls below -I/h",
-                             pc);
+                             "stress_xx (Pa)",
+                             "Tension test: reaction on the pulled side",
+                             svg,
+                             options);
+      try_png(svg, output.file("stress_strain.png"));
+      options.log_y        = micro::spans_decades(suction);
+      const std::string pc = output.file("cavitation_pressure.svg");
+      micro::write_curve_svg(suction,
+                             "strain (%)",
+                             "suction (kPa)",
+                             "Cavitation: possible where -p_min exceeds I/h of the widest film",
+                             pc,
+                             options);
       try_png(pc, output.file("cavitation_pressure.png"));
     }
 
-    /** The tension test: history.csv, and the summary fields. */
+    /**
+     * One tension test with the feeding of @p t: historySUFFIX.csv,
+     * closuresSUFFIX.csv, the saved steps, and the summary fields (keys
+     * ending in @p suffix). Its records go to @p curve for the plots.
+     */
     JsonFields
     run_tension(const RveScene &scene,
+                const micro::TensionParameters &t,
+                const std::string &suffix,
                 const micro::Topology &topology,
                 const micro::SolidState &state,
                 const std::vector<char> &bridged,
                 micro::RveSolidification *solidifying,
-                OutputDirectory &output)
+                OutputDirectory &output,
+                TensionCurve &curve)
     {
-      const micro::TensionParameters &t = scene.tension;
       std::cout << "*** Tension: strain rate " << t.strain_rate << " 1/s to strain " << t.final_strain
                 << ", feeding " << (t.ideal_feeding ? "ideal" : "none") << ", P_0 = " << t.pressure << " Pa\n";
       micro::NetworkState initial = micro::reference_state(topology);
@@ -192,7 +224,7 @@ end
       std::optional<TensionStepWriter> step_writer;
       if (scene.save_every > 0)
       {
-        step_writer.emplace(scene, topology, output);
+        step_writer.emplace(scene, topology, output, t.ideal_feeding, suffix);
         tension.observer = [&](const micro::TensionStep &step) { step_writer->observe(step); };
       }
       const micro::TensionResult result = micro::run_tension_test(topology,
@@ -207,7 +239,7 @@ end
       if (step_writer)
         step_writer->finish();
 
-      micro::AtomicFile history(output.file("history.csv"));
+      micro::AtomicFile history(output.file("history" + suffix + ".csv"));
       auto &out = history.stream();
       out.precision(10);
       out << "time_s,strain,stress_xx_Pa,stress_yy_Pa,stress_xy_Pa,n_clusters,n_steps,n_bridges,"
@@ -229,7 +261,7 @@ end
       }
       history.commit();
       {
-        micro::AtomicFile closures(output.file("closures.csv"));
+        micro::AtomicFile closures(output.file("closures" + suffix + ".csv"));
         closures.stream().precision(10);
         closures.stream() << "channel,grain_a,grain_b,strain\n";
         for (const auto &[c, strain] : result.closures)
@@ -238,8 +270,8 @@ end
         closures.commit();
       }
 
-      if (scene.pictures)
-        write_tension_plots(result.history, t.ideal_feeding, output);
+      curve.history             = result.history;
+      curve.ideal_feeding       = t.ideal_feeding;
       const double final_strain = result.history.empty() ? 0 : result.history.back().strain;
       const double final_stress = result.history.empty() ? 0 : result.history.back().stress_xx;
       if (result.ended_early)
@@ -254,7 +286,7 @@ end
         const char *separator = "";
         for (const auto &[format, on] : { std::pair<const char *, bool>{ "svg", scene.step_svg },
                                           { "png", scene.step_png },
-                                          { "vtu + steps.pvd", scene.step_vtu } })
+                                          { "vtu + .pvd", scene.step_vtu } })
           if (on)
           {
             std::cout << separator << format;
@@ -266,25 +298,30 @@ end
                 << " s, factorization " << result.solver.factorization_seconds << " s, solve "
                 << result.solver.solve_seconds << " s, assembly " << result.assembly_seconds
                 << " s; largest backward error " << result.solver.max_backward_error << "\n";
-      return { { "n_steps", std::to_string(result.n_steps) },
-               { "n_rejected_steps", std::to_string(result.n_rejected) },
-               { "n_solves", std::to_string(result.n_solves) },
-               { "final_strain", json_number(final_strain) },
-               { "final_stress_xx_Pa", json_number(final_stress) },
-               { "n_bridges_formed", std::to_string(result.closures.size()) },
-               { "n_clusters",
-                 std::to_string(result.history.empty() ? topology.n_grains()
-                                                       : result.history.back().n_clusters) },
-               { "ended_early", result.ended_early ? "true" : "false" },
-               { "end_reason", json_string(result.end_reason) },
-               { "solver_backend", json_string(backend_name(result.solver)) },
-               { "max_backward_error", json_number(result.solver.max_backward_error) },
-               { "analysis_time_s", json_number(result.solver.analysis_seconds) },
-               { "factorization_time_s", json_number(result.solver.factorization_seconds) },
-               { "solve_time_s", json_number(result.solver.solve_seconds) },
-               { "assembly_time_s", json_number(result.assembly_seconds) },
-               { "n_saved_steps", std::to_string(step_writer ? step_writer->n_saved() : 0) },
-               { "mechanics_time_s", json_number(result.wall_seconds) } };
+      JsonFields fields = {
+        { "n_steps", std::to_string(result.n_steps) },
+        { "n_rejected_steps", std::to_string(result.n_rejected) },
+        { "n_solves", std::to_string(result.n_solves) },
+        { "final_strain", json_number(final_strain) },
+        { "final_stress_xx_Pa", json_number(final_stress) },
+        { "n_bridges_formed", std::to_string(result.closures.size()) },
+        { "n_clusters",
+          std::to_string(result.history.empty() ? topology.n_grains()
+                                                : result.history.back().n_clusters) },
+        { "ended_early", result.ended_early ? "true" : "false" },
+        { "end_reason", json_string(result.end_reason) },
+        { "solver_backend", json_string(backend_name(result.solver)) },
+        { "max_backward_error", json_number(result.solver.max_backward_error) },
+        { "analysis_time_s", json_number(result.solver.analysis_seconds) },
+        { "factorization_time_s", json_number(result.solver.factorization_seconds) },
+        { "solve_time_s", json_number(result.solver.solve_seconds) },
+        { "assembly_time_s", json_number(result.assembly_seconds) },
+        { "n_saved_steps", std::to_string(step_writer ? step_writer->n_saved() : 0) },
+        { "mechanics_time_s", json_number(result.wall_seconds) }
+      };
+      for (auto &field : fields)
+        field.first += suffix;
+      return fields;
     }
 
     /** The permeability: permeability.csv, and the summary fields. */
@@ -470,8 +507,36 @@ end
       }
       JsonFields load;
       if (scene.load_case == "tension")
+      {
+        // Load/Feeding = both: ideal feeding, then the same RVE (and, when it
+        // keeps solidifying, the same cooled state) without feeding.
+        micro::RveSolidification *solidifying =
+            scene.solidify_during_load && cooled ? &*cooled : nullptr;
+        std::optional<micro::RveSolidification> second;
+        if (scene.feeding_both && solidifying)
+          second = *solidifying;
+        std::vector<TensionCurve> curves(1);
         load = run_tension(
-          scene, topology, state, bridged, scene.solidify_during_load && cooled ? &*cooled : nullptr, output);
+            scene, scene.tension, "", topology, state, bridged, solidifying, output, curves[0]);
+        if (scene.feeding_both)
+        {
+          micro::TensionParameters none = scene.tension;
+          none.ideal_feeding            = false;
+          curves.emplace_back();
+          const JsonFields more = run_tension(scene,
+                                              none,
+                                              "_no_feeding",
+                                              topology,
+                                              state,
+                                              bridged,
+                                              second ? &*second : nullptr,
+                                              output,
+                                              curves.back());
+          load.insert(load.end(), more.begin(), more.end());
+        }
+        if (scene.pictures)
+          write_tension_plots(curves, output);
+      }
       else if (scene.load_case == "permeability")
         load = run_permeability(scene, topology, state, bridged, output);
       extra.insert(extra.end(), load.begin(), load.end());
@@ -486,17 +551,21 @@ end
       output.commit();
 
       std::cout << "*** Output in " << output.path() << ":";
-      unsigned n_step_files = 0;
+      // Files in folders (the saved steps) are counted, not listed.
+      std::vector<std::pair<std::string, unsigned>> folders;
       for (const auto &f : output.files())
         if (std::ifstream(output.path() + "/" + f).good())
         {
-          if (f.rfind("steps/", 0) == 0)
-            ++n_step_files;
-          else
+          const std::size_t slash = f.find('/');
+          if (slash == std::string::npos)
             std::cout << " " << f;
+          else if (!folders.empty() && folders.back().first == f.substr(0, slash + 1))
+            ++folders.back().second;
+          else
+            folders.emplace_back(f.substr(0, slash + 1), 1);
         }
-      if (n_step_files > 0)
-        std::cout << " steps/ (" << n_step_files << " files)";
+      for (const auto &[folder, n] : folders)
+        std::cout << " " << folder << " (" << n << " files)";
       std::cout << "\n";
       if (command_line.verbose)
         std::cout << "    timers: tessellation " << tessellation_s << " s, output "

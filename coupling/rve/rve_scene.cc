@@ -161,10 +161,13 @@ namespace hottear::coupling
                       "permeability: grains fixed, a pressure drop across the RVE.");
     prm.declare_entry("Strain rate", "4e-3", Double(0), "Imposed strain rate eps_dot in 1/s (> 0).");
     prm.declare_entry("Final strain", "0.04", Double(0), "Engineering strain at which tension ends (> 0).");
-    prm.declare_entry("Feeding",
-                      "ideal",
-                      Selection("ideal|none"),
-                      "ideal: liquid at the top held at the pressure, flux free; none: no flux at the top.");
+    prm.declare_entry(
+        "Feeding",
+        "ideal",
+        Selection("ideal|none|both"),
+        "ideal: liquid at the top held at the pressure, flux free; none: no flux at the top; "
+        "both: ideal, then none on the same RVE (one stress-strain chart; the second run's "
+        "files and summary keys end in _no_feeding).");
     prm.declare_entry("Pressure",
                       "0",
                       Double(),
@@ -321,7 +324,8 @@ namespace hottear::coupling
     result.load_case                  = prm.get("Case");
     result.tension.strain_rate        = prm.get_double("Strain rate");
     result.tension.final_strain       = prm.get_double("Final strain");
-    result.tension.ideal_feeding      = prm.get("Feeding") == "ideal";
+    result.tension.ideal_feeding      = prm.get("Feeding") != "none";
+    result.feeding_both               = prm.get("Feeding") == "both";
     result.tension.pressure           = prm.get_double("Pressure");
     const std::string direction       = prm.get("Direction");
     result.permeability_directions    = { { direction != "y", direction != "x" } };

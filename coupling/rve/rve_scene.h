@@ -51,6 +51,8 @@ namespace hottear::coupling
     /** none (microstructure only), solidify, tension or permeability. */
     std::string load_case = "none";
     micro::TensionParameters tension;
+    /** Load/Feeding = both: run ideal feeding (tension.ideal_feeding), then no feeding. */
+    bool feeding_both = false;
     /** Permeability directions: X, Y. */
     std::array<bool, 2> permeability_directions = { { true, true } };
     /** Pressure difference across the RVE for the permeability, Pa. */

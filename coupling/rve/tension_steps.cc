@@ -25,9 +25,11 @@ namespace hottear::coupling
   TensionStepWriter::TensionStepWriter(const RveScene &scene,
                                        const micro::Topology &topology,
                                        OutputDirectory &output,
-                                       const std::string &prefix)
-      : scene(scene), topology(topology), output(output), directory(prefix + "steps/"),
-        pvd_name(prefix + "steps.pvd"), pores(topology.n_channels(), 0)
+                                       const bool ideal_feeding,
+                                       const std::string &suffix)
+      : scene(scene), topology(topology), output(output), ideal_feeding(ideal_feeding),
+        directory("steps" + suffix + "/"), pvd_name("steps" + suffix + ".pvd"),
+        pores(topology.n_channels(), 0)
   {
     std::error_code error;
     std::filesystem::create_directories(output.path() + "/" + directory, error);
@@ -86,7 +88,7 @@ namespace hottear::coupling
       std::ostringstream caption;
       caption.precision(4);
       caption << "Step " << step << ", strain " << 100 * strain << " %, stress_xx " << stress
-              << " Pa, " << (scene.tension.ideal_feeding ? "ideal feeding" : "no feeding");
+              << " Pa, " << (ideal_feeding ? "ideal feeding" : "no feeding");
       options.caption = caption.str();
       // The SVG is the PNG's source: without svg it is written aside and removed.
       const std::string svg =

@@ -23,8 +23,8 @@ namespace hottear::coupling
    * The per-step pictures of a tension run (Output/Save every, Output/Step
    * pictures): observe() is the tension test's observer; it saves the
    * first step, every N-th and, through finish(), the last. Files go to
-   * PREFIXsteps/ in the output directory (step_NNNNNN.svg/.png,
-   * grains_NNNNNN.vtu, channels_NNNNNN.vtu) and the series PREFIXsteps.pvd.
+   * stepsSUFFIX/ in the output directory (step_NNNNNN.svg/.png,
+   * grains_NNNNNN.vtu, channels_NNNNNN.vtu) and the series stepsSUFFIX.pvd.
    */
   class TensionStepWriter
   {
@@ -32,7 +32,8 @@ namespace hottear::coupling
     TensionStepWriter(const RveScene &scene,
                       const micro::Topology &topology,
                       OutputDirectory &output,
-                      const std::string &prefix = "");
+                      bool ideal_feeding,
+                      const std::string &suffix = "");
 
     void
     observe(const micro::TensionStep &step);
@@ -76,6 +77,7 @@ namespace hottear::coupling
     const RveScene &scene;
     const micro::Topology &topology;
     OutputDirectory &output;
+    bool ideal_feeding;
     std::string directory, pvd_name;
     micro::PvdSeries series;
     std::optional<Kept> pending;

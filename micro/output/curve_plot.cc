@@ -40,36 +40,68 @@ namespace hottear::micro
     }
   } // namespace
 
+  bool
+  spans_decades(const std::vector<PlotCurve> &curves, const double decades)
+  {
+    double lo = std::numeric_limits<double>::infinity(), hi = 0;
+    for (const PlotCurve &c : curves)
+      for (const double y : c.y)
+        if (std::isfinite(y) && y > 0)
+          lo = std::min(lo, y), hi = std::max(hi, y);
+    return hi > 0 && hi / lo > std::pow(10., decades);
+  }
+
   void
   write_curve_svg(const std::vector<PlotCurve> &curves,
                   const std::string &x_label,
                   const std::string &y_label,
                   const std::string &title,
-                  const std::string &file_name)
+                  const std::string &file_name,
+                  const PlotOptions &options)
   {
+    const bool log_y  = options.log_y;
+    const auto usable = [&](const double x, const double y)
+    { return std::isfinite(x) && std::isfinite(y) && (!log_y || y > 0); };
+    // On a log axis the plot works with log10(y).
+    const auto to_axis = [&](const double y) { return log_y ? std::log10(y) : y; };
     double x_lo = std::numeric_limits<double>::infinity(), x_hi = -x_lo, y_lo = x_lo, y_hi = -x_lo;
     for (const PlotCurve &c : curves)
       for (std::size_t k = 0; k < std::min(c.x.size(), c.y.size()); ++k)
-        if (std::isfinite(c.x[k]) && std::isfinite(c.y[k]))
+        if (usable(c.x[k], c.y[k]))
         {
           x_lo = std::min(x_lo, c.x[k]);
           x_hi = std::max(x_hi, c.x[k]);
-          y_lo = std::min(y_lo, c.y[k]);
-          y_hi = std::max(y_hi, c.y[k]);
+          y_lo = std::min(y_lo, to_axis(c.y[k]));
+          y_hi = std::max(y_hi, to_axis(c.y[k]));
         }
     if (!(x_lo <= x_hi))
       x_lo = 0, x_hi = 1, y_lo = 0, y_hi = 1;
-    y_lo = std::min(y_lo, 0.);
+    if (log_y)
+    {
+      y_lo = std::floor(y_lo);
+      y_hi = std::max(std::ceil(y_hi), y_lo + 1);
+    }
+    else
+    {
+      y_lo = std::min(y_lo, 0.);
+      y_hi = std::max(y_hi, 0.);
+    }
     if (x_hi - x_lo <= 0)
       x_hi = x_lo + 1;
     if (y_hi - y_lo <= 0)
       y_hi = y_lo + 1;
-    y_hi += 0.05 * (y_hi - y_lo);
+    if (!log_y)
+      y_hi += 0.05 * (y_hi - y_lo);
 
-    const double W = 640, H = 420, left = 90, right = 20, top = 40, bottom = 60;
-    const double pw = W - left - right, ph = H - top - bottom;
+    unsigned n_curves = 0;
+    for (const PlotCurve &c : curves)
+      n_curves += c.x.empty() ? 0 : 1;
+    const double W = 640, left = 90, right = 20, top = 40, ph = 320, pw = W - left - right;
+    const double legend_top = top + ph + 52;
+    const double H          = legend_top + 16 * n_curves + 8;
     const auto X = [&](const double x) { return left + pw * (x - x_lo) / (x_hi - x_lo); };
-    const auto Y = [&](const double y) { return top + ph * (1 - (y - y_lo) / (y_hi - y_lo)); };
+    const auto Y            = [&](const double y)
+    { return top + ph * (1 - (to_axis(y) - y_lo) / (y_hi - y_lo)); };
 
     AtomicFile file(file_name);
     auto &out = file.stream();
@@ -83,27 +115,39 @@ namespace hottear::micro
       out << "<line x1=\"" << X(t) << "\" y1=\"" << top + ph << "\" x2=\"" << X(t) << "\" y2=\"" << top
           << "\" stroke=\"#ddd\"/><text x=\"" << X(t) << "\" y=\"" << top + ph + 16
           << "\" text-anchor=\"middle\">" << label_of(t) << "</text>\n";
-    for (const double t : ticks(y_lo, y_hi))
+    std::vector<double> y_ticks;
+    if (log_y)
+    {
+      const int step = std::max(1, static_cast<int>(std::ceil((y_hi - y_lo) / 8)));
+      for (int e = static_cast<int>(y_lo); e <= static_cast<int>(y_hi); e += step)
+        y_ticks.push_back(std::pow(10., e));
+    }
+    else
+      y_ticks = ticks(y_lo, y_hi);
+    for (const double t : y_ticks)
       out << "<line x1=\"" << left << "\" y1=\"" << Y(t) << "\" x2=\"" << left + pw << "\" y2=\"" << Y(t)
           << "\" stroke=\"#ddd\"/><text x=\"" << left - 6 << "\" y=\"" << Y(t) + 4
           << "\" text-anchor=\"end\">" << label_of(t) << "</text>\n";
-    out << "<text x=\"" << left + pw / 2 << "\" y=\"" << H - 18 << "\" text-anchor=\"middle\">" << x_label
-        << "</text>\n<text transform=\"translate(18," << top + ph / 2
-        << ") rotate(-90)\" text-anchor=\"middle\">" << y_label << "</text>\n";
+    out << "<text x=\"" << left + pw / 2 << "\" y=\"" << top + ph + 38
+        << "\" text-anchor=\"middle\">" << x_label << "</text>\n<text transform=\"translate(18,"
+        << top + ph / 2 << ") rotate(-90)\" text-anchor=\"middle\">" << y_label
+        << (log_y ? " (log scale)" : "") << "</text>\n";
     unsigned n_legend = 0;
     for (const PlotCurve &c : curves)
     {
       if (c.x.empty())
         continue;
-      out << "<polyline fill=\"none\" stroke=\"" << c.colour << "\" stroke-width=\"1.8\" points=\"";
+      const std::string dash = c.dash.empty() ? "" : " stroke-dasharray=\"" + c.dash + "\"";
+      out << "<polyline fill=\"none\" stroke=\"" << c.colour << "\" stroke-width=\"1.8\"" << dash
+          << " points=\"";
       for (std::size_t k = 0; k < std::min(c.x.size(), c.y.size()); ++k)
-        if (std::isfinite(c.x[k]) && std::isfinite(c.y[k]))
+        if (usable(c.x[k], c.y[k]))
           out << X(c.x[k]) << ',' << Y(c.y[k]) << ' ';
       out << "\"/>\n";
-      const double ly = top + 16 + 16 * n_legend++;
-      out << "<line x1=\"" << left + 10 << "\" y1=\"" << ly - 4 << "\" x2=\"" << left + 30 << "\" y2=\"" << ly - 4
-          << "\" stroke=\"" << c.colour << "\" stroke-width=\"1.8\"/><text x=\"" << left + 36 << "\" y=\"" << ly
-          << "\">" << c.label << "</text>\n";
+      const double ly = legend_top + 16 * n_legend++;
+      out << "<line x1=\"" << left + 10 << "\" y1=\"" << ly - 4 << "\" x2=\"" << left + 40
+          << "\" y2=\"" << ly - 4 << "\" stroke=\"" << c.colour << "\" stroke-width=\"1.8\"" << dash
+          << "/><text x=\"" << left + 46 << "\" y=\"" << ly << "\">" << c.label << "</text>\n";
     }
     out << "</svg>\n";
     file.commit();

@@ -130,8 +130,40 @@ set_tests_properties(coupling.run.print_parameters PROPERTIES LABELS coupling
 
 # Mechanics through the driver: a small tension run and its bad inputs.
 hottear_expect_summary(small_tension "summary.json;history.csv;closures.csv;stress_strain.svg;cavitation_pressure.svg;parameters_used.prm"
-  "load_case=tension;final_strain=0.01=1e-12;ended_early=OFF;n_rejected_steps=0"
+  "load_case=tension;final_strain=0.01=1e-12;ended_early=OFF;n_rejected_steps=0;n_saved_steps=0"
   rve ${SCENES}/small.prm --set "Load/Case=tension" --set "Load/Final strain=0.01")
+# Step pictures: the first, every 5th and the last step of 14 (0, 5, 10, 14),
+# each an SVG, a PNG (when rsvg-convert is there) and two VTU files in steps.pvd.
+add_test(NAME coupling.run.small_tension_steps
+  COMMAND ${CMAKE_COMMAND} -DHOTTEAR=$<TARGET_FILE:hottear>
+          "-DARGS=rve;${SCENES}/small.prm;--set;Load/Case=tension;--set;Load/Final strain=0.01;--set;Output/Save every=5"
+          "-DEXPECT=n_steps=14;n_saved_steps=4"
+          "-DFILES=steps.pvd;steps/step_000000.svg;steps/step_000005.svg;steps/step_000010.svg;steps/step_000014.svg;steps/grains_000014.vtu;steps/channels_000014.vtu"
+          -DPVD=steps.pvd -DPARTS=2 -DOUTDIR=${RUNS}/small_tension_steps -P ${CMAKE_CURRENT_SOURCE_DIR}/check_summary.cmake)
+set_tests_properties(coupling.run.small_tension_steps PROPERTIES LABELS coupling)
+# Ideal and no feeding on one RVE: both histories, the second run's steps (VTU only).
+add_test(NAME coupling.run.small_tension_both_feedings
+  COMMAND ${CMAKE_COMMAND} -DHOTTEAR=$<TARGET_FILE:hottear>
+          "-DARGS=rve;${SCENES}/small.prm;--set;Load/Case=tension;--set;Load/Final strain=0.005;--set;Load/Feeding=both;--set;Output/Save every=100;--set;Output/Step pictures=vtu"
+          "-DEXPECT=final_strain=0.005=1e-12;final_strain_no_feeding=0.005=1e-12;ended_early_no_feeding=OFF;n_saved_steps_no_feeding=2"
+          "-DFILES=history.csv;history_no_feeding.csv;closures_no_feeding.csv;stress_strain.svg;cavitation_pressure.svg;steps_no_feeding.pvd"
+          -DPVD=steps_no_feeding.pvd -DNSAVED=n_saved_steps_no_feeding -DPARTS=2
+          -DOUTDIR=${RUNS}/small_tension_both_feedings -P ${CMAKE_CURRENT_SOURCE_DIR}/check_summary.cmake)
+set_tests_properties(coupling.run.small_tension_both_feedings PROPERTIES LABELS coupling)
+hottear_expect_failure(save_every_without_tension
+  "Output/Save every = 5 saves the steps of a tension test, but Load/Case = none"
+  rve ${SCENES}/small.prm --set "Output/Save every=5" --output ${RUNS}/save_every_without_tension)
+hottear_expect_failure(save_every_without_pictures
+  "Output/Save every = 5 asks for step pictures, but Output/Pictures = false"
+  rve ${SCENES}/small.prm --set "Load/Case=tension" --set "Output/Save every=5" --set "Output/Pictures=false"
+  --output ${RUNS}/save_every_without_pictures)
+hottear_expect_failure(save_every_nothing_to_write
+  "Output/Save every = 5 needs at least one of svg, png, vtu in Output/Step pictures"
+  rve ${SCENES}/small.prm --set "Load/Case=tension" --set "Output/Save every=5" --set "Output/Step pictures="
+  --output ${RUNS}/save_every_nothing_to_write)
+hottear_expect_failure(bad_step_pictures
+  "--set \"Output/Step pictures=svg, gif\": The string svg, gif does not match the given pattern"
+  rve ${SCENES}/small.prm --set "Output/Step pictures=svg, gif" --output ${RUNS}/bad_step_pictures)
 hottear_expect_summary(small_tension_adaptive "summary.json;history.csv"
   "load_case=tension;final_strain=0.01=1e-12;ended_early=OFF"
   rve ${SCENES}/small.prm --set "Load/Case=tension" --set "Load/Final strain=0.01"

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -139,4 +140,45 @@ TEST(Output, SvgShadesClustersAndGreysSingleGrains)
   EXPECT_EQ(count(svg, "fill=\"rgb(215,215,215)\""), 16 - touched.size()) << "single grains are grey";
   EXPECT_NE(svg.find(std::to_string(16 - touched.size() + 1) + " clusters (largest " + std::to_string(touched.size()) + ")"),
             std::string::npos);
+}
+
+TEST(Output, CurvePlotLogAxisAndSeveralSeries)
+{
+  PlotCurve ideal, none;
+  ideal.label = "ideal feeding";
+  none.label  = "no feeding";
+  none.colour = "#c0392b";
+  none.dash   = "6,4";
+  for (int k = 0; k <= 10; ++k)
+  {
+    ideal.x.push_back(k);
+    ideal.y.push_back(0.05 + 0.05 * k);
+    none.x.push_back(k);
+    none.y.push_back(0.05 * std::pow(10., k)); // 0.05 .. 5e8: ten decades
+  }
+  none.y[3] = -1; // not drawable on a log axis: left out
+  EXPECT_TRUE(spans_decades({ ideal, none }));
+  EXPECT_FALSE(spans_decades({ ideal }));
+  PlotOptions options;
+  options.log_y          = true;
+  const std::string file = ::testing::TempDir() + "log.svg";
+  write_curve_svg({ ideal, none }, "strain (%)", "stress (Pa)", "Tension", file, options);
+  const std::string svg = read(file);
+  EXPECT_EQ(count(svg, "<polyline"), 2u);
+  EXPECT_EQ(count(svg, "stroke-dasharray=\"6,4\""), 2u) << "the dashed curve and its legend line";
+  EXPECT_NE(svg.find(">ideal feeding<"), std::string::npos);
+  EXPECT_NE(svg.find(">no feeding<"), std::string::npos);
+  EXPECT_NE(svg.find("stress (Pa) (log scale)"), std::string::npos);
+  // Decades from 0.01 to 1e9: equal spacing per decade, the first point of
+  // the steep curve (0.05) 1.3 decades above the bottom.
+  const std::size_t second = svg.find("<polyline", svg.find("<polyline") + 1);
+  const std::size_t begin  = svg.find("points=\"", second) + 8;
+  std::istringstream points(svg.substr(begin, svg.find('"', begin) - begin));
+  std::vector<double> y;
+  for (std::string pair; points >> pair;)
+    y.push_back(std::stod(pair.substr(pair.find(',') + 1)));
+  ASSERT_EQ(y.size(), 10u) << "the negative value is left out";
+  const double per_decade = 320. / 11;
+  EXPECT_NEAR(y[0], 40 + 320 - (std::log10(0.05) + 2) * per_decade, 0.05);
+  EXPECT_NEAR(y[1] - y[2], per_decade, 0.05);
 }
