@@ -33,7 +33,10 @@ namespace hottear::coupling
 {
   namespace
   {
-    /** The embedded default of `hottear demo`: the source paper's 200-grain RVE at gs = 0.92. */
+    /**
+     * The embedded default of `hottear demo`: the source paper's 200-grain RVE at gs = 0.92, with
+     * pictures of the first, middle and last of its 92 steps.
+     */
     const char *const demo_scene =
         R"(# hottear demo: 200-grain RVE, D_av = 100 um, uniform gs = 0.92, pulled to 4 % at 4e-3 1/s
 set Output directory = demo-output
@@ -52,6 +55,9 @@ subsection Load
   set Strain rate = 4e-3
   set Final strain = 0.04
   set Feeding     = ideal
+end
+subsection Output
+  set Save every = 46
 end
 )";
 
