@@ -251,6 +251,11 @@ namespace hottear::coupling
         "liquid flow, forces, pores), png (the same, when rsvg-convert is installed), vtu "
         "(steps/grains_NNNNNN.vtu and steps/channels_NNNNNN.vtu, listed in steps.pvd for "
         "ParaView); a comma-separated list.");
+    prm.declare_entry("Initial grains",
+                      "false",
+                      Bool(),
+                      "Step pictures: also draw every grain's initial solid outline, dashed (the "
+                      "initial RVE outline is always drawn dashed).");
     prm.leave_subsection();
   }
 
@@ -363,6 +368,7 @@ namespace hottear::coupling
     result.pictures     = prm.get_bool("Pictures");
     result.label_grains = prm.get_bool("Label grains");
     result.save_every   = prm.get_integer("Save every");
+    result.initial_grains = prm.get_bool("Initial grains");
     {
       const std::string formats = prm.get("Step pictures");
       for (const auto &[name, flag] : { std::pair<const char *, bool *>{ "svg", &result.step_svg },

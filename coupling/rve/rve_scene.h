@@ -70,6 +70,8 @@ namespace hottear::coupling
     unsigned save_every = 0;
     /** What a saved step writes. */
     bool step_svg = true, step_png = true, step_vtu = true;
+    /** Step pictures: draw the initial solid outlines, dashed. */
+    bool initial_grains = false;
   };
 
   /** Declares every RVE scene entry with default, pattern and documentation (units). */

@@ -89,7 +89,8 @@ namespace hottear::coupling
       caption.precision(4);
       caption << "Step " << step << ", strain " << 100 * strain << " %, stress_xx " << stress
               << " Pa, " << (ideal_feeding ? "ideal feeding" : "no feeding");
-      options.caption = caption.str();
+      options.caption             = caption.str();
+      options.draw_initial_grains = scene.initial_grains;
       // The SVG is the PNG's source: without svg it is written aside and removed.
       const std::string svg =
           scene.step_svg ? output.file(base + ".svg") : output.path() + "/" + base + ".tmp.svg";

@@ -207,18 +207,44 @@ namespace hottear::micro
         p += state.displacement[g];
       out << "<polygon points=\"" << points(cell) << "\"/>\n";
     }
-    const SolidFaces faces = solid_faces(topology, view.solid);
-    const auto film        = [&](const unsigned c)
+    // The pockets at the junctions: the corners that meet there, each moved
+    // with its own grain (cells moving apart leave a gap there). Periodic
+    // corners lie in different images, and the cells cover them well enough.
+    if (topology.boundary == BoundaryKind::box)
+    {
+      std::vector<std::vector<Point>> pocket(topology.n_vertices());
+      for (unsigned g = 0; g < n_grains; ++g)
+        for (std::size_t k = 0; k < topology.grains[g].vertices.size(); ++k)
+          pocket[topology.grains[g].vertices[k]].push_back(topology.grains[g].corners[k] +
+                                                           state.displacement[g]);
+      for (auto &corners : pocket)
+        if (corners.size() >= 3)
+        {
+          Point centre = Point::Zero();
+          for (const Point &p : corners)
+            centre += p / static_cast<double>(corners.size());
+          std::sort(corners.begin(),
+                    corners.end(),
+                    [&](const Point &a, const Point &b)
+                    {
+                      return std::atan2(a.y() - centre.y(), a.x() - centre.x()) <
+                             std::atan2(b.y() - centre.y(), b.x() - centre.x());
+                    });
+          out << "<polygon points=\"" << points(corners) << "\"/>\n";
+        }
+    }
+    // The film along the whole edge (the solids cover what lies under
+    // them), so the strip that opens between two cells is liquid to its ends.
+    const auto film = [&](const unsigned c)
     {
       const Channel &ch = topology.channels[c];
       const double h0   = half_width(ch.height, view.solid.channel_solid_fraction[c]);
       const Point ua = state.displacement[ch.grains[0]], ub = shift_of_b(view, c);
-      const auto &fa = faces.channel[c][0], &fb = faces.channel[c][1];
-      const Point i = ch.end_points[0];
-      return std::vector<Point>{ i + fa.begin * ch.tangent - h0 * ch.normal + ua,
-                                 i + fa.end * ch.tangent - h0 * ch.normal + ua,
-                                 i + fb.end * ch.tangent + h0 * ch.normal + ub,
-                                 i + fb.begin * ch.tangent + h0 * ch.normal + ub };
+      const Point i = ch.end_points[0], j = ch.end_points[1];
+      return std::vector<Point>{ i - h0 * ch.normal + ua,
+                                 j - h0 * ch.normal + ua,
+                                 j + h0 * ch.normal + ub,
+                                 i + h0 * ch.normal + ub };
     };
     for (unsigned c = 0; c < n_channels; ++c)
       if (!state.bridged[c] && !is_pore(view, c))

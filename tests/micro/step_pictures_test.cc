@@ -440,3 +440,23 @@ TEST(StepPictures, PoresOnASolvedStepAreDrawnEmpty)
   EXPECT_NE(svg.find("10 pores"), std::string::npos);
   EXPECT_EQ(channel_flow(view, by_pressure[0].second), 0.);
 }
+
+TEST(StepPictures, InitialGrainOutlinesOnRequest)
+{
+  const Topology t = hottear::micro::testing::random_box_rve(30, 4);
+  HandSolution s(t);
+  for (unsigned g = 0; g < t.n_grains(); ++g)
+    s.state.displacement[g] = Point(0.05 * t.grains[g].nucleus.x(), 0); // 5 % strain, affine
+  StepPictureOptions options;
+  const std::string file = ::testing::TempDir() + "initial.svg";
+  write_step_svg(s.view(t), file, options);
+  EXPECT_EQ(count(read(file), "class=\"initial-grains\""), 0u) << "off by default";
+  options.draw_initial_grains = true;
+  write_step_svg(s.view(t), file, options);
+  const std::string svg   = read(file);
+  const std::size_t begin = svg.find("<g class=\"initial-grains\"");
+  ASSERT_NE(begin, std::string::npos);
+  EXPECT_EQ(count(svg.substr(begin, svg.find("</g>", begin) - begin), "<polygon"), 30u);
+  EXPECT_NE(elements(svg, "<g class=\"initial-grains\"")[0].find("stroke-dasharray"),
+            std::string::npos);
+}
