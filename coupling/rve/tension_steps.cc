@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iomanip>
+#include <iostream>
 #include <sstream>
 
 #include <coupling/rve/tension_steps.h>
@@ -12,10 +13,16 @@
 namespace hottear::coupling
 {
   bool
-  try_png(const std::string &svg, const std::string &png)
+  png_converter_available()
   {
     static const bool available = std::system("command -v rsvg-convert >/dev/null 2>&1") == 0;
-    if (!available)
+    return available;
+  }
+
+  bool
+  try_png(const std::string &svg, const std::string &png)
+  {
+    if (!png_converter_available())
       return false;
     const std::string command = "rsvg-convert -o '" + png + ".partial' '" + svg +
                                 "' >/dev/null 2>&1 && mv '" + png + ".partial' '" + png + "'";
@@ -36,6 +43,9 @@ namespace hottear::coupling
     if (error)
       throw SceneError("Output/Save every: cannot create " + output.path() + "/" + directory +
                        " (" + error.message() + ").");
+    if (scene.step_png && !png_converter_available())
+      std::cout << "    note: Output/Step pictures asks for png, but rsvg-convert is not installed "
+                   "(Debian: librsvg2-bin): no PNG files\n";
   }
 
   void

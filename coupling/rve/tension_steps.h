@@ -19,6 +19,10 @@ namespace hottear::coupling
   bool
   try_png(const std::string &svg, const std::string &png);
 
+  /** Is rsvg-convert installed (looked up once)? */
+  bool
+  png_converter_available();
+
   /**
    * The per-step pictures of a tension run (Output/Save every, Output/Step
    * pictures): observe() is the tension test's observer; it saves the
