@@ -381,6 +381,71 @@ end
       return fields;
     }
 
+    /**
+     * Plots of the cooling path against the solid fraction: cluster
+     * statistics from just below the first bridge on
+     * (clusters_solid_fraction.svg) and, when recorded, the
+     * permeability (permeability_solid_fraction.svg, logarithmic when it
+     * spans decades). PNGs when possible.
+     */
+    void
+    write_solidification_plots(const std::vector<micro::SolidificationRecord> &history,
+                               const bool with_permeability,
+                               const unsigned n_grains,
+                               OutputDirectory &output)
+    {
+      micro::PlotCurve clusters, largest, isolated, K_xx, K_yy;
+      clusters.label = "clusters / grains";
+      largest.label  = "largest cluster / grains";
+      isolated.label = "isolated liquid channels / liquid channels";
+      K_xx.label     = "K_xx";
+      K_yy.label     = "K_yy";
+      largest.colour = K_yy.colour = "#c0392b";
+      isolated.colour              = "#27864a";
+      // Coalescence happens late: the cluster chart starts 0.02 below the first bridge.
+      double first_bridge = 0;
+      for (const micro::SolidificationRecord &r : history)
+        if (r.n_bridges > 0)
+        {
+          first_bridge = r.solid_fraction;
+          break;
+        }
+      const double start = std::max(0., std::floor(100 * (first_bridge - 0.02)) / 100);
+      for (const micro::SolidificationRecord &r : history)
+      {
+        K_xx.x.push_back(r.solid_fraction);
+        K_yy.x.push_back(r.solid_fraction);
+        K_xx.y.push_back(r.K_xx);
+        K_yy.y.push_back(r.K_yy);
+        if (r.solid_fraction < start)
+          continue;
+        for (micro::PlotCurve *c : { &clusters, &largest, &isolated })
+          c->x.push_back(r.solid_fraction);
+        clusters.y.push_back(static_cast<double>(r.percolation.n_clusters) / n_grains);
+        largest.y.push_back(r.percolation.largest_cluster_fraction);
+        isolated.y.push_back(r.percolation.isolated_channel_fraction);
+      }
+      const std::string svg = output.file("clusters_solid_fraction.svg");
+      micro::write_curve_svg({ clusters, largest, isolated },
+                             "solid fraction g_s (-)",
+                             "fraction (-)",
+                             "Coalescence: clusters of bridged grains and isolated liquid",
+                             svg);
+      try_png(svg, output.file("clusters_solid_fraction.png"));
+      if (!with_permeability)
+        return;
+      micro::PlotOptions options;
+      options.log_y            = micro::spans_decades({ K_xx, K_yy });
+      const std::string k_file = output.file("permeability_solid_fraction.svg");
+      micro::write_curve_svg({ K_xx, K_yy },
+                             "solid fraction g_s (-)",
+                             "permeability K (m² per unit depth)",
+                             "Permeability along the cooling path (grains fixed)",
+                             k_file,
+                             options);
+      try_png(k_file, output.file("permeability_solid_fraction.png"));
+    }
+
     /** Cools the RVE to the target solid fraction: solidification.csv and the summary fields. */
     JsonFields
     run_cooling(const RveScene &scene,
@@ -421,6 +486,9 @@ end
         out << '\n';
       }
       file.commit();
+      if (scene.pictures)
+        write_solidification_plots(
+            result.history, scene.record_permeability, topology.n_grains(), output);
       const micro::SolidificationRecord &last = result.history.back();
       if (!result.reached)
         std::cout << "    the eutectic was reached at solid fraction " << last.solid_fraction

@@ -235,7 +235,9 @@ namespace hottear::coupling
         "true",
         Bool(),
         "Write rve.svg (and rve.png when rsvg-convert is installed) and rve.vtu; "
-        "tension runs also plot stress_strain.svg and cavitation_pressure.svg (and .png).");
+        "tension runs also plot stress_strain.svg and cavitation_pressure.svg, cooled RVEs "
+        "clusters_solid_fraction.svg (and permeability_solid_fraction.svg with Record "
+        "permeability), each with a .png.");
     prm.declare_entry("Label grains", "false", Bool(), "Number the grains in rve.svg.");
     prm.declare_entry(
         "Save every",

@@ -91,7 +91,7 @@ hottear_expect_summary(small_periodic "${NETWORK_FILES}"
   rve ${SCENES}/small.prm --set "Microstructure/Boundary=periodic" --set "Solidification/Solid fraction=0.9"
   --set "Solidification/Model=uniform")
 # Cooled RVEs: the solid fraction is located to 1e-6, the path is written.
-hottear_expect_summary(small_solidify "summary.json;solidification.csv;parameters_used.prm"
+hottear_expect_summary(small_solidify "summary.json;solidification.csv;parameters_used.prm;clusters_solid_fraction.svg;permeability_solid_fraction.svg"
   "load_case=solidify;solidification_model=back-diffusion;solid_fraction=0.92=2e-6;target_reached=ON"
   rve ${SCENES}/small.prm --set "Load/Case=solidify" --set "Solidification/Record permeability=true")
 hottear_expect_summary(small_scheil_permeability "summary.json;solidification.csv;permeability.csv"
