@@ -244,7 +244,8 @@ namespace hottear::coupling
         "0",
         Integer(0),
         "Tension: save pictures of every N-th accepted step, and always of the first and "
-        "the last (0: none). Each saved step costs about one solve's time.");
+        "the last (0: none). SVG and VTU files are cheap; each PNG takes rsvg-convert a "
+        "fraction of a second for 200 grains.");
     prm.declare_entry(
         "Step pictures",
         "svg, png, vtu",
@@ -369,7 +370,7 @@ namespace hottear::coupling
     prm.enter_subsection("Output");
     result.pictures     = prm.get_bool("Pictures");
     result.label_grains = prm.get_bool("Label grains");
-    result.save_every   = prm.get_integer("Save every");
+    result.save_every     = prm.get_integer("Save every");
     result.initial_grains = prm.get_bool("Initial grains");
     {
       const std::string formats = prm.get("Step pictures");
