@@ -17,6 +17,7 @@ add_library(hottear_micro
   output/network_tables.cc
   output/curve_plot.cc
   output/step_pictures.cc
+  output/step_vtu.cc
   channel/channel_element.cc
   solver/sparse_solver.cc
   solver/mumps_factorization.cc

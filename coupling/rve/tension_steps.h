@@ -2,6 +2,7 @@
 
 #include <micro/mechanics/load_cases.h>
 #include <micro/output/step_pictures.h>
+#include <micro/output/step_vtu.h>
 
 #include <optional>
 #include <string>

@@ -4,6 +4,7 @@
 #include <micro/solid/solid_state.h>
 #include <micro/topology/topology.h>
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -50,6 +51,17 @@ namespace hottear::micro
   double
   channel_flow(const StepView &view, unsigned channel);
 
+  /** The displaced centre line of channel @p channel, from vertex i to j (grain a's frame), m. */
+  std::array<Point, 2>
+  channel_centre_line(const StepView &view, unsigned channel);
+
+  /**
+   * Throws std::invalid_argument unless the state, solution and pore flags
+   * of @p view have one value per grain, channel or vertex of its topology.
+   */
+  void
+  check_step_view(const StepView &view);
+
   /** What a step picture shows and how (SI units for the scales; 0 = from this step's largest
    * value). */
   struct StepPictureOptions
@@ -91,50 +103,4 @@ namespace hottear::micro
                  const std::string &file_name,
                  const StepPictureOptions &options = {});
 
-  /**
-   * VTU (ParaView) of the grains of one step: one polygon per grain's solid
-   * at its displaced position, cell data grain_id, cluster_id (clusters
-   * numbered from 0 by their smallest grain), cluster_size, orientation_rad,
-   * velocity_m_per_s and displacement_m.
-   */
-  void
-  write_step_grains_vtu(const StepView &view, const std::string &file_name);
-
-  /**
-   * VTU (ParaView) of the channels of one step: one line per channel along
-   * its displaced centre line. Cell data channel_id, grain_a, grain_b,
-   * flux_m2_per_s (channel_flow, from vertex i to j), flow_m2_per_s (that
-   * flux along the tangent, a vector for glyphs), force_N_per_m and
-   * normal_force_N_per_m (channel_force, traction positive), half_width_m,
-   * pressure_Pa (mean of the two ends), pore and bridged (0/1); point data
-   * pressure_Pa at the two ends.
-   */
-  void
-  write_step_channels_vtu(const StepView &view, const std::string &file_name);
-
-  /**
-   * A ParaView collection (.pvd) of step files, one dataset (or several
-   * parts: grains, channels) per step: add() every saved step, write()
-   * rewrites the collection atomically (after every step, so an interrupted
-   * run still has a readable series).
-   */
-  class PvdSeries
-  {
-  public:
-    /** @p parts relative to the .pvd's directory; @p time is ParaView's time value of the step. */
-    void
-    add(double time, const std::vector<std::string> &parts);
-
-    void
-    write(const std::string &file_name) const;
-
-    std::size_t
-    size() const
-    {
-      return steps.size();
-    }
-
-  private:
-    std::vector<std::pair<double, std::vector<std::string>>> steps;
-  };
 } // namespace hottear::micro

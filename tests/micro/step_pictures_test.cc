@@ -3,6 +3,7 @@
 
 #include <micro/mechanics/load_cases.h>
 #include <micro/output/step_pictures.h>
+#include <micro/output/step_vtu.h>
 #include <micro/tessellation/tessellation.h>
 
 #include <gtest/gtest.h>
