@@ -5,6 +5,7 @@ add_library(hottear_coupling
   scene/output_directory.cc
   rve/rve_scene.cc
   rve/tension_steps.cc
+  rve/rve_plots.cc
 )
 # deal_ii_setup_target uses the plain target_link_libraries signature, so do we.
 target_link_libraries(hottear_coupling hottear_micro)

@@ -12,6 +12,7 @@
 #include <micro/tessellation/tessellation.h>
 
 #include <coupling/driver/commands.h>
+#include <coupling/rve/rve_plots.h>
 #include <coupling/rve/rve_scene.h>
 #include <coupling/rve/tension_steps.h>
 #include <coupling/scene/output_directory.h>
@@ -134,69 +135,6 @@ end
     backend_name(const micro::SolverStatistics &s)
     {
       return s.backend.empty() ? "none" : s.backend.c_str();
-    }
-
-    /** One tension run's records and its feeding mode, for the plots. */
-    struct TensionCurve
-    {
-      std::vector<micro::TensionRecord> history;
-      bool ideal_feeding = true;
-    };
-
-    /**
-     * Plots of the tension runs (one or, with Load/Feeding = both, ideal and
-     * no feeding on one chart): stress_strain.svg, and cavitation_pressure.svg
-     * with the suction I/h of the widest film (solid) and the largest
-     * suction -p_min (dashed) against strain: a film can cavitate only
-     * where the dashed curve is above the solid one. Axes spanning more
-     * than three decades are logarithmic. PNGs when possible.
-     */
-    void
-    write_tension_plots(const std::vector<TensionCurve> &runs, OutputDirectory &output)
-    {
-      std::vector<micro::PlotCurve> stress, suction;
-      for (const TensionCurve &run : runs)
-      {
-        const std::string feeding = run.ideal_feeding ? "ideal feeding" : "no feeding";
-        const std::string colour  = run.ideal_feeding ? "#1f4e9e" : "#c0392b";
-        micro::PlotCurve s, pc, lowest;
-        s.label      = "stress_xx, " + feeding;
-        pc.label     = "I/h of the widest film (-p_c,max), " + feeding;
-        lowest.label = "largest suction -p_min, " + feeding;
-        s.colour = pc.colour = lowest.colour = colour;
-        lowest.dash                          = "6,4";
-        for (const micro::TensionRecord &r : run.history)
-        {
-          s.x.push_back(100 * r.strain);
-          s.y.push_back(r.stress_xx);
-          pc.x.push_back(100 * r.strain);
-          pc.y.push_back(-r.widest_cavitation_pressure / 1e3);
-          lowest.x.push_back(100 * r.strain);
-          lowest.y.push_back(-r.min_pressure / 1e3);
-        }
-        stress.push_back(s);
-        suction.push_back(pc);
-        suction.push_back(lowest);
-      }
-      micro::PlotOptions options;
-      options.log_y         = micro::spans_decades(stress);
-      const std::string svg = output.file("stress_strain.svg");
-      micro::write_curve_svg(stress,
-                             "strain (%)",
-                             "stress_xx (Pa)",
-                             "Tension test: reaction on the pulled side",
-                             svg,
-                             options);
-      try_png(svg, output.file("stress_strain.png"));
-      options.log_y        = micro::spans_decades(suction);
-      const std::string pc = output.file("cavitation_pressure.svg");
-      micro::write_curve_svg(suction,
-                             "strain (%)",
-                             "suction (kPa)",
-                             "Cavitation: possible where -p_min exceeds I/h of the widest film",
-                             pc,
-                             options);
-      try_png(pc, output.file("cavitation_pressure.png"));
     }
 
     /**
@@ -379,71 +317,6 @@ end
       fields.emplace_back("n_sealed_pockets", std::to_string(r.n_sealed_pockets));
       fields.emplace_back("mechanics_time_s", json_number(seconds));
       return fields;
-    }
-
-    /**
-     * Plots of the cooling path against the solid fraction: cluster
-     * statistics from just below the first bridge on
-     * (clusters_solid_fraction.svg) and, when recorded, the
-     * permeability (permeability_solid_fraction.svg, logarithmic when it
-     * spans decades). PNGs when possible.
-     */
-    void
-    write_solidification_plots(const std::vector<micro::SolidificationRecord> &history,
-                               const bool with_permeability,
-                               const unsigned n_grains,
-                               OutputDirectory &output)
-    {
-      micro::PlotCurve clusters, largest, isolated, K_xx, K_yy;
-      clusters.label = "clusters / grains";
-      largest.label  = "largest cluster / grains";
-      isolated.label = "isolated liquid channels / liquid channels";
-      K_xx.label     = "K_xx";
-      K_yy.label     = "K_yy";
-      largest.colour = K_yy.colour = "#c0392b";
-      isolated.colour              = "#27864a";
-      // Coalescence happens late: the cluster chart starts 0.02 below the first bridge.
-      double first_bridge = 0;
-      for (const micro::SolidificationRecord &r : history)
-        if (r.n_bridges > 0)
-        {
-          first_bridge = r.solid_fraction;
-          break;
-        }
-      const double start = std::max(0., std::floor(100 * (first_bridge - 0.02)) / 100);
-      for (const micro::SolidificationRecord &r : history)
-      {
-        K_xx.x.push_back(r.solid_fraction);
-        K_yy.x.push_back(r.solid_fraction);
-        K_xx.y.push_back(r.K_xx);
-        K_yy.y.push_back(r.K_yy);
-        if (r.solid_fraction < start)
-          continue;
-        for (micro::PlotCurve *c : { &clusters, &largest, &isolated })
-          c->x.push_back(r.solid_fraction);
-        clusters.y.push_back(static_cast<double>(r.percolation.n_clusters) / n_grains);
-        largest.y.push_back(r.percolation.largest_cluster_fraction);
-        isolated.y.push_back(r.percolation.isolated_channel_fraction);
-      }
-      const std::string svg = output.file("clusters_solid_fraction.svg");
-      micro::write_curve_svg({ clusters, largest, isolated },
-                             "solid fraction g_s (-)",
-                             "fraction (-)",
-                             "Coalescence: clusters of bridged grains and isolated liquid",
-                             svg);
-      try_png(svg, output.file("clusters_solid_fraction.png"));
-      if (!with_permeability)
-        return;
-      micro::PlotOptions options;
-      options.log_y            = micro::spans_decades({ K_xx, K_yy });
-      const std::string k_file = output.file("permeability_solid_fraction.svg");
-      micro::write_curve_svg({ K_xx, K_yy },
-                             "solid fraction g_s (-)",
-                             "permeability K (m² per unit depth)",
-                             "Permeability along the cooling path (grains fixed)",
-                             k_file,
-                             options);
-      try_png(k_file, output.file("permeability_solid_fraction.png"));
     }
 
     /** Cools the RVE to the target solid fraction: solidification.csv and the summary fields. */
