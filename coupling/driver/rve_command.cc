@@ -12,7 +12,9 @@
 #include <micro/tessellation/tessellation.h>
 
 #include <coupling/driver/commands.h>
+#include <coupling/rve/rve_plots.h>
 #include <coupling/rve/rve_scene.h>
+#include <coupling/rve/tension_steps.h>
 #include <coupling/scene/output_directory.h>
 #include <coupling/scene/scene_io.h>
 
@@ -32,7 +34,10 @@ namespace hottear::coupling
 {
   namespace
   {
-    /** The embedded default of `hottear demo`: the source paper's 200-grain RVE at gs = 0.92. */
+    /**
+     * The embedded default of `hottear demo`: the source paper's 200-grain RVE at gs = 0.92, with
+     * pictures of the first, middle and last of its 92 steps.
+     */
     const char *const demo_scene =
         R"(# hottear demo: 200-grain RVE, D_av = 100 um, uniform gs = 0.92, pulled to 4 % at 4e-3 1/s
 set Output directory = demo-output
@@ -52,6 +57,9 @@ subsection Load
   set Final strain = 0.04
   set Feeding     = ideal
 end
+subsection Output
+  set Save every = 46
+end
 )";
 
     using Clock = std::chrono::steady_clock;
@@ -60,17 +68,6 @@ end
     seconds_since(const Clock::time_point start)
     {
       return std::chrono::duration<double>(Clock::now() - start).count();
-    }
-
-    /** Converts the SVG to PNG when rsvg-convert is installed (optional; never an error). */
-    bool
-    try_png(const std::string &svg, const std::string &png)
-    {
-      if (std::system("command -v rsvg-convert >/dev/null 2>&1") != 0)
-        return false;
-      const std::string command = "rsvg-convert -o '" + png + ".partial' '" + svg +
-                                  "' >/dev/null 2>&1 && mv '" + png + ".partial' '" + png + "'";
-      return std::system(command.c_str()) == 0;
     }
 
     /** Extra "key": value lines of summary.json (values already JSON). */
@@ -140,16 +137,22 @@ end
       return s.backend.empty() ? "none" : s.backend.c_str();
     }
 
-    /** The tension test: history.csv, and the summary fields. */
+    /**
+     * One tension test with the feeding of @p t: historySUFFIX.csv,
+     * closuresSUFFIX.csv, the saved steps, and the summary fields (keys
+     * ending in @p suffix). Its records go to @p curve for the plots.
+     */
     JsonFields
     run_tension(const RveScene &scene,
+                const micro::TensionParameters &t,
+                const std::string &suffix,
                 const micro::Topology &topology,
                 const micro::SolidState &state,
                 const std::vector<char> &bridged,
                 micro::RveSolidification *solidifying,
-                OutputDirectory &output)
+                OutputDirectory &output,
+                TensionCurve &curve)
     {
-      const micro::TensionParameters &t = scene.tension;
       std::cout << "*** Tension: strain rate " << t.strain_rate << " 1/s to strain " << t.final_strain
                 << ", feeding " << (t.ideal_feeding ? "ideal" : "none") << ", P_0 = " << t.pressure << " Pa\n";
       micro::NetworkState initial = micro::reference_state(topology);
@@ -161,10 +164,26 @@ end
           std::cout << "    step " << r.n_steps << "  strain " << r.strain << "  stress_xx " << r.stress_xx
                     << " Pa  clusters " << r.n_clusters << "  bridges " << r.n_bridges << "\n";
       };
-      const micro::TensionResult result = micro::run_tension_test(
-        topology, state, scene.mechanics, t, scene.steps, initial, progress, solidifying, scene.cooling.cooling_rate);
+      micro::TensionParameters tension = t;
+      std::optional<TensionStepWriter> step_writer;
+      if (scene.save_every > 0)
+      {
+        step_writer.emplace(scene, topology, output, t.ideal_feeding, suffix);
+        tension.observer = [&](const micro::TensionStep &step) { step_writer->observe(step); };
+      }
+      const micro::TensionResult result = micro::run_tension_test(topology,
+                                                                  state,
+                                                                  scene.mechanics,
+                                                                  tension,
+                                                                  scene.steps,
+                                                                  initial,
+                                                                  progress,
+                                                                  solidifying,
+                                                                  scene.cooling.cooling_rate);
+      if (step_writer)
+        step_writer->finish();
 
-      micro::AtomicFile history(output.file("history.csv"));
+      micro::AtomicFile history(output.file("history" + suffix + ".csv"));
       auto &out = history.stream();
       out.precision(10);
       out << "time_s,strain,stress_xx_Pa,stress_yy_Pa,stress_xy_Pa,n_clusters,n_steps,n_bridges,"
@@ -186,7 +205,7 @@ end
       }
       history.commit();
       {
-        micro::AtomicFile closures(output.file("closures.csv"));
+        micro::AtomicFile closures(output.file("closures" + suffix + ".csv"));
         closures.stream().precision(10);
         closures.stream() << "channel,grain_a,grain_b,strain\n";
         for (const auto &[c, strain] : result.closures)
@@ -195,27 +214,8 @@ end
         closures.commit();
       }
 
-      if (scene.pictures)
-      {
-        micro::PlotCurve stress, cavitation;
-        stress.label     = "stress_xx (reaction on the pulled side)";
-        cavitation.label = "p_c of the widest film";
-        for (const micro::TensionRecord &r : result.history)
-        {
-          stress.x.push_back(100 * r.strain);
-          stress.y.push_back(r.stress_xx);
-          cavitation.x.push_back(100 * r.strain);
-          cavitation.y.push_back(r.widest_cavitation_pressure / 1e3);
-        }
-        const std::string svg = output.file("stress_strain.svg");
-        micro::write_curve_svg({ stress }, "strain (%)", "stress (Pa)", "Tension test", svg);
-        try_png(svg, output.file("stress_strain.png"));
-        micro::write_curve_svg({ cavitation },
-                               "strain (%)",
-                               "cavitation pressure -I/h_max (kPa)",
-                               "Cavitation pressure of the widest liquid film",
-                               output.file("cavitation_pressure.svg"));
-      }
+      curve.history             = result.history;
+      curve.ideal_feeding       = t.ideal_feeding;
       const double final_strain = result.history.empty() ? 0 : result.history.back().strain;
       const double final_stress = result.history.empty() ? 0 : result.history.back().stress_xx;
       if (result.ended_early)
@@ -223,26 +223,49 @@ end
       std::cout << "    " << result.n_steps << " steps (" << result.n_rejected << " rejected), " << result.n_solves
                 << " solves, final strain " << final_strain << ", stress_xx " << final_stress << " Pa, "
                 << result.closures.size() << " bridges formed\n";
+      if (step_writer)
+      {
+        std::cout << "    saved " << step_writer->n_saved() << " steps to " << output.path() << "/"
+                  << step_writer->folder() << " (";
+        const char *separator = "";
+        for (const auto &[format, on] : { std::pair<const char *, bool>{ "svg", scene.step_svg },
+                                          { "png", scene.step_png },
+                                          { "vtu + .pvd", scene.step_vtu } })
+          if (on)
+          {
+            std::cout << separator << format;
+            separator = ", ";
+          }
+        std::cout << ")\n";
+      }
       std::cout << "    solver " << backend_name(result.solver) << ": analysis " << result.solver.analysis_seconds
                 << " s, factorization " << result.solver.factorization_seconds << " s, solve "
                 << result.solver.solve_seconds << " s, assembly " << result.assembly_seconds
                 << " s; largest backward error " << result.solver.max_backward_error << "\n";
-      return { { "n_steps", std::to_string(result.n_steps) },
-               { "n_rejected_steps", std::to_string(result.n_rejected) },
-               { "n_solves", std::to_string(result.n_solves) },
-               { "final_strain", json_number(final_strain) },
-               { "final_stress_xx_Pa", json_number(final_stress) },
-               { "n_bridges_formed", std::to_string(result.closures.size()) },
-               { "n_clusters", std::to_string(result.history.empty() ? topology.n_grains() : result.history.back().n_clusters) },
-               { "ended_early", result.ended_early ? "true" : "false" },
-               { "end_reason", json_string(result.end_reason) },
-               { "solver_backend", json_string(backend_name(result.solver)) },
-               { "max_backward_error", json_number(result.solver.max_backward_error) },
-               { "analysis_time_s", json_number(result.solver.analysis_seconds) },
-               { "factorization_time_s", json_number(result.solver.factorization_seconds) },
-               { "solve_time_s", json_number(result.solver.solve_seconds) },
-               { "assembly_time_s", json_number(result.assembly_seconds) },
-               { "mechanics_time_s", json_number(result.wall_seconds) } };
+      JsonFields fields = {
+        { "n_steps", std::to_string(result.n_steps) },
+        { "n_rejected_steps", std::to_string(result.n_rejected) },
+        { "n_solves", std::to_string(result.n_solves) },
+        { "final_strain", json_number(final_strain) },
+        { "final_stress_xx_Pa", json_number(final_stress) },
+        { "n_bridges_formed", std::to_string(result.closures.size()) },
+        { "n_clusters",
+          std::to_string(result.history.empty() ? topology.n_grains()
+                                                : result.history.back().n_clusters) },
+        { "ended_early", result.ended_early ? "true" : "false" },
+        { "end_reason", json_string(result.end_reason) },
+        { "solver_backend", json_string(backend_name(result.solver)) },
+        { "max_backward_error", json_number(result.solver.max_backward_error) },
+        { "analysis_time_s", json_number(result.solver.analysis_seconds) },
+        { "factorization_time_s", json_number(result.solver.factorization_seconds) },
+        { "solve_time_s", json_number(result.solver.solve_seconds) },
+        { "assembly_time_s", json_number(result.assembly_seconds) },
+        { "n_saved_steps", std::to_string(step_writer ? step_writer->n_saved() : 0) },
+        { "mechanics_time_s", json_number(result.wall_seconds) }
+      };
+      for (auto &field : fields)
+        field.first += suffix;
+      return fields;
     }
 
     /** The permeability: permeability.csv, and the summary fields. */
@@ -336,6 +359,9 @@ end
         out << '\n';
       }
       file.commit();
+      if (scene.pictures)
+        write_solidification_plots(
+            result.history, scene.record_permeability, topology.n_grains(), output);
       const micro::SolidificationRecord &last = result.history.back();
       if (!result.reached)
         std::cout << "    the eutectic was reached at solid fraction " << last.solid_fraction
@@ -428,8 +454,36 @@ end
       }
       JsonFields load;
       if (scene.load_case == "tension")
+      {
+        // Load/Feeding = both: ideal feeding, then the same RVE (and, when it
+        // keeps solidifying, the same cooled state) without feeding.
+        micro::RveSolidification *solidifying =
+            scene.solidify_during_load && cooled ? &*cooled : nullptr;
+        std::optional<micro::RveSolidification> second;
+        if (scene.feeding_both && solidifying)
+          second = *solidifying;
+        std::vector<TensionCurve> curves(1);
         load = run_tension(
-          scene, topology, state, bridged, scene.solidify_during_load && cooled ? &*cooled : nullptr, output);
+            scene, scene.tension, "", topology, state, bridged, solidifying, output, curves[0]);
+        if (scene.feeding_both)
+        {
+          micro::TensionParameters none = scene.tension;
+          none.ideal_feeding            = false;
+          curves.emplace_back();
+          const JsonFields more = run_tension(scene,
+                                              none,
+                                              "_no_feeding",
+                                              topology,
+                                              state,
+                                              bridged,
+                                              second ? &*second : nullptr,
+                                              output,
+                                              curves.back());
+          load.insert(load.end(), more.begin(), more.end());
+        }
+        if (scene.pictures)
+          write_tension_plots(curves, output);
+      }
       else if (scene.load_case == "permeability")
         load = run_permeability(scene, topology, state, bridged, output);
       extra.insert(extra.end(), load.begin(), load.end());
@@ -444,9 +498,21 @@ end
       output.commit();
 
       std::cout << "*** Output in " << output.path() << ":";
+      // Files in folders (the saved steps) are counted, not listed.
+      std::vector<std::pair<std::string, unsigned>> folders;
       for (const auto &f : output.files())
         if (std::ifstream(output.path() + "/" + f).good())
-          std::cout << " " << f;
+        {
+          const std::size_t slash = f.find('/');
+          if (slash == std::string::npos)
+            std::cout << " " << f;
+          else if (!folders.empty() && folders.back().first == f.substr(0, slash + 1))
+            ++folders.back().second;
+          else
+            folders.emplace_back(f.substr(0, slash + 1), 1);
+        }
+      for (const auto &[folder, n] : folders)
+        std::cout << " " << folder << " (" << n << " files)";
       std::cout << "\n";
       if (command_line.verbose)
         std::cout << "    timers: tessellation " << tessellation_s << " s, output "

@@ -161,10 +161,13 @@ namespace hottear::coupling
                       "permeability: grains fixed, a pressure drop across the RVE.");
     prm.declare_entry("Strain rate", "4e-3", Double(0), "Imposed strain rate eps_dot in 1/s (> 0).");
     prm.declare_entry("Final strain", "0.04", Double(0), "Engineering strain at which tension ends (> 0).");
-    prm.declare_entry("Feeding",
-                      "ideal",
-                      Selection("ideal|none"),
-                      "ideal: liquid at the top held at the pressure, flux free; none: no flux at the top.");
+    prm.declare_entry(
+        "Feeding",
+        "ideal",
+        Selection("ideal|none|both"),
+        "ideal: liquid at the top held at the pressure, flux free; none: no flux at the top; "
+        "both: ideal, then none on the same RVE (one stress-strain chart; the second run's "
+        "files and summary keys end in _no_feeding).");
     prm.declare_entry("Pressure",
                       "0",
                       Double(),
@@ -227,12 +230,35 @@ namespace hottear::coupling
     prm.leave_subsection();
 
     prm.enter_subsection("Output");
-    prm.declare_entry("Pictures",
-                      "true",
-                      Bool(),
-                      "Write rve.svg (and rve.png when rsvg-convert "
-                      "is installed) and rve.vtu.");
+    prm.declare_entry(
+        "Pictures",
+        "true",
+        Bool(),
+        "Write rve.svg (and rve.png when rsvg-convert is installed) and rve.vtu; "
+        "tension runs also plot stress_strain.svg and cavitation_pressure.svg, cooled RVEs "
+        "clusters_solid_fraction.svg (and permeability_solid_fraction.svg with Record "
+        "permeability), each with a .png.");
     prm.declare_entry("Label grains", "false", Bool(), "Number the grains in rve.svg.");
+    prm.declare_entry(
+        "Save every",
+        "0",
+        Integer(0),
+        "Tension: save pictures of every N-th accepted step, and always of the first and "
+        "the last (0: none). SVG and VTU files are cheap; each PNG takes rsvg-convert a "
+        "fraction of a second for 200 grains.");
+    prm.declare_entry(
+        "Step pictures",
+        "svg, png, vtu",
+        dealii::Patterns::MultipleSelection("svg|png|vtu"),
+        "What each saved step writes: svg (steps/step_NNNNNN.svg: clusters, velocities, "
+        "liquid flow, forces, pores), png (the same, when rsvg-convert is installed), vtu "
+        "(steps/grains_NNNNNN.vtu and steps/channels_NNNNNN.vtu, listed in steps.pvd for "
+        "ParaView); a comma-separated list.");
+    prm.declare_entry("Initial grains",
+                      "false",
+                      Bool(),
+                      "Step pictures: also draw every grain's initial solid outline, dashed (the "
+                      "initial RVE outline is always drawn dashed).");
     prm.leave_subsection();
   }
 
@@ -306,7 +332,8 @@ namespace hottear::coupling
     result.load_case                  = prm.get("Case");
     result.tension.strain_rate        = prm.get_double("Strain rate");
     result.tension.final_strain       = prm.get_double("Final strain");
-    result.tension.ideal_feeding      = prm.get("Feeding") == "ideal";
+    result.tension.ideal_feeding      = prm.get("Feeding") != "none";
+    result.feeding_both               = prm.get("Feeding") == "both";
     result.tension.pressure           = prm.get_double("Pressure");
     const std::string direction       = prm.get("Direction");
     result.permeability_directions    = { { direction != "y", direction != "x" } };
@@ -343,6 +370,15 @@ namespace hottear::coupling
     prm.enter_subsection("Output");
     result.pictures     = prm.get_bool("Pictures");
     result.label_grains = prm.get_bool("Label grains");
+    result.save_every     = prm.get_integer("Save every");
+    result.initial_grains = prm.get_bool("Initial grains");
+    {
+      const std::string formats = prm.get("Step pictures");
+      for (const auto &[name, flag] : { std::pair<const char *, bool *>{ "svg", &result.step_svg },
+                                        { "png", &result.step_png },
+                                        { "vtu", &result.step_vtu } })
+        *flag = formats.find(name) != std::string::npos;
+    }
     prm.leave_subsection();
 
     // Checks that a pattern cannot express, each naming its entries.
@@ -390,6 +426,19 @@ namespace hottear::coupling
     }
     if (result.load_case == "permeability")
       positive("Load/Pressure drop", result.permeability_pressure_drop, "Pa");
+    if (result.save_every > 0)
+    {
+      const std::string entry = "Output/Save every = " + std::to_string(result.save_every);
+      if (result.load_case != "tension")
+        fail(entry + " saves the steps of a tension test, but Load/Case = " + result.load_case +
+             ": set Load/Case = tension or Output/Save every = 0.");
+      if (!result.pictures)
+        fail(entry +
+             " asks for step pictures, but Output/Pictures = false: set Output/Pictures = true "
+             "or Output/Save every = 0.");
+      if (!result.step_svg && !result.step_png && !result.step_vtu)
+        fail(entry + " needs at least one of svg, png, vtu in Output/Step pictures.");
+    }
     if (result.model != "uniform")
     {
       if (!(result.cooling.cooling_rate < 0))

@@ -51,6 +51,8 @@ namespace hottear::coupling
     /** none (microstructure only), solidify, tension or permeability. */
     std::string load_case = "none";
     micro::TensionParameters tension;
+    /** Load/Feeding = both: run ideal feeding (tension.ideal_feeding), then no feeding. */
+    bool feeding_both = false;
     /** Permeability directions: X, Y. */
     std::array<bool, 2> permeability_directions = { { true, true } };
     /** Pressure difference across the RVE for the permeability, Pa. */
@@ -64,6 +66,12 @@ namespace hottear::coupling
     // subsection Output
     bool pictures     = true;
     bool label_grains = false;
+    /** Tension: save every this many accepted steps, and the first and last (0: none). */
+    unsigned save_every = 0;
+    /** What a saved step writes. */
+    bool step_svg = true, step_png = true, step_vtu = true;
+    /** Step pictures: draw the initial solid outlines, dashed. */
+    bool initial_grains = false;
   };
 
   /** Declares every RVE scene entry with default, pattern and documentation (units). */
