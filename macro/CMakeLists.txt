@@ -5,6 +5,7 @@
 add_library(hottear_macro
   material/solidification_path.cc
   material/enthalpy_relation.cc
+  material/tabulated_path.cc
   thermal/solver_statistics.cc
   thermal/thermal_parameters.cc
   geometry/casting_geometry.cc

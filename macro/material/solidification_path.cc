@@ -30,16 +30,14 @@ namespace hottear::macro
     return -1. / (liquidus_temperature - solidus_temperature);
   }
 
-  BinaryAlloyPath::BinaryAlloyPath(const Rule rule,
-                                   const double liquidus,
-                                   const double solidus,
-                                   const double melting_temperature,
-                                   const double partition_coefficient,
-                                   const double eutectic_interval)
-      : SolidificationPath(liquidus, solidus), rule(rule), melting_temperature(melting_temperature),
-        partition_coefficient(partition_coefficient), eutectic_interval(eutectic_interval)
+  void
+  check_binary_alloy(const std::string &name,
+                     const double liquidus,
+                     const double solidus,
+                     const double melting_temperature,
+                     const double partition_coefficient,
+                     const double eutectic_interval)
   {
-    const std::string name = (rule == Rule::scheil ? "scheil" : "lever");
     if (!(melting_temperature > liquidus))
     {
       std::ostringstream message;
@@ -65,6 +63,23 @@ namespace hottear::macro
               << liquidus - solidus << " K";
       throw InputError(message.str());
     }
+  }
+
+  BinaryAlloyPath::BinaryAlloyPath(const Rule rule,
+                                   const double liquidus,
+                                   const double solidus,
+                                   const double melting_temperature,
+                                   const double partition_coefficient,
+                                   const double eutectic_interval)
+      : SolidificationPath(liquidus, solidus), rule(rule), melting_temperature(melting_temperature),
+        partition_coefficient(partition_coefficient), eutectic_interval(eutectic_interval)
+  {
+    check_binary_alloy(rule == Rule::scheil ? "scheil" : "lever",
+                       liquidus,
+                       solidus,
+                       melting_temperature,
+                       partition_coefficient,
+                       eutectic_interval);
     fraction_at_eutectic_start = rule_fraction(solidus + eutectic_interval);
   }
 
@@ -143,10 +158,11 @@ namespace hottear::macro
                                                partition_coefficient,
                                                eutectic_interval);
     if (name == "micro")
-      throw InputError("Material/Solidification path = micro: not available yet (issue 4: "
-                       "micro's solidification model does not exist yet); use linear, "
-                       "scheil or lever");
+      throw InputError("Material/Solidification path = micro: the path is computed by micro's "
+                       "RVE solidification, which macro/ cannot call; run the scene with "
+                       "`hottear cast` (it computes the table and passes it to the model), or "
+                       "pass a TabulatedPath to ThermalModel");
     throw InputError("Material/Solidification path = " + name +
-                     ": unknown path; use linear, scheil or lever");
+                     ": unknown path; use linear, scheil, lever or micro");
   }
 } // namespace hottear::macro

@@ -11,8 +11,9 @@ namespace hottear::macro
    * at and below the solidus, non-increasing in T. docs/macro.md, eq. (2)-(4).
    *
    * This header is deal.II-free on purpose: the same path is the one the
-   * granular RVE must see (issue 4 will provide micro's own path, which will
-   * then be wrapped behind this interface).
+   * granular RVE must see. micro's own path (`Solidification path = micro`)
+   * is computed by coupling/ and comes in as a TabulatedPath
+   * (tabulated_path.h).
    */
   class SolidificationPath
   {
@@ -107,8 +108,24 @@ namespace hottear::macro
   };
 
   /**
-   * Makes the path named by @p name ("linear", "scheil" or "lever"); "micro"
-   * is refused with an InputError until micro's solidification model exists.
+   * Checks the phase-diagram entries shared by the scheil, lever and micro
+   * paths: melting temperature of the pure solvent above the liquidus,
+   * partition coefficient in (0, 1), eutectic interval in (0, liquidus -
+   * solidus). Throws InputError naming the Material/ entries and @p name.
+   */
+  void
+  check_binary_alloy(const std::string &name,
+                     const double liquidus,
+                     const double solidus,
+                     const double melting_temperature,
+                     const double partition_coefficient,
+                     const double eutectic_interval);
+
+  /**
+   * Makes the path named by @p name ("linear", "scheil" or "lever"). "micro"
+   * is refused with an InputError: macro may not call micro, so that path is
+   * computed by coupling/ (coupling/solidification/micro_path.h) and passed to
+   * ThermalModel as a TabulatedPath.
    */
   std::unique_ptr<SolidificationPath>
   make_solidification_path(const std::string &name,

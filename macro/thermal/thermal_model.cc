@@ -51,22 +51,39 @@ namespace hottear::macro
         out += (out.empty() ? "" : ", ") + std::to_string(id);
       return out;
     }
+
+    /** The path named by the scene, after the entry checks (their messages come first). */
+    std::unique_ptr<SolidificationPath>
+    make_named_path(const ThermalParameters &parameters)
+    {
+      parameters.check();
+      const auto &m = parameters.material;
+      return make_solidification_path(m.solidification_path,
+                                      m.liquidus_temperature,
+                                      m.solidus_temperature,
+                                      m.melting_temperature,
+                                      m.partition_coefficient,
+                                      m.eutectic_interval);
+    }
   } // namespace
 
   template <int dim>
   ThermalModel<dim>::ThermalModel(const ThermalParameters &parameters, const MPI_Comm communicator)
+      : ThermalModel(parameters, communicator, make_named_path(parameters))
+  {
+  }
+
+  template <int dim>
+  ThermalModel<dim>::ThermalModel(const ThermalParameters &parameters,
+                                  const MPI_Comm communicator,
+                                  std::unique_ptr<SolidificationPath> path)
       : parameters(parameters), communicator(communicator), triangulation(communicator), fe(1),
-        dof_handler(triangulation)
+        dof_handler(triangulation), path(std::move(path))
   {
     parameters.check();
-    const auto &m      = parameters.material;
-    path               = make_solidification_path(m.solidification_path,
-                                    m.liquidus_temperature,
-                                    m.solidus_temperature,
-                                    m.melting_temperature,
-                                    m.partition_coefficient,
-                                    m.eutectic_interval);
-    reference_capacity = m.density * m.specific_heat;
+    if (this->path == nullptr)
+      throw InputError("ThermalModel: no solidification path given");
+    reference_capacity = parameters.material.density * parameters.material.specific_heat;
   }
 
   template <int dim>

@@ -58,7 +58,17 @@ namespace hottear::macro
     /** Called on every rank at t = 0 and at each output step. */
     using Observer = std::function<void(const ThermalModel<dim> &model)>;
 
+    /** The model with the path named by Material/Solidification path (not micro). */
     ThermalModel(const ThermalParameters &parameters, const MPI_Comm communicator);
+
+    /**
+     * The model with @p path as the alloy's g_s(T) instead of the one named by
+     * Material/Solidification path (which is then only a label): how the
+     * micro path, computed by coupling/, comes in. The model owns the path.
+     */
+    ThermalModel(const ThermalParameters &parameters,
+                 const MPI_Comm communicator,
+                 std::unique_ptr<SolidificationPath> path);
 
     /**
      * Optional volumetric heat source (W/m^3, evaluated with set_time()),
@@ -149,6 +159,12 @@ namespace hottear::macro
      */
     double
     front_position() const;
+    /** The solidification path g_s(T) in use. */
+    const SolidificationPath &
+    solidification_path() const
+    {
+      return *path;
+    }
     /** The values at each Output/Probe points entry (same on all ranks; collective). */
     std::vector<ProbeValue>
     probe_values() const;

@@ -163,26 +163,28 @@ namespace hottear::macro
       prm.declare_entry("Solidus temperature",
                         str(d.material.solidus_temperature),
                         Double(),
-                        "Solidus, or eutectic temperature for scheil/lever (K)");
+                        "Solidus, or eutectic temperature for scheil/lever/micro (K)");
       prm.declare_entry("Solidification path",
                         d.material.solidification_path,
                         Selection("linear|scheil|lever|micro"),
                         "g_s(T): linear between liquidus and solidus, scheil or lever for a "
-                        "binary alloy; micro = micro's solidification model (not available "
-                        "yet, issue 4)");
+                        "binary alloy; micro = the path of micro's RVE solidification "
+                        "(back-diffusion per triangle of a Voronoi RVE) cooled at Micro "
+                        "path/Cooling rate, computed by hottear cast before the run and "
+                        "written to path.csv");
       prm.declare_entry("Melting temperature",
                         str(d.material.melting_temperature),
                         Double(),
-                        "scheil/lever: melting temperature of the pure solvent (K)");
+                        "scheil/lever/micro: melting temperature of the pure solvent (K)");
       prm.declare_entry("Partition coefficient",
                         str(d.material.partition_coefficient),
                         Double(),
-                        "scheil/lever: solute partition coefficient k, in (0,1)");
+                        "scheil/lever/micro: solute partition coefficient k, in (0,1)");
       prm.declare_entry("Eutectic interval",
                         str(d.material.eutectic_interval),
                         Double(),
-                        "scheil/lever: the liquid left at the solidus solidifies linearly over "
-                        "[solidus, solidus + this] (K)");
+                        "scheil/lever/micro: the liquid left at the solidus (the eutectic) "
+                        "solidifies linearly over [solidus, solidus + this] (K)");
     }
     prm.leave_subsection();
 

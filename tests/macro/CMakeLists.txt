@@ -17,6 +17,7 @@ endfunction()
 
 hottear_add_macro_gtest(macro_neumann_test neumann_test.cc)
 hottear_add_macro_gtest(macro_mms_test mms_test.cc)
+hottear_add_macro_gtest(macro_tabulated_path_test tabulated_path_test.cc)
 
 # 1 rank = 2 ranks (one ctest, run under mpirun).
 add_executable(macro_mpi_test mpi_test.cc $<TARGET_OBJECTS:hottear_macro_test_main>)

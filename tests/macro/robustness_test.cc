@@ -249,11 +249,13 @@ namespace
         p, "Material/Solidus temperature = 910 is not below Material/Liquidus temperature = 900");
   }
 
-  TEST(BadInput, MicroPathIsNotAvailableYet)
+  TEST(BadInput, MicroPathNeedsTheTableFromCoupling)
   {
     ThermalParameters p            = test_scenes::neumann_slab();
     p.material.solidification_path = "micro";
-    expect_input_error(p, "Material/Solidification path = micro: not available yet (issue 4");
+    expect_input_error(p,
+                       "Material/Solidification path = micro: the path is computed by micro's "
+                       "RVE solidification, which macro/ cannot call");
   }
 
   TEST(BadInput, ScheilNeedsMeltingTemperatureAboveLiquidus)
