@@ -1,12 +1,13 @@
 # coupling/: the component between the scales and the `hottear` driver.
 # Uses deal.II (ParameterHandler scenes; the macro model) and micro/.
 add_library(hottear_coupling
+  solidification/micro_path.cc
   scene/scene_io.cc
   scene/output_directory.cc
   rve/rve_scene.cc
 )
 # deal_ii_setup_target uses the plain target_link_libraries signature, so do we.
-target_link_libraries(hottear_coupling hottear_micro)
+target_link_libraries(hottear_coupling hottear_micro hottear_macro)
 deal_ii_setup_target(hottear_coupling)
 
 add_executable(hottear driver/main.cc driver/rve_command.cc driver/cast_command.cc)

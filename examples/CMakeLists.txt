@@ -27,3 +27,15 @@ if(HOTTEAR_WITH_DEALII AND HOTTEAR_BUILD_TESTS)
     "load_case=tension;ended_early=ON;final_strain=0.0348644=1e-4"
     history.csv closures.csv)
 endif()
+
+# The casting with the micro solidification path, shortened to 120 s.
+if(HOTTEAR_WITH_DEALII AND HOTTEAR_BUILD_TESTS)
+  add_test(NAME example.cast_micro_path
+    COMMAND ${CMAKE_COMMAND} -DHOTTEAR=$<TARGET_FILE:hottear>
+            "-DARGS=cast;${CMAKE_CURRENT_SOURCE_DIR}/cast_micro_path.prm;--set;Time/End time=120"
+            "-DEXPECT=\\*\\*\\* Micro path: cooling an RVE of 50 grains at 1 K/s.*table: [0-9]+ rows, liquidus 930.1 K, solidus 821 K.*\\*\\*\\* Output step 2: t = 120 s.*\\*\\*\\* Micro path computed at 1 K/s"
+            "-DFILES=path.csv;probes.csv;energy.csv;statistics.csv;parameters_used.prm"
+            "-DHEADER=temperature_K,solid_fraction"
+            -DOUTDIR=${CMAKE_CURRENT_BINARY_DIR}/cast_micro_path -P ${PROJECT_SOURCE_DIR}/tests/coupling/check_cast.cmake)
+  set_tests_properties(example.cast_micro_path PROPERTIES LABELS coupling)
+endif()

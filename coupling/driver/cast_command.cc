@@ -3,6 +3,7 @@
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/parameter_handler.h>
 
+#include <macro/material/tabulated_path.h>
 #include <macro/output/thermal_output.h>
 #include <macro/thermal/thermal_model.h>
 #include <macro/thermal/thermal_parameters.h>
@@ -11,10 +12,15 @@
 #include <coupling/driver/commands.h>
 #include <coupling/scene/output_directory.h>
 #include <coupling/scene/scene_io.h>
+#include <coupling/solidification/micro_path.h>
 
+#include <array>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
+#include <limits>
+#include <memory>
+#include <optional>
 
 namespace hottear::coupling
 {
@@ -28,15 +34,85 @@ namespace hottear::coupling
                         dealii::Patterns::Anything(),
                         "Directory for every file of the run (created if missing).");
       macro::ThermalParameters::declare_parameters(prm);
+      MicroPathParameters::declare_parameters(prm);
+    }
+
+    /** The micro path of the scene (Material/Solidification path = micro), as a model takes it. */
+    struct MicroPath
+    {
+      MicroPathParameters parameters;
+      MicroPathResult result;
+      std::unique_ptr<macro::TabulatedPath> table;
+    };
+
+    MicroPath
+    compute_path(const macro::ThermalParameters &parameters,
+                 dealii::ParameterHandler &prm,
+                 const bool root)
+    {
+      MicroPath path;
+      path.parameters.parse_parameters(prm);
+      if (root)
+        std::cout << "*** Micro path: cooling an RVE of " << path.parameters.n_grains
+                  << " grains at " << path.parameters.cooling_rate << " K/s with micro ..."
+                  << std::endl;
+      path.result = compute_micro_path(parameters.material, path.parameters);
+      path.table  = make_micro_path(path.result, parameters.material);
+      if (root)
+        std::cout << "    " << path.result.n_grains << " grains, " << path.result.n_channels
+                  << " channels, " << path.result.n_boundary_faces << " boundary faces; "
+                  << path.result.n_steps << " cooling steps of " << path.parameters.temperature_step
+                  << " K in " << std::setprecision(3) << path.result.wall_seconds << " s\n"
+                  << "    table: " << path.table->points().size() << " rows, liquidus "
+                  << std::setprecision(6) << path.table->liquidus() << " K, solidus "
+                  << path.table->solidus() << " K, eutectic fraction "
+                  << path.result.eutectic_fraction << " released over ["
+                  << parameters.material.solidus_temperature << ", "
+                  << parameters.material.solidus_temperature + parameters.material.eutectic_interval
+                  << "] K\n";
+      return path;
+    }
+
+    /**
+     * The cooling rate through the freezing range met by the casting's metal
+     * nodes, (T_l - T_s) / (t_s - t_l), over the nodes that solidified: what
+     * Micro path/Cooling rate should be close to. {min, mean, max, count}.
+     */
+    template <int dim>
+    std::array<double, 4>
+    freezing_range_cooling_rates(const macro::ThermalModel<dim> &model)
+    {
+      const auto &liquidus_time = model.solidification_time(true);
+      const auto &solidus_time  = model.solidification_time(false);
+      const double range =
+          model.solidification_path().liquidus() - model.solidification_path().solidus();
+      double low = std::numeric_limits<double>::max(), high = 0., sum = 0., count = 0.;
+      for (const auto i : liquidus_time.locally_owned_elements())
+      {
+        const double t_l = liquidus_time(i), t_s = solidus_time(i);
+        if (t_l >= 0. && t_s > t_l)
+        {
+          const double rate = range / (t_s - t_l);
+          low               = std::min(low, rate);
+          high              = std::max(high, rate);
+          sum += rate;
+          count += 1.;
+        }
+      }
+      const MPI_Comm comm = MPI_COMM_WORLD;
+      return { dealii::Utilities::MPI::min(low, comm),
+               dealii::Utilities::MPI::sum(sum, comm) /
+                   std::max(1., dealii::Utilities::MPI::sum(count, comm)),
+               dealii::Utilities::MPI::max(high, comm),
+               dealii::Utilities::MPI::sum(count, comm) };
     }
 
     template <int dim>
     void
-    describe(const macro::ThermalModel<dim> &model, const std::string &origin)
+    describe(const macro::ThermalModel<dim> &model)
     {
       const auto &p = model.get_parameters();
-      std::cout << "hottear cast: scene " << origin << "\n"
-                << "*** Geometry: " << p.geometry.type << ", " << dim << "-D, "
+      std::cout << "*** Geometry: " << p.geometry.type << ", " << dim << "-D, "
                 << model.get_triangulation().n_global_active_cells() << " cells, "
                 << model.get_dof_handler().n_dofs() << " unknowns, "
                 << dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD) << " rank(s)\n"
@@ -55,19 +131,36 @@ namespace hottear::coupling
               const CommandLine &command_line)
     {
       const bool root = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
-      macro::ThermalModel<dim> model(parameters, MPI_COMM_WORLD);
+      if (root && !command_line.validate)
+        std::cout << "hottear cast: scene " << command_line.scene_file << "\n";
+      // Every rank computes the same micro path (same seed): cheaper than
+      // broadcasting the table, and no rank waits.
+      std::optional<MicroPath> micro_path;
+      if (parameters.material.solidification_path == "micro")
+        micro_path.emplace(compute_path(parameters, prm, root && !command_line.validate));
+      macro::ThermalModel<dim> model =
+          micro_path
+              ? macro::ThermalModel<dim>(parameters,
+                                         MPI_COMM_WORLD,
+                                         std::make_unique<macro::TabulatedPath>(*micro_path->table))
+              : macro::ThermalModel<dim>(parameters, MPI_COMM_WORLD);
       model.setup();
       if (command_line.validate)
       {
         if (root)
           std::cout << "hottear cast: scene '" << command_line.scene_file << "' is valid ("
                     << model.get_triangulation().n_global_active_cells() << " cells, "
-                    << model.get_dof_handler().n_dofs() << " unknowns).\n";
+                    << model.get_dof_handler().n_dofs() << " unknowns"
+                    << (micro_path
+                            ? ", micro path of " +
+                                  std::to_string(micro_path->table->points().size()) + " rows"
+                            : std::string())
+                    << ").\n";
         return 0;
       }
       OutputDirectory output(prm.get("Output directory"));
       if (root)
-        describe(model, command_line.scene_file);
+        describe(model);
 
       macro::ThermalOutput<dim> writer(model,
                                        [&](const std::string &name) { return output.file(name); });
@@ -102,6 +195,27 @@ namespace hottear::coupling
                       << ")\n"
                       << parameters_as_prm(prm);
         used.commit();
+        if (micro_path)
+        {
+          micro::AtomicFile table(output.file("path.csv"));
+          write_path_csv(*micro_path->table, table.stream());
+          table.commit();
+        }
+      }
+      if (micro_path)
+      {
+        const auto [low, mean, high, count] = freezing_range_cooling_rates(model);
+        if (root)
+        {
+          std::cout << "*** Micro path computed at " << micro_path->parameters.cooling_rate
+                    << " K/s; ";
+          if (count > 0.)
+            std::cout << "the casting's cooling rate through the freezing range: mean " << mean
+                      << " K/s, range [" << low << ", " << high << "] K/s over " << count
+                      << " solidified nodes\n";
+          else
+            std::cout << "no node has solidified yet\n";
+        }
       }
       output.commit();
       if (root)
@@ -113,7 +227,7 @@ namespace hottear::coupling
                   << " files (fields.pvd, statistics.csv, energy.csv"
                   << (parameters.output.probe_points.empty() ? "" : ", probes.csv")
                   << (parameters.geometry.type == "slab" ? ", front.csv" : "")
-                  << ", parameters_used.prm)\n";
+                  << (micro_path ? ", path.csv" : "") << ", parameters_used.prm)\n";
       }
       return 0;
     }

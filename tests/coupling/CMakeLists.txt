@@ -159,3 +159,22 @@ hottear_expect_failure(zero_viscosity
 add_test(NAME docs.scenes_up_to_date
   COMMAND bash -c "diff -u ${PROJECT_SOURCE_DIR}/docs/scenes.md <(${PROJECT_SOURCE_DIR}/docs/generate_scenes.sh $<TARGET_FILE:hottear>) && echo 'docs/scenes.md is up to date'")
 set_tests_properties(docs.scenes_up_to_date PROPERTIES LABELS coupling)
+
+# Solidification path = micro: the micro path against scheil and lever, energy
+# balance with it, bad input (gtest; the macro tests' main initialises MPI).
+add_executable(coupling_micro_path_test micro_path_test.cc $<TARGET_OBJECTS:hottear_macro_test_main>)
+target_link_libraries(coupling_micro_path_test PRIVATE hottear_coupling hottear_macro GTest::gtest)
+target_compile_options(coupling_micro_path_test PRIVATE -Wno-deprecated-declarations)
+gtest_discover_tests(coupling_micro_path_test
+  PROPERTIES LABELS "coupling"
+  DISCOVERY_TIMEOUT 60
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+# ... and through `hottear cast`: a message naming the entries, no result files.
+hottear_expect_failure(cast_micro_path_step
+  "Material/Solidification path = micro: Micro path/Temperature step = 2 K: it must be positive and at most Material/Eutectic interval = 0.5 K"
+  cast ${PROJECT_SOURCE_DIR}/examples/cast_micro_path.prm --set "Micro path/Temperature step=2"
+  --output ${RUNS}/cast_micro_path_step)
+hottear_expect_failure(cast_micro_path_melting_below_liquidus
+  "Material/Melting temperature = 900: the micro path needs the melting temperature of the pure solvent above Material/Liquidus temperature = 930.1"
+  cast ${PROJECT_SOURCE_DIR}/examples/cast_micro_path.prm --set "Material/Melting temperature=900"
+  --output ${RUNS}/cast_micro_path_melting_below_liquidus)

@@ -1,0 +1,25 @@
+# Runs `hottear ARGS --output OUTDIR` and expects exit 0, EXPECT (a regular
+# expression) in the standard output, the FILES in OUTDIR, and, if set,
+# HEADER as the first line of OUTDIR/FIRST_FILE (the first of FILES).
+file(REMOVE_RECURSE "${OUTDIR}")
+execute_process(COMMAND ${HOTTEAR} ${ARGS} --output ${OUTDIR}
+  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "hottear failed (exit ${rc}):\n${out}\n${err}")
+endif()
+if(NOT out MATCHES "${EXPECT}")
+  message(FATAL_ERROR "output does not match '${EXPECT}':\n${out}")
+endif()
+foreach(f ${FILES})
+  if(NOT EXISTS "${OUTDIR}/${f}")
+    message(FATAL_ERROR "missing output ${OUTDIR}/${f}")
+  endif()
+endforeach()
+if(HEADER)
+  list(GET FILES 0 first)
+  file(STRINGS "${OUTDIR}/${first}" lines LIMIT_COUNT 1)
+  if(NOT "${lines}" STREQUAL "${HEADER}")
+    message(FATAL_ERROR "${first} starts with '${lines}', expected '${HEADER}'")
+  endif()
+endif()
+message(STATUS "ok:\n${out}")
