@@ -65,11 +65,14 @@ namespace hottear::coupling
                   << " K in " << std::setprecision(3) << path.result.wall_seconds << " s\n"
                   << "    table: " << path.table->points().size() << " rows, liquidus "
                   << std::setprecision(6) << path.table->liquidus() << " K, solidus "
-                  << path.table->solidus() << " K, eutectic fraction "
-                  << path.result.eutectic_fraction << " released over ["
+                  << path.table->solidus() << " K, ";
+      if (root && path.result.eutectic_fraction > 0.)
+        std::cout << "eutectic fraction " << path.result.eutectic_fraction << " released over ["
                   << parameters.material.solidus_temperature << ", "
                   << parameters.material.solidus_temperature + parameters.material.eutectic_interval
                   << "] K\n";
+      else if (root)
+        std::cout << "no eutectic (the RVE is solid above Material/Solidus temperature)\n";
       return path;
     }
 

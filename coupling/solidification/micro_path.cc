@@ -78,7 +78,7 @@ namespace hottear::coupling
                       str(d.solid_diffusivity),
                       Double(0),
                       "Solute diffusivity in the solid D_s (m^2/s, >= 0; 0 = no back-diffusion, "
-                      "the Scheil limit; default: Cu in Al near the solidus)");
+                      "the Scheil limit; default: micro's Al-Cu value, docs/solidification.md)");
     prm.declare_entry("Number of grains",
                       std::to_string(d.n_grains),
                       Integer(1, 100000),
