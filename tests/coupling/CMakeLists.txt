@@ -178,3 +178,13 @@ hottear_expect_failure(cast_micro_path_melting_below_liquidus
   "Material/Melting temperature = 900: the micro path needs the melting temperature of the pure solvent above Material/Liquidus temperature = 930.1"
   cast ${PROJECT_SOURCE_DIR}/examples/cast_micro_path.prm --set "Material/Melting temperature=900"
   --output ${RUNS}/cast_micro_path_melting_below_liquidus)
+# The micro path on 2 ranks: each rank computes the same table.
+if(HOTTEAR_MPIEXEC)
+  add_test(NAME coupling.run.cast_micro_path_two_ranks
+    COMMAND ${CMAKE_COMMAND} -DHOTTEAR=${HOTTEAR_MPIEXEC}
+            "-DARGS=--allow-run-as-root;--oversubscribe;-np;2;$<TARGET_FILE:hottear>;cast;${PROJECT_SOURCE_DIR}/examples/cast_micro_path.prm;--set;Time/End time=60;--set;Output/Write fields=false"
+            "-DEXPECT=table: 437 rows.*2 rank\\(s\\).*\\*\\*\\* Output step 1: t = 60 s"
+            "-DFILES=path.csv;probes.csv;energy.csv" "-DHEADER=temperature_K,solid_fraction"
+            -DOUTDIR=${RUNS}/cast_micro_path_two_ranks -P ${CMAKE_CURRENT_SOURCE_DIR}/check_cast.cmake)
+  set_tests_properties(coupling.run.cast_micro_path_two_ranks PROPERTIES LABELS "coupling;mpi" TIMEOUT 300)
+endif()
