@@ -52,6 +52,7 @@ namespace hottear::coupling
     {
       MicroPath path;
       path.parameters.parse_parameters(prm);
+      check_micro_path(parameters.material, path.parameters);
       if (root)
         std::cout << "*** Micro path: cooling an RVE of " << path.parameters.n_grains
                   << " grains at " << path.parameters.cooling_rate << " K/s with micro ..."
@@ -103,11 +104,11 @@ namespace hottear::coupling
         }
       }
       const MPI_Comm comm = MPI_COMM_WORLD;
-      return { dealii::Utilities::MPI::min(low, comm),
-               dealii::Utilities::MPI::sum(sum, comm) /
-                   std::max(1., dealii::Utilities::MPI::sum(count, comm)),
-               dealii::Utilities::MPI::max(high, comm),
-               dealii::Utilities::MPI::sum(count, comm) };
+      return { { dealii::Utilities::MPI::min(low, comm),
+                 dealii::Utilities::MPI::sum(sum, comm) /
+                     std::max(1., dealii::Utilities::MPI::sum(count, comm)),
+                 dealii::Utilities::MPI::max(high, comm),
+                 dealii::Utilities::MPI::sum(count, comm) } };
     }
 
     template <int dim>

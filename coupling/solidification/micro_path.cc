@@ -28,35 +28,6 @@ namespace hottear::coupling
       out << value;
       return out.str();
     }
-
-    void
-    check_entries(const macro::ThermalParameters::Material &material,
-                  const MicroPathParameters &parameters)
-    {
-      macro::check_binary_alloy("micro",
-                                material.liquidus_temperature,
-                                material.solidus_temperature,
-                                material.melting_temperature,
-                                material.partition_coefficient,
-                                material.eutectic_interval);
-      const auto fail = [](const std::string &message)
-      { throw macro::InputError(prefix + message); };
-      if (!(parameters.cooling_rate > 0.) || !std::isfinite(parameters.cooling_rate))
-        fail("Micro path/Cooling rate = " + str(parameters.cooling_rate) +
-             ": it must be positive (K/s, the rate -dT/dt at which the RVE cools)");
-      if (!(parameters.solid_diffusivity >= 0.) || !std::isfinite(parameters.solid_diffusivity))
-        fail("Micro path/Solid diffusivity = " + str(parameters.solid_diffusivity) +
-             ": it must be >= 0 (m^2/s; 0 = no back-diffusion, the Scheil limit)");
-      if (!(parameters.mean_grain_diameter > 0.) || !std::isfinite(parameters.mean_grain_diameter))
-        fail("Micro path/Mean grain diameter = " + str(parameters.mean_grain_diameter) +
-             ": it must be positive (m)");
-      if (!(parameters.temperature_step > 0.) ||
-          !(parameters.temperature_step <= material.eutectic_interval))
-        fail("Micro path/Temperature step = " + str(parameters.temperature_step) +
-             " K: it must be positive and at most Material/Eutectic interval = " +
-             str(material.eutectic_interval) +
-             " K, so that the table has a row inside the eutectic interval");
-    }
   } // namespace
 
   void
@@ -118,6 +89,34 @@ namespace hottear::coupling
     prm.leave_subsection();
   }
 
+  void
+  check_micro_path(const macro::ThermalParameters::Material &material,
+                   const MicroPathParameters &parameters)
+  {
+    macro::check_binary_alloy("micro",
+                              material.liquidus_temperature,
+                              material.solidus_temperature,
+                              material.melting_temperature,
+                              material.partition_coefficient,
+                              material.eutectic_interval);
+    const auto fail = [](const std::string &message) { throw macro::InputError(prefix + message); };
+    if (!(parameters.cooling_rate > 0.) || !std::isfinite(parameters.cooling_rate))
+      fail("Micro path/Cooling rate = " + str(parameters.cooling_rate) +
+           ": it must be positive (K/s, the rate -dT/dt at which the RVE cools)");
+    if (!(parameters.solid_diffusivity >= 0.) || !std::isfinite(parameters.solid_diffusivity))
+      fail("Micro path/Solid diffusivity = " + str(parameters.solid_diffusivity) +
+           ": it must be >= 0 (m^2/s; 0 = no back-diffusion, the Scheil limit)");
+    if (!(parameters.mean_grain_diameter > 0.) || !std::isfinite(parameters.mean_grain_diameter))
+      fail("Micro path/Mean grain diameter = " + str(parameters.mean_grain_diameter) +
+           ": it must be positive (m)");
+    if (!(parameters.temperature_step > 0.) ||
+        !(parameters.temperature_step <= material.eutectic_interval))
+      fail("Micro path/Temperature step = " + str(parameters.temperature_step) +
+           " K: it must be positive and at most Material/Eutectic interval = " +
+           str(material.eutectic_interval) +
+           " K, so that the table has a row inside the eutectic interval");
+  }
+
   micro::AlloyParameters
   micro_alloy(const macro::ThermalParameters::Material &material,
               const MicroPathParameters &parameters)
@@ -136,7 +135,7 @@ namespace hottear::coupling
   compute_micro_path(const macro::ThermalParameters::Material &material,
                      const MicroPathParameters &parameters)
   {
-    check_entries(material, parameters);
+    check_micro_path(material, parameters);
     const auto start = std::chrono::steady_clock::now();
     MicroPathResult result;
     try

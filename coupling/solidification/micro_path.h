@@ -60,6 +60,15 @@ namespace hottear::coupling
   micro_alloy(const macro::ThermalParameters::Material &material,
               const MicroPathParameters &parameters);
 
+  /**
+   * Checks the entries compute_micro_path() uses (the Material phase diagram,
+   * the Micro path entries and how they relate). Throws macro::InputError
+   * starting with "Material/Solidification path = micro" and naming them.
+   */
+  void
+  check_micro_path(const macro::ThermalParameters::Material &material,
+                   const MicroPathParameters &parameters);
+
   /** What cooling the RVE gave. */
   struct MicroPathResult
   {
