@@ -12,6 +12,7 @@ add_library(hottear_micro
   solidification/wedge_grid.cc
   solidification/wedge_solidification.cc
   solidification/rve_solidification.cc
+  solidification/corner_rounding.cc
   output/atomic_file.cc
   output/rve_pictures.cc
   output/network_tables.cc

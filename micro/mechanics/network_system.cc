@@ -563,7 +563,10 @@ namespace hottear::micro
           << " has closed through (half-width " << geometry.h << " m): the grains interpenetrate";
         throw MechanicsError(m.str());
       }
-      const ChannelCoefficients coefficients = channel_coefficients(geometry.h, geometry.overlap, parameters.material);
+      const ChannelCoefficients coefficients =
+        channel_coefficients(geometry.h,
+                             film_overlap(solid_faces_, c_index, geometry.relative_displacement.dot(c.tangent), geometry.overlap),
+                             channel_material(parameters.material, solid_faces_, c_index));
       const Eigen::Matrix<double, 6, 6> E    = channel_matrix(geometry.h, geometry.overlap, coefficients);
       rotate_to_global(c, E, element[e]);
       // Known local offsets: shrinkage of the faces, the mean pressure field.

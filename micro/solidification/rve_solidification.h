@@ -3,6 +3,7 @@
 #include <micro/coalescence/coalescence.h>
 #include <micro/solid/solid_state.h>
 #include <micro/solidification/alloy.h>
+#include <micro/solidification/corner_rounding.h>
 #include <micro/solidification/wedge_solidification.h>
 #include <micro/topology/topology.h>
 
@@ -48,6 +49,8 @@ namespace hottear::micro
     SolidificationModel model = SolidificationModel::back_diffusion;
     WedgeGrid grid;
     CoalescenceParameters coalescence;
+    /** Gibbs-Thomson rounding of the grain corners (off by default: docs/theory.md section 8). */
+    CornerRoundingParameters corners;
   };
 
   /**
@@ -82,7 +85,11 @@ namespace hottear::micro
     {
       return time_;
     }
-    /** Solid fraction of every triangle (films held at d/2 are capped there). */
+    /**
+     * Solid fraction of every triangle (films held at d/2 are capped there)
+     * and, with corner rounding, the corner radius r_c of every vertex at
+     * the current temperature.
+     */
     const SolidState &
     solid_state() const
     {
@@ -105,7 +112,7 @@ namespace hottear::micro
     /** Per channel: shrinkage velocity beta v* of its faces over the last step (0 for bridges), m/s. */
     std::vector<double>
     shrinkage_velocities() const;
-    /** Mean solid fraction of the RVE (triangle areas as weights). */
+    /** Mean solid fraction of the RVE (triangle areas as weights, less the rounded corners). */
     double
     solid_fraction() const;
     bool
