@@ -5,6 +5,7 @@
 #include <micro/base/exceptions.h>
 #include <micro/channel/channel_element.h>
 #include <micro/mechanics/load_cases.h>
+#include <micro/mechanics/network_system.h>
 #include <micro/solid/solid_state.h>
 #include <micro/solidification/corner_rounding.h>
 #include <micro/solidification/rve_solidification.h>
@@ -478,5 +479,42 @@ TEST(CornerRounding, SquareArrayPermeabilityWithRoundedCornersAndPipes)
     EXPECT_GT(K_pipes, 1.01 * K_films);
     EXPECT_NEAR(pipes.K(0, 0), K_pipes, 1e-8 * K_pipes) << g;
     EXPECT_NEAR(pipes.K(1, 1), K_pipes, 1e-8 * K_pipes) << g;
+  }
+}
+
+TEST(CornerRounding, TerzaghiHoldsWithRoundedCornersAndPipes)
+{
+  // The sharp lever lengths carry the arcs' pressure, so a uniform pressure
+  // still pushes no grain; the balances hold with the shortened films and
+  // per-channel pipes.
+  const Topology topology = random_box_rve(200, 3);
+  SolidState solid        = random_solid(topology, 0.88, 0.96, 5);
+  std::mt19937 random(9);
+  std::uniform_real_distribution<double> radius(0.5e-6, 2e-6);
+  solid.corner_radius.resize(topology.n_vertices());
+  for (double &r : solid.corner_radius)
+    r = radius(random);
+  solid.pipe_radius_from_corners = true;
+  NetworkSystem system(topology, solid, MechanicsParameters());
+  const NetworkState state = reference_state(topology);
+  for (const bool feeding : { true, false })
+  {
+    TensionParameters t;
+    t.ideal_feeding = feeding;
+    t.pressure      = 0;
+    const NetworkSolution a = system.solve(state, tension_conditions(topology.box, t));
+    t.pressure              = 1e5;
+    BoundaryConditions absolute = tension_conditions(topology.box, t);
+    absolute.reference_pressure = 0;
+    const NetworkSolution b     = system.solve(state, absolute);
+    double difference = 0, size = 0;
+    for (unsigned g = 0; g < topology.n_grains(); ++g)
+    {
+      difference = std::max(difference, (a.grain_velocity[g] - b.grain_velocity[g]).norm());
+      size       = std::max(size, a.grain_velocity[g].norm());
+    }
+    EXPECT_LT(difference / size, 1e-5) << "feeding " << feeding;
+    EXPECT_LT(a.force_imbalance, 1e-10);
+    EXPECT_LT(a.mass_imbalance, 1e-10);
   }
 }
