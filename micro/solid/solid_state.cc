@@ -127,15 +127,28 @@ namespace hottear::micro
         const double H   = n.dot(grain.corners[k] - grain.nucleus);
         solid = clip(solid, grain.nucleus, n, std::sqrt(g) * H, static_cast<unsigned>(k));
       }
-      // Each face k is at most one edge of the convex solid.
+      // Each face k is at most one side of the convex solid, but clipping
+      // along a line through existing points (g = 1, or H = 0) can leave it
+      // in collinear pieces: consecutive edges with one label are one face.
       GrainSolid result;
       result.segment.assign(m, { Point::Zero(), Point::Zero() });
       result.present.assign(m, 0);
       const std::size_t s = solid.points.size();
-      for (std::size_t e = 0; e < s; ++e)
+      std::size_t first   = 0; // an edge that starts a face
+      while (first < s && solid.labels[first] == solid.labels[(first + s - 1) % s])
+        ++first;
+      if (first == s) // a single label all round: cannot happen for a cell
+        first = 0;
+      for (std::size_t n = 0; n < s; ++n)
       {
-        result.segment[solid.labels[e]] = { solid.points[e], solid.points[(e + 1) % s] };
-        result.present[solid.labels[e]] = 1;
+        const std::size_t e = (first + n) % s;
+        const unsigned k    = solid.labels[e];
+        const Point &q      = solid.points[(e + 1) % s];
+        if (n > 0 && k == solid.labels[(e + s - 1) % s])
+          result.segment[k][1] = q;
+        else
+          result.segment[k] = { solid.points[e], q };
+        result.present[k] = 1;
       }
       result.flat = result.segment;
       if (state.corner_radius.empty())

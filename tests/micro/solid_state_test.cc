@@ -213,3 +213,34 @@ TEST(SolidState, NonUniformSolidContoursClose)
     }
   }
 }
+
+TEST(SolidState, FacesAtFullSolidAreNotSplit)
+{
+  // A face at g = 1 lies on its cell edge; clipping along that line can
+  // leave it in collinear pieces. Each face must still be whole: the face
+  // lengths add up to the solid polygons' perimeters.
+  for (const auto kind : { BoundaryKind::box, BoundaryKind::periodic })
+  {
+    const auto topology = random_rve(kind);
+    SolidState state    = random_solid(topology, 0.85, 0.97, 3);
+    for (unsigned c = 0; c < topology.n_channels(); c += 3)
+      state.channel_solid_fraction[c] = 1;
+    for (unsigned f = 0; f < topology.n_boundary_faces(); f += 2)
+      state.face_solid_fraction[f] = 1;
+    const SolidFaces faces = solid_faces(topology, state);
+    double lengths = 0, perimeters = 0;
+    for (const auto &c : faces.channel)
+      lengths += c[0].length() + c[1].length();
+    for (const double L : faces.boundary_length)
+      lengths += L;
+    for (unsigned g = 0; g < topology.n_grains(); ++g)
+    {
+      const auto polygon = solid_polygon(topology, state, g);
+      for (std::size_t k = 0; k < polygon.size(); ++k)
+        perimeters += (polygon[(k + 1) % polygon.size()] - polygon[k]).norm();
+    }
+    EXPECT_NEAR(lengths, perimeters, 1e-12 * perimeters);
+    for (unsigned g = 0; g < topology.n_grains(); ++g)
+      EXPECT_LT(contour_sum(topology, faces, g).norm(), 1e-12 * 1e-4) << "grain " << g;
+  }
+}
