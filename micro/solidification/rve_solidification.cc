@@ -143,6 +143,8 @@ namespace hottear::micro
       state.corner_radius.assign(topology->n_vertices(), gibbs_thomson_corner_radius(parameters_.alloy, T));
       state.pipe_radius_from_corners = parameters_.corners.pipe_radius_from_corners;
     }
+    // Once per step: with rounded corners it clips every cell.
+    solid_fraction_ = micro::solid_fraction(*topology, state);
   }
 
   unsigned
@@ -164,7 +166,7 @@ namespace hottear::micro
   double
   RveSolidification::solid_fraction() const
   {
-    return micro::solid_fraction(*topology, state);
+    return solid_fraction_;
   }
 
   CoolingResult

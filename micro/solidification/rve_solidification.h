@@ -143,6 +143,8 @@ namespace hottear::micro
     std::vector<char> bridged_;
     std::vector<double> closure_temperature_;
     double time_ = 0;
+    /** solid_fraction of the current state. */
+    double solid_fraction_ = 0;
   };
 
   /** One row of solidification.csv. */
