@@ -50,9 +50,13 @@ namespace
 
   /** Removed solid (fraction of the box), smallest arc, mean relative film shortening. */
   void
-  corner_statistics(const Topology &topology, const SolidState &state, double &removed, double &smallest, double &shortening)
+  corner_statistics(const Topology &topology,
+                    const SolidState &state,
+                    double &removed,
+                    double &smallest,
+                    double &shortening)
   {
-    removed = 0;
+    removed  = 0;
     smallest = INFINITY;
     for (unsigned g = 0; g < topology.n_grains(); ++g)
       for (const RoundedCorner &c : rounded_corners(topology, state, g))
@@ -82,11 +86,14 @@ namespace
     SolidState sharp = state;
     sharp.corner_radius.clear();
     sharp.pipe_radius_from_corners = false;
-    K[0] = compute_permeability(topology, sharp, mechanics, 1, { { true, false } }, bridged).K(0, 0);
+    K[0] =
+        compute_permeability(topology, sharp, mechanics, 1, { { true, false } }, bridged).K(0, 0);
     state.pipe_radius_from_corners = false;
-    K[1] = compute_permeability(topology, state, mechanics, 1, { { true, false } }, bridged).K(0, 0);
+    K[1] =
+        compute_permeability(topology, state, mechanics, 1, { { true, false } }, bridged).K(0, 0);
     state.pipe_radius_from_corners = true;
-    K[2] = compute_permeability(topology, state, mechanics, 1, { { true, false } }, bridged).K(0, 0);
+    K[2] =
+        compute_permeability(topology, state, mechanics, 1, { { true, false } }, bridged).K(0, 0);
     return K;
   }
 } // namespace
@@ -119,16 +126,19 @@ main(int argc, char **argv)
   const Topology topology = tessellate(generate_random_nuclei(p), BoundaryKind::box);
   const Topology hexagons = tessellate(hexagonal(10, 12, 100e-6), BoundaryKind::box);
   RveSolidificationParameters parameters;
-  parameters.model = model == "scheil" ? SolidificationModel::scheil
-                     : model == "lever" ? SolidificationModel::lever
-                                        : SolidificationModel::back_diffusion;
+  parameters.model                           = model == "scheil"  ? SolidificationModel::scheil
+                                               : model == "lever" ? SolidificationModel::lever
+                                                                  : SolidificationModel::back_diffusion;
   parameters.alloy.gibbs_thomson_coefficient = gamma;
   parameters.corners.enabled                 = true;
 
   std::printf("%u grains, seed %u, %s, Gamma = %g K m\n\n", n_grains, seed, model.c_str(), gamma);
-  std::printf("| gs | T (K) | r_c (nm) | smallest arc (nm) | removed solid | film shortening | K sharp (m^2) | "
-              "K rounded / sharp - 1 | K with pipes / sharp - 1 | hexagons: removed | hexagons: K rounded / "
-              "sharp - 1 | hexagons: with pipes | hexagons, r_c x 100: removed | K rounded | with pipes |\n");
+  std::printf("| gs | T (K) | r_c (nm) | smallest arc (nm) | removed solid | film shortening | K "
+              "sharp (m^2) | "
+              "K rounded / sharp - 1 | K with pipes / sharp - 1 | hexagons: removed | hexagons: K "
+              "rounded / "
+              "sharp - 1 | hexagons: with pipes | hexagons, r_c x 100: removed | K rounded | with "
+              "pipes |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const double target : { 0.90, 0.95, 0.98 })
   {
@@ -153,7 +163,8 @@ main(int argc, char **argv)
       corner_statistics(hexagons, hex, hex_removed[scale], s, l);
       hex_K[scale] = permeabilities(hexagons, hex, {});
     }
-    std::printf("| %.2f | %.2f | %.2f | %.3g | %.3g | %.3g | %.4g | %.3g | %.3g | %.3g | %.3g | %.3g | %.3g | %.3g | "
+    std::printf("| %.2f | %.2f | %.2f | %.3g | %.3g | %.3g | %.4g | %.3g | %.3g | %.3g | %.3g | "
+                "%.3g | %.3g | %.3g | "
                 "%.3g |\n",
                 rve.solid_fraction(),
                 rve.temperature(),

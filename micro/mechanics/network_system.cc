@@ -564,9 +564,12 @@ namespace hottear::micro
         throw MechanicsError(m.str());
       }
       const ChannelCoefficients coefficients =
-        channel_coefficients(geometry.h,
-                             film_overlap(solid_faces_, c_index, geometry.relative_displacement.dot(c.tangent), geometry.overlap),
-                             channel_material(parameters.material, solid_faces_, c_index));
+          channel_coefficients(geometry.h,
+                               film_overlap(solid_faces_,
+                                            c_index,
+                                            geometry.relative_displacement.dot(c.tangent),
+                                            geometry.overlap),
+                               channel_material(parameters.material, solid_faces_, c_index));
       const Eigen::Matrix<double, 6, 6> E    = channel_matrix(geometry.h, geometry.overlap, coefficients);
       rotate_to_global(c, E, element[e]);
       // Known local offsets: shrinkage of the faces, the mean pressure field.

@@ -98,7 +98,7 @@ namespace hottear::micro
       std::vector<std::array<Point, 2>> flat;
       /** The rounded corners, the one before the first present face first. */
       std::vector<RoundedCorner> corners;
-      /** Per rounded corner: the cell corners it stands for (more than one where faces vanished). */
+      /** Per rounded corner: its cell corners (more than one where faces vanished). */
       std::vector<std::vector<unsigned>> corner_vertices;
     };
 
@@ -181,10 +181,10 @@ namespace hottear::micro
         {
           const Point t_before = (a[1] - a[0]) / L_before, t_after = (b[1] - b[0]) / L_after;
           // Turning angle pi - theta of the convex (counter-clockwise) contour.
-          const double turn =
-            std::atan2(t_before.x() * t_after.y() - t_before.y() * t_after.x(), t_before.dot(t_after));
-          corner.angle = M_PI - turn;
-          double nominal = 0;
+          const double turn = std::atan2(t_before.x() * t_after.y() - t_before.y() * t_after.x(),
+                                         t_before.dot(t_after));
+          corner.angle      = M_PI - turn;
+          double nominal    = 0;
           for (const unsigned v : vertices)
             nominal += state.corner_radius[v] / vertices.size();
           // The arc takes at most half of either face.
@@ -208,7 +208,7 @@ namespace hottear::micro
       return result;
     }
 
-    /** Where segment @p p (of grain a, or of grain b when !@p is_a) lies along channel @p c, from vertex i. */
+    /** Where segment @p p of grain a (b unless @p is_a) lies along channel @p c, from vertex i. */
     FaceExtent
     extent_along(const Channel &c, const bool is_a, const std::array<Point, 2> &p)
     {
@@ -235,9 +235,9 @@ namespace hottear::micro
     std::vector<unsigned> n_arcs(radius_sum.size(), 0);
     for (unsigned gi = 0; gi < topology.n_grains(); ++gi)
     {
-      const Grain &grain      = topology.grains[gi];
-      const std::size_t m     = grain.corners.size();
-      const GrainSolid solid  = grain_solid(topology, state, gi);
+      const Grain &grain     = topology.grains[gi];
+      const std::size_t m    = grain.corners.size();
+      const GrainSolid solid = grain_solid(topology, state, gi);
       for (std::size_t k = 0; k < solid.corners.size(); ++k)
         for (const unsigned v : solid.corner_vertices[k])
         {
@@ -250,7 +250,7 @@ namespace hottear::micro
         if (edge.is_boundary)
         {
           faces.boundary_length[edge.index] =
-            solid.present[k] ? (solid.segment[k][1] - solid.segment[k][0]).norm() : 0.;
+              solid.present[k] ? (solid.segment[k][1] - solid.segment[k][0]).norm() : 0.;
           continue;
         }
         const Channel &c = topology.channels[edge.index];
@@ -289,7 +289,10 @@ namespace hottear::micro
   }
 
   ChannelOverlap
-  film_overlap(const SolidFaces &faces, const unsigned channel, const double delta_t, const ChannelOverlap &overlap)
+  film_overlap(const SolidFaces &faces,
+               const unsigned channel,
+               const double delta_t,
+               const ChannelOverlap &overlap)
   {
     if (faces.film.empty())
       return overlap;

@@ -150,7 +150,10 @@ namespace hottear::micro
    * overlap; the lever lengths L_ia... of the forces stay those of @p overlap.
    */
   ChannelOverlap
-  film_overlap(const SolidFaces &faces, unsigned channel, double delta_t, const ChannelOverlap &overlap);
+  film_overlap(const SolidFaces &faces,
+               unsigned channel,
+               double delta_t,
+               const ChannelOverlap &overlap);
 
   /**
    * @p material with the pipe radius of channel @p channel when the faces

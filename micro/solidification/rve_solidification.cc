@@ -97,8 +97,9 @@ namespace hottear::micro
                 initial_temperature)
   {
     if (parameters.corners.pipe_radius_from_corners && !parameters.corners.enabled)
-      throw InputError("Material/Pipe radius = auto takes the pipe radius from the rounded corners: it needs "
-                       "Solidification/Corner rounding = true (or give Material/Pipe radius in m).");
+      throw InputError(
+          "Material/Pipe radius = auto takes the pipe radius from the rounded corners: it needs "
+          "Solidification/Corner rounding = true (or give Material/Pipe radius in m).");
     misorientation_.resize(topology.n_channels());
     for (unsigned c = 0; c < topology.n_channels(); ++c)
       misorientation_[c] = misorientation(topology.grains[topology.channels[c].grains[0]].orientation,
@@ -140,7 +141,8 @@ namespace hottear::micro
     {
       // One undercooling for the whole RVE (uniform temperature); the faces
       // cap the arcs corner by corner (solid_faces).
-      state.corner_radius.assign(topology->n_vertices(), gibbs_thomson_corner_radius(parameters_.alloy, T));
+      state.corner_radius.assign(topology->n_vertices(),
+                                 gibbs_thomson_corner_radius(parameters_.alloy, T));
       state.pipe_radius_from_corners = parameters_.corners.pipe_radius_from_corners;
     }
     // Once per step: with rounded corners it clips every cell.

@@ -65,8 +65,9 @@ namespace
   {
     const Grain &grain = topology.grains[g];
     const Channel &c   = topology.channels[grain.edges[k].index];
-    return c.grains[0] != c.grains[1] ? c.grains[0] == g
-                                      : (grain.corners[k] - c.end_points[0]).norm() < 1e-9 * c.length;
+    return c.grains[0] != c.grains[1]
+               ? c.grains[0] == g
+               : (grain.corners[k] - c.end_points[0]).norm() < 1e-9 * c.length;
   }
 
   /** sum_k L_k n_k over the faces of grain @p g (outward normals), from @p channel extents. */
@@ -93,16 +94,17 @@ namespace
     return sum;
   }
 
-  /** The outward normal integrated along an arc, by the (corrected) midpoint rule over 2000 pieces. */
+  /** The outward normal integrated along an arc, by the (corrected) midpoint rule over 2000 pieces.
+   */
   Point
   arc_normal_integral(const RoundedCorner &corner)
   {
-    const Point from   = corner.start - corner.centre;
-    const double turn  = M_PI - corner.angle;
-    const unsigned n   = 2000;
-    const double phi0  = std::atan2(from.y(), from.x());
-    const double step  = turn / n;
-    Point sum          = Point::Zero();
+    const Point from  = corner.start - corner.centre;
+    const double turn = M_PI - corner.angle;
+    const unsigned n  = 2000;
+    const double phi0 = std::atan2(from.y(), from.x());
+    const double step = turn / n;
+    Point sum         = Point::Zero();
     for (unsigned k = 0; k < n; ++k)
     {
       const double a = phi0 + step * (k + 0.5);
@@ -142,7 +144,9 @@ TEST(CornerRounding, RemovedAreaMatchesTheNumericalAreaBetweenCornerAndArc)
     const double numerical = std::abs(polygon_area(region));
     EXPECT_NEAR(rounded_corner_area(r, theta), numerical, 1e-7 * numerical) << theta;
     // The spec's form r^2 [cot(theta/2) - (pi - theta)/2].
-    EXPECT_NEAR(rounded_corner_area(r, theta), r * r * (1 / std::tan(theta / 2) - (M_PI - theta) / 2), 1e-25);
+    EXPECT_NEAR(rounded_corner_area(r, theta),
+                r * r * (1 / std::tan(theta / 2) - (M_PI - theta) / 2),
+                1e-25);
   }
   // A straight "corner" removes nothing; a sharp one much.
   EXPECT_NEAR(rounded_corner_area(1, M_PI - 1e-9), 0, 1e-12);
@@ -171,7 +175,8 @@ TEST(CornerRounding, ContoursStillClose)
     {
       // The faces the mechanics' forces use close: the arcs' pressure is
       // carried by the sharp lever lengths.
-      EXPECT_LT(face_sum(topology, faces.channel, faces.boundary_length, g).norm(), 1e-12 * 1e-4) << g;
+      EXPECT_LT(face_sum(topology, faces.channel, faces.boundary_length, g).norm(), 1e-12 * 1e-4)
+          << g;
       const auto corners = rounded_corners(topology, state, g);
       Point arcs         = Point::Zero();
       for (const RoundedCorner &c : corners)
@@ -180,7 +185,8 @@ TEST(CornerRounding, ContoursStillClose)
         n_rounded += c.radius > 0;
         EXPECT_NEAR((c.start - c.centre).norm(), c.radius, 1e-9 * c.radius + 1e-20);
         EXPECT_NEAR((c.end - c.centre).norm(), c.radius, 1e-9 * c.radius + 1e-20);
-        EXPECT_NEAR((c.end - c.start).norm(), 2 * c.cut * std::sin(c.angle / 2), 1e-9 * c.cut + 1e-20);
+        EXPECT_NEAR(
+            (c.end - c.start).norm(), 2 * c.cut * std::sin(c.angle / 2), 1e-9 * c.cut + 1e-20);
       }
       // The rounded contour closes: the flat parts (the films) plus the
       // arcs, for grains with channels only (boundary faces keep no film).
@@ -204,9 +210,9 @@ TEST(CornerRounding, ArcsCappedByTheFaces)
 {
   // An infinite r_c (at the liquidus): every arc takes half of the shorter
   // face at its corner, no film gets a negative length, contours close.
-  const auto topology = random_box_rve(100, 6);
-  const SolidState state =
-    with_corner_radius(random_solid(topology, 0.8, 0.95, 2), topology, std::numeric_limits<double>::infinity());
+  const auto topology    = random_box_rve(100, 6);
+  const SolidState state = with_corner_radius(
+      random_solid(topology, 0.8, 0.95, 2), topology, std::numeric_limits<double>::infinity());
   const SolidFaces faces = solid_faces(topology, state);
   unsigned n_empty       = 0;
   for (unsigned c = 0; c < topology.n_channels(); ++c)
@@ -220,7 +226,8 @@ TEST(CornerRounding, ArcsCappedByTheFaces)
   EXPECT_GT(n_empty, 0u) << "faces shorter than both neighbours lose all their film";
   for (unsigned g = 0; g < topology.n_grains(); ++g)
   {
-    EXPECT_LT(face_sum(topology, faces.channel, faces.boundary_length, g).norm(), 1e-12 * 1e-4) << g;
+    EXPECT_LT(face_sum(topology, faces.channel, faces.boundary_length, g).norm(), 1e-12 * 1e-4)
+        << g;
     for (const RoundedCorner &c : rounded_corners(topology, state, g))
     {
       EXPECT_TRUE(std::isfinite(c.radius));
@@ -228,7 +235,8 @@ TEST(CornerRounding, ArcsCappedByTheFaces)
       EXPECT_TRUE(std::isfinite(c.area));
     }
   }
-  EXPECT_LT(solid_fraction(topology, state), solid_fraction(topology, random_solid(topology, 0.8, 0.95, 2)));
+  EXPECT_LT(solid_fraction(topology, state),
+            solid_fraction(topology, random_solid(topology, 0.8, 0.95, 2)));
 }
 
 TEST(CornerRounding, HexagonalFilmsAndSolidClosedForm)
@@ -255,7 +263,8 @@ TEST(CornerRounding, HexagonalFilmsAndSolidClosedForm)
         const double L = interface_length(ch.length, g);
         EXPECT_NEAR(faces.channel[c][side].length(), L, 1e-12 * s);
         EXPECT_NEAR(faces.film[c][side].length(), L - 2 * r / std::sqrt(3.), 1e-12 * s);
-        EXPECT_NEAR(faces.film[c][side].begin, faces.channel[c][side].begin + r / std::sqrt(3.), 1e-12 * s);
+        EXPECT_NEAR(
+            faces.film[c][side].begin, faces.channel[c][side].begin + r / std::sqrt(3.), 1e-12 * s);
       }
     }
     EXPECT_GT(n_inner, 50u);
@@ -294,9 +303,9 @@ TEST(CornerRounding, SolidFractionIsTheTrianglesLessTheCorners)
   for (const auto kind : { BoundaryKind::box, BoundaryKind::periodic })
   {
     RandomNucleiParameters p;
-    p.n_grains           = 200;
-    p.seed               = 5;
-    const auto topology  = tessellate(generate_random_nuclei(p), kind);
+    p.n_grains             = 200;
+    p.seed                 = 5;
+    const auto topology    = tessellate(generate_random_nuclei(p), kind);
     const SolidState sharp = random_solid(topology, 0.85, 0.97, 11);
     const double triangles = solid_fraction(topology, sharp);
     for (const double r : { 1e-8, 1e-6, 4e-6 })
@@ -372,7 +381,8 @@ TEST(CornerRounding, CooledRveRoundsItsCornersAndKeepsTheSolidFraction)
       for (const RoundedCorner &c : rounded_corners(topology, state, g))
         corners += c.area;
     EXPECT_GT(corners, 0);
-    EXPECT_NEAR(rounded.solid_fraction(), sharp.solid_fraction() - corners / topology.box.area(), 1e-13);
+    EXPECT_NEAR(
+        rounded.solid_fraction(), sharp.solid_fraction() - corners / topology.box.area(), 1e-13);
     EXPECT_LT(rounded.solid_fraction(), sharp.solid_fraction());
   }
   // The cooling stops at the target of the rounded solid fraction.
@@ -428,7 +438,7 @@ TEST(CornerRounding, PipeRadiusReachesTheChannelElement)
     EXPECT_EQ(m.pipe_radius, faces.pipe_radius[c]);
     EXPECT_EQ(m.viscosity, material.viscosity);
     const ChannelOverlap film =
-      film_overlap(faces, c, 0, channel_overlap(faces.channel[c][0], faces.channel[c][1], 0));
+        film_overlap(faces, c, 0, channel_overlap(faces.channel[c][0], faces.channel[c][1], 0));
     const double h      = half_width(topology.channels[c].height, g);
     const double L_film = interface_length(topology.channels[c].length, g) - 2 * r;
     EXPECT_NEAR(film.L_c, L_film, 1e-12 * a);
@@ -436,7 +446,7 @@ TEST(CornerRounding, PipeRadiusReachesTheChannelElement)
     const double mu             = material.viscosity;
     EXPECT_NEAR(k.C1,
                 2 * h * h * h / (3 * mu * L_film) +
-                  M_PI * std::pow(r, 4) / (8 * mu * material.mean_grain_diameter * L_film),
+                    M_PI * std::pow(r, 4) / (8 * mu * material.mean_grain_diameter * L_film),
                 1e-10 * k.C1);
   }
   // Without the flag the explicit radius stays.
@@ -465,10 +475,11 @@ TEST(CornerRounding, SquareArrayPermeabilityWithRoundedCornersAndPipes)
     const double h   = half_width(a / 2, g);
     const double L   = interface_length(a, g);
     const double L_f = L - 2 * r;
-    const PermeabilityResult plain = compute_permeability(topology, uniform_solid_state(topology, g), mechanics);
-    const double K_sharp           = 2 * h * h * h / (3 * L);
+    const PermeabilityResult plain =
+        compute_permeability(topology, uniform_solid_state(topology, g), mechanics);
+    const double K_sharp = 2 * h * h * h / (3 * L);
     ASSERT_NEAR(plain.K(0, 0), K_sharp, 1e-8 * K_sharp) << "square array without rounding";
-    SolidState state               = with_corner_radius(uniform_solid_state(topology, g), topology, r);
+    SolidState state = with_corner_radius(uniform_solid_state(topology, g), topology, r);
     const PermeabilityResult films = compute_permeability(topology, state, mechanics);
     const double K_films           = 2 * h * h * h / (3 * L_f);
     EXPECT_NEAR(films.K(0, 0), K_films, 1e-8 * K_films) << g;
@@ -500,10 +511,10 @@ TEST(CornerRounding, TerzaghiHoldsWithRoundedCornersAndPipes)
   for (const bool feeding : { true, false })
   {
     TensionParameters t;
-    t.ideal_feeding = feeding;
-    t.pressure      = 0;
-    const NetworkSolution a = system.solve(state, tension_conditions(topology.box, t));
-    t.pressure              = 1e5;
+    t.ideal_feeding             = feeding;
+    t.pressure                  = 0;
+    const NetworkSolution a     = system.solve(state, tension_conditions(topology.box, t));
+    t.pressure                  = 1e5;
     BoundaryConditions absolute = tension_conditions(topology.box, t);
     absolute.reference_pressure = 0;
     const NetworkSolution b     = system.solve(state, absolute);
