@@ -344,15 +344,34 @@ end
                 << " s): solid fraction " << last.solid_fraction << ", " << last.n_bridges << " bridges, "
                 << last.percolation.n_clusters << " clusters, isolated liquid channels "
                 << 100 * last.percolation.isolated_channel_fraction << " %, " << result.wall_seconds << " s\n";
-      return { { "final_temperature_K", json_number(last.temperature) },
-               { "cooling_time_s", json_number(last.time) },
-               { "target_reached", result.reached ? "true" : "false" },
-               { "n_bridges_from_coalescence", std::to_string(last.n_bridges) },
-               { "n_clusters_after_cooling", std::to_string(last.percolation.n_clusters) },
-               { "largest_cluster_fraction", json_number(last.percolation.largest_cluster_fraction) },
-               { "isolated_channel_fraction", json_number(last.percolation.isolated_channel_fraction) },
-               { "gs_1pct_isolated", std::isnan(result.gs_1pct_isolated) ? "null" : json_number(result.gs_1pct_isolated) },
-               { "solidification_time_s", json_number(result.wall_seconds) } };
+      JsonFields fields;
+      if (scene.solidification.corners.enabled)
+      {
+        // Corner rounding: r_c of the last temperature and the solid it removed.
+        micro::SolidState sharp = state;
+        sharp.corner_radius.clear();
+        const double r_c = state.corner_radius.empty() ? 0. : state.corner_radius.front();
+        const double removed =
+            micro::solid_fraction(topology, sharp) - micro::solid_fraction(topology, state);
+        std::cout << "    corners rounded: r_c = " << r_c << " m, removed solid fraction "
+                  << removed << "\n";
+        fields = { { "corner_radius_m", json_number(r_c) },
+                   { "corner_removed_solid_fraction", json_number(removed) } };
+      }
+      JsonFields cooling = {
+        { "final_temperature_K", json_number(last.temperature) },
+        { "cooling_time_s", json_number(last.time) },
+        { "target_reached", result.reached ? "true" : "false" },
+        { "n_bridges_from_coalescence", std::to_string(last.n_bridges) },
+        { "n_clusters_after_cooling", std::to_string(last.percolation.n_clusters) },
+        { "largest_cluster_fraction", json_number(last.percolation.largest_cluster_fraction) },
+        { "isolated_channel_fraction", json_number(last.percolation.isolated_channel_fraction) },
+        { "gs_1pct_isolated",
+          std::isnan(result.gs_1pct_isolated) ? "null" : json_number(result.gs_1pct_isolated) },
+        { "solidification_time_s", json_number(result.wall_seconds) }
+      };
+      cooling.insert(cooling.end(), fields.begin(), fields.end());
+      return cooling;
     }
 
     int

@@ -4,6 +4,8 @@
 #include <micro/base/format.h>
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include <coupling/rve/rve_scene.h>
 #include <coupling/scene/scene_io.h>
@@ -109,6 +111,19 @@ namespace hottear::coupling
     prm.declare_entry("Solid-liquid energy", "0.16", Double(0), "gamma_sl in J/m^2.");
     prm.declare_entry("Entropy of fusion", "1.1e6", Double(0), "Delta S_f in J/(m^3 K).");
     prm.declare_entry("Shrinkage", "0.07", Double(0, 1), "beta = rho_s/rho_l - 1.");
+    prm.declare_entry(
+        "Gibbs-Thomson coefficient",
+        "2.4e-7",
+        Double(0),
+        "Gamma in K m: a solid of curvature radius r melts Gamma/r below the flat liquidus "
+        "(corner rounding).");
+    prm.declare_entry(
+        "Corner rounding",
+        "false",
+        Bool(),
+        "Replace the grain corners at the vertices by arcs of radius r_c = Gamma/(T_L - T) "
+        "(T_L: liquidus of the nominal composition), each at most half of either face; the "
+        "solid they remove leaves the solid fraction (cooling models only; docs/theory.md).");
     prm.declare_entry("High-angle boundary energy",
                       "0.324",
                       Double(0),
@@ -135,11 +150,13 @@ namespace hottear::coupling
                       Double(0),
                       "Interaction distance d in m: a film whose half-width reaches d/2 closes into a solid "
                       "bridge and its two grains move as one cluster.");
-    prm.declare_entry("Pipe radius",
-                      "0",
-                      Double(0),
-                      "Radius r_p in m of the 3-D pipe at each channel end, one per D_av of depth "
-                      "(0: films only).");
+    prm.declare_entry(
+        "Pipe radius",
+        "0",
+        dealii::Patterns::Anything(),
+        "Radius r_p in m (>= 0) of the 3-D pipe at each channel end, one per D_av of depth "
+        "(0: films only); or auto: each channel's r_p is the mean corner radius r_c at its "
+        "two vertices (needs Solidification/Corner rounding = true).");
     prm.declare_entry("Impregnation factor",
                       "1.0",
                       Double(0),
@@ -277,6 +294,8 @@ namespace hottear::coupling
       a.solid_liquid_energy            = prm.get_double("Solid-liquid energy");
       a.entropy_of_fusion              = prm.get_double("Entropy of fusion");
       a.shrinkage                      = prm.get_double("Shrinkage");
+      a.gibbs_thomson_coefficient       = prm.get_double("Gibbs-Thomson coefficient");
+      p.corners.enabled                 = prm.get_bool("Corner rounding");
       p.coalescence.high_angle_energy  = prm.get_double("High-angle boundary energy");
       p.coalescence.cutoff_angle       = prm.get_double("Cut-off angle") * M_PI / 180;
       p.coalescence.boundary_thickness = prm.get_double("Boundary thickness");
@@ -295,7 +314,31 @@ namespace hottear::coupling
     micro::MechanicsParameters &m = result.mechanics;
     m.material.viscosity          = prm.get_double("Viscosity");
     m.coalescence_distance        = prm.get_double("Coalescence distance");
-    m.material.pipe_radius        = prm.get_double("Pipe radius");
+    {
+      const std::string pipe = prm.get("Pipe radius");
+      if (pipe == "auto")
+        result.solidification.corners.pipe_radius_from_corners = true;
+      else
+      {
+        std::size_t used = 0;
+        double radius    = -1;
+        try
+        {
+          radius = std::stod(pipe, &used);
+        }
+        catch (const std::exception &)
+        {
+          used = 0;
+        }
+        if (used == 0 || pipe.find_first_not_of(" \t", used) != std::string::npos ||
+            !(radius >= 0) || !std::isfinite(radius))
+          fail(
+              "Material/Pipe radius = " + pipe +
+              ": give a radius in m (>= 0, e.g. 0 for films only) or auto (the corner radius, with "
+              "Solidification/Corner rounding = true).");
+        m.material.pipe_radius = radius;
+      }
+    }
     m.impregnation_factor         = prm.get_double("Impregnation factor");
     m.material.minimum_overlap    = prm.get_double("Minimum overlap");
     m.material.mean_grain_diameter = result.random_nuclei.mean_grain_diameter;
@@ -408,6 +451,14 @@ namespace hottear::coupling
                                                                                         : "Solidification/" + what);
       }
     }
+    if (result.solidification.corners.enabled && result.model == "uniform")
+      fail("Solidification/Corner rounding = true takes r_c from the undercooling below the "
+           "liquidus, which needs a cooling model: set Solidification/Model to scheil, lever or "
+           "back-diffusion.");
+    if (result.solidification.corners.pipe_radius_from_corners &&
+        !result.solidification.corners.enabled)
+      fail("Material/Pipe radius = auto takes the pipe radius from the rounded corners: it needs "
+           "Solidification/Corner rounding = true (or give Material/Pipe radius in m).");
     if (result.solidify_during_load && result.model == "uniform")
       fail("Solidification/Solidify during load = true needs a cooling model: set Solidification/Model to "
            "scheil, lever or back-diffusion.");

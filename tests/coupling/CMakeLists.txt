@@ -112,6 +112,22 @@ hottear_expect_failure(solidify_during_load_uniform
 hottear_expect_failure(solidify_uniform
   "Load/Case = solidify needs a cooling model"
   rve ${SCENES}/small.prm --set "Load/Case=solidify" --set "Solidification/Model=uniform" --output ${RUNS}/solidify_uniform)
+# Corner rounding: the rounded solid fraction is the target; the pipe radius from the corners.
+hottear_expect_summary(small_corner_rounding "summary.json;solidification.csv;permeability.csv"
+  "load_case=permeability;solidification_model=scheil;solid_fraction=0.9=2e-6;corner_radius_m=1.224e-8=0.02"
+  rve ${SCENES}/small.prm --set "Load/Case=permeability" --set "Solidification/Model=scheil"
+  --set "Solidification/Solid fraction=0.9" --set "Solidification/Corner rounding=true"
+  --set "Material/Pipe radius=auto")
+hottear_expect_failure(pipe_radius_auto_without_rounding
+  "Material/Pipe radius = auto takes the pipe radius from the rounded corners: it needs Solidification/Corner rounding = true"
+  rve ${SCENES}/small.prm --set "Material/Pipe radius=auto" --output ${RUNS}/pipe_radius_auto_without_rounding)
+hottear_expect_failure(bad_pipe_radius
+  "Material/Pipe radius = -1e-6: give a radius in m \\(>= 0"
+  rve ${SCENES}/small.prm --set "Material/Pipe radius=-1e-6" --output ${RUNS}/bad_pipe_radius)
+hottear_expect_failure(corner_rounding_uniform
+  "Solidification/Corner rounding = true takes r_c from the undercooling below the liquidus, which needs a cooling model"
+  rve ${SCENES}/small.prm --set "Solidification/Corner rounding=true" --set "Solidification/Model=uniform"
+  --output ${RUNS}/corner_rounding_uniform)
 hottear_expect_failure(heating_rate
   "Solidification/Cooling rate = 2: the RVE must cool \\(a negative rate, K/s\\)"
   rve ${SCENES}/small.prm --set "Solidification/Cooling rate=2" --output ${RUNS}/heating_rate)
