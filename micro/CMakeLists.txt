@@ -12,6 +12,7 @@ add_library(hottear_micro
   solidification/wedge_grid.cc
   solidification/wedge_solidification.cc
   solidification/rve_solidification.cc
+  solidification/corner_rounding.cc
   output/atomic_file.cc
   output/rve_pictures.cc
   output/network_tables.cc
@@ -56,6 +57,8 @@ if(HOTTEAR_BUILD_BENCHMARKS)
   target_link_libraries(bench_mechanics PRIVATE hottear_micro)
   add_executable(bench_solidification bench/bench_solidification.cc)
   target_link_libraries(bench_solidification PRIVATE hottear_micro)
+  add_executable(bench_corner_rounding bench/bench_corner_rounding.cc)
+  target_link_libraries(bench_corner_rounding PRIVATE hottear_micro)
   add_executable(study_solidification bench/study_solidification.cc)
   target_link_libraries(study_solidification PRIVATE hottear_micro)
 endif()

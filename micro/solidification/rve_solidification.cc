@@ -96,6 +96,10 @@ namespace hottear::micro
                 parameters.grid,
                 initial_temperature)
   {
+    if (parameters.corners.pipe_radius_from_corners && !parameters.corners.enabled)
+      throw InputError(
+          "Material/Pipe radius = auto takes the pipe radius from the rounded corners: it needs "
+          "Solidification/Corner rounding = true (or give Material/Pipe radius in m).");
     misorientation_.resize(topology.n_channels());
     for (unsigned c = 0; c < topology.n_channels(); ++c)
       misorientation_[c] = misorientation(topology.grains[topology.channels[c].grains[0]].orientation,
@@ -133,6 +137,16 @@ namespace hottear::micro
     }
     for (unsigned f = 0; f < topology->n_boundary_faces(); ++f)
       state.face_solid_fraction[f] = face_triangle[f] == invalid_index ? 1. : triangles.solid_fraction(face_triangle[f]);
+    if (parameters_.corners.enabled)
+    {
+      // One undercooling for the whole RVE (uniform temperature); the faces
+      // cap the arcs corner by corner (solid_faces).
+      state.corner_radius.assign(topology->n_vertices(),
+                                 gibbs_thomson_corner_radius(parameters_.alloy, T));
+      state.pipe_radius_from_corners = parameters_.corners.pipe_radius_from_corners;
+    }
+    // Once per step: with rounded corners it clips every cell.
+    solid_fraction_ = micro::solid_fraction(*topology, state);
   }
 
   unsigned
@@ -154,7 +168,7 @@ namespace hottear::micro
   double
   RveSolidification::solid_fraction() const
   {
-    return micro::solid_fraction(*topology, state);
+    return solid_fraction_;
   }
 
   CoolingResult
