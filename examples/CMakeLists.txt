@@ -26,6 +26,12 @@ if(HOTTEAR_WITH_DEALII AND HOTTEAR_BUILD_TESTS)
   hottear_example(rve_tension_no_feeding
     "load_case=tension;ended_early=ON;final_strain=0.0348644=1e-4"
     history.csv closures.csv)
+  # The cavitation scene: the first pore at 1.656 % strain (this code's first
+  # run, regression 1e-3); the RVE then tears open until grains slide past
+  # each other (the channel list no longer holds), which ends the load path.
+  hottear_example(rve_cavitation
+    "load_case=tension;ended_early=ON;strain_first_pore=0.01655997=1e-3;pc_max_Pa=-111326=1e-2"
+    history.csv closures.csv pores.csv cavitation_pressure.svg)
 endif()
 
 # The casting with the micro solidification path, shortened to 120 s.

@@ -23,8 +23,10 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <optional>
 #include <sstream>
 #include <utility>
@@ -187,8 +189,8 @@ end
       auto &out = history.stream();
       out.precision(10);
       out << "time_s,strain,stress_xx_Pa,stress_yy_Pa,stress_xy_Pa,n_clusters,n_steps,n_bridges,"
-             "avg_stress_xx_Pa,avg_stress_yy_Pa,avg_stress_xy_Pa,min_pressure_Pa,max_pressure_Pa,"
-             "widest_cavitation_pressure_Pa,n_cavitating,dissipation_W_per_m,liquid_area_m2,"
+             "avg_stress_xx_Pa,avg_stress_yy_Pa,avg_stress_xy_Pa,p_min_Pa,max_pressure_Pa,"
+             "pc_max_Pa,n_cavitating,n_pores,pore_area_m2,dissipation_W_per_m,liquid_area_m2,"
              "feeding_rate_m2_per_s,backward_error,mass_imbalance,force_imbalance,solid_fraction"
           << (solidifying ? ",temperature_K" : "") << "\n";
       for (const micro::TensionRecord &r : result.history)
@@ -197,7 +199,8 @@ end
             << r.n_clusters << ',' << r.n_steps << ',' << r.n_bridges << ',' << r.average_stress(0, 0) << ','
             << r.average_stress(1, 1) << ',' << 0.5 * (r.average_stress(0, 1) + r.average_stress(1, 0)) << ','
             << r.min_pressure << ',' << r.max_pressure << ',' << r.widest_cavitation_pressure << ','
-            << r.n_cavitating << ',' << r.dissipation << ',' << r.liquid_area << ',' << r.feeding_rate << ','
+            << r.n_cavitating << ',' << r.n_pores << ',' << r.pore_area << ',' << r.dissipation << ','
+            << r.liquid_area << ',' << r.feeding_rate << ','
             << r.backward_error << ',' << r.mass_imbalance << ',' << r.force_imbalance << ',' << r.solid_fraction;
         if (solidifying)
           out << ',' << r.temperature;
@@ -213,6 +216,22 @@ end
                             << ',' << strain << '\n';
         closures.commit();
       }
+      if (t.cavitation)
+      {
+        micro::AtomicFile pores(output.file("pores" + suffix + ".csv"));
+        pores.stream().precision(10);
+        pores.stream() << "channel,grain_a,grain_b,strain,pore_pressure_Pa\n";
+        for (const auto &[c, strain] : result.pores)
+          pores.stream() << c << ',' << topology.channels[c].grains[0] << ',' << topology.channels[c].grains[1]
+                         << ',' << strain << ',' << result.final_state.pore_pressure[c] << '\n';
+        pores.commit();
+      }
+      double p_min = std::numeric_limits<double>::infinity(), pc_max = -std::numeric_limits<double>::infinity();
+      for (const micro::TensionRecord &r : result.history)
+      {
+        p_min  = std::min(p_min, r.min_pressure);
+        pc_max = std::max(pc_max, r.widest_cavitation_pressure);
+      }
 
       curve.history             = result.history;
       curve.ideal_feeding       = t.ideal_feeding;
@@ -222,7 +241,12 @@ end
         std::cout << "    the load path ended early at strain " << final_strain << ": " << result.end_reason << "\n";
       std::cout << "    " << result.n_steps << " steps (" << result.n_rejected << " rejected), " << result.n_solves
                 << " solves, final strain " << final_strain << ", stress_xx " << final_stress << " Pa, "
-                << result.closures.size() << " bridges formed\n";
+                << result.closures.size() << " bridges formed";
+      if (t.cavitation)
+        std::cout << ", " << result.pores.size() << " pores"
+                  << (result.pores.empty() ? std::string()
+                                           : " (first at strain " + json_number(result.pores.front().second) + ")");
+      std::cout << "\n";
       if (step_writer)
       {
         std::cout << "    saved " << step_writer->n_saved() << " steps to " << output.path() << "/"
@@ -249,6 +273,10 @@ end
         { "final_strain", json_number(final_strain) },
         { "final_stress_xx_Pa", json_number(final_stress) },
         { "n_bridges_formed", std::to_string(result.closures.size()) },
+        { "p_min_Pa", json_number(result.history.empty() ? 0. : p_min) },
+        { "pc_max_Pa", json_number(result.history.empty() ? 0. : pc_max) },
+        { "n_pores", std::to_string(result.pores.size()) },
+        { "pore_area_m2", json_number(result.history.empty() ? 0. : result.history.back().pore_area) },
         { "n_clusters",
           std::to_string(result.history.empty() ? topology.n_grains()
                                                 : result.history.back().n_clusters) },
@@ -263,6 +291,8 @@ end
         { "n_saved_steps", std::to_string(step_writer ? step_writer->n_saved() : 0) },
         { "mechanics_time_s", json_number(result.wall_seconds) }
       };
+      if (!result.pores.empty())
+        fields.emplace_back("strain_first_pore", json_number(result.pores.front().second));
       for (auto &field : fields)
         field.first += suffix;
       return fields;

@@ -160,7 +160,12 @@ namespace hottear::coupling
     prm.declare_entry("Impregnation factor",
                       "1.0",
                       Double(0),
-                      "I = gamma_gs - gamma_sl in J/m^2; a film cavitates below p_c = -I/h.");
+                      "I = gamma_gs - gamma_sl in J/m^2; a film cavitates below p_c = p_gas - I/h.");
+    prm.declare_entry("Pore gas pressure",
+                      "0",
+                      Double(),
+                      "Pressure p_gas of the gas in a pore in Pa (0: vacuum, or a negligible hydrogen "
+                      "partial pressure); the cavitation pressure of a film of half-width h is p_gas - I/h.");
     prm.declare_entry("Minimum overlap",
                       "1e-3",
                       Double(0, 1),
@@ -190,6 +195,15 @@ namespace hottear::coupling
                       Double(),
                       "Pressure P_0 in Pa on the top side: a force -P_0 L_b n on its grains and, with "
                       "ideal feeding, the liquid pressure there.");
+    prm.declare_entry("Cavitation",
+                      "false",
+                      Bool(),
+                      "Tension: pore nucleation (spec section 6). After each step the liquid channel "
+                      "whose mean pressure is furthest below its cavitation pressure p_gas - I/h "
+                      "(Material/Impregnation factor, Material/Pore gas pressure) becomes a pore, "
+                      "until none is below: a pore carries no liquid, its vertices and faces stay at "
+                      "the pressure it nucleated at. Off (the source paper's tension tests): pressures "
+                      "may fall without bound; history.csv still counts the channels below p_c.");
     prm.declare_entry("Direction",
                       "both",
                       Selection("x|y|both"),
@@ -366,6 +380,7 @@ namespace hottear::coupling
       }
     }
     m.impregnation_factor         = prm.get_double("Impregnation factor");
+    m.pore_gas_pressure           = prm.get_double("Pore gas pressure");
     m.material.minimum_overlap    = prm.get_double("Minimum overlap");
     m.material.mean_grain_diameter = result.random_nuclei.mean_grain_diameter;
     result.solidification.coalescence.coalescence_distance = m.coalescence_distance;
@@ -378,6 +393,7 @@ namespace hottear::coupling
     result.tension.ideal_feeding      = prm.get("Feeding") != "none";
     result.feeding_both               = prm.get("Feeding") == "both";
     result.tension.pressure           = prm.get_double("Pressure");
+    result.tension.cavitation         = prm.get_bool("Cavitation");
     const std::string direction       = prm.get("Direction");
     result.permeability_directions    = { { direction != "y", direction != "x" } };
     result.permeability_pressure_drop = prm.get_double("Pressure drop");

@@ -53,6 +53,8 @@ namespace hottear::coupling
   {
     if (step.step == 0 || step.step % scene.save_every == 0)
     {
+      if (!step.state.pore.empty())
+        pores = step.state.pore;
       save(step.step, step.strain, step.record.stress_xx, step.state, step.solution, step.solid);
       pending.reset();
       return;

@@ -129,18 +129,23 @@ namespace hottear::micro
           ++r.n_bridges;
           continue;
         }
+        if (is_pore(state, c))
+        {
+          ++r.n_pores;
+          continue;
+        }
         const Channel &ch = topology.channels[c];
         const double h    = solution.channel_half_width[c];
         widest            = std::max(widest, h);
         r.liquid_area += h * (faces.channel[c][0].length() + faces.channel[c][1].length());
         const double p = 0.5 * (solution.vertex_pressure[ch.vertices[0]] +
                                 solution.vertex_pressure[ch.vertices[1]]);
-        if (p < -mechanics.impregnation_factor / h)
+        if (p < cavitation_pressure(mechanics, h))
           ++r.n_cavitating;
       }
       if (r.min_pressure > r.max_pressure)
         r.min_pressure = r.max_pressure = 0;
-      r.widest_cavitation_pressure = widest > 0 ? -mechanics.impregnation_factor / widest : 0;
+      r.widest_cavitation_pressure = widest > 0 ? cavitation_pressure(mechanics, widest) : 0;
       r.dissipation                = solution.dissipation;
       for (const double q : solution.vertex_supply)
         r.feeding_rate += q;
@@ -226,10 +231,59 @@ namespace hottear::micro
       }
     };
 
+    // Pore nucleation after a solve: the channel furthest below its
+    // cavitation pressure becomes a pore, then solve again, until none is.
+    const auto nucleate = [&](NetworkSolution &s)
+    {
+      if (!tension.cavitation)
+        return;
+      for (unsigned round = 0; round < topology.n_channels(); ++round)
+      {
+        double worst   = 0;
+        unsigned which = invalid_index;
+        for (unsigned c = 0; c < topology.n_channels(); ++c)
+          if (!state.bridged[c] && !is_pore(state, c))
+          {
+            const Channel &ch = topology.channels[c];
+            const double p =
+                0.5 * (s.vertex_pressure[ch.vertices[0]] + s.vertex_pressure[ch.vertices[1]]);
+            const double deficit = cavitation_pressure(mechanics, s.channel_half_width[c]) - p;
+            if (deficit > worst)
+            {
+              worst = deficit;
+              which = c;
+            }
+          }
+        if (which == invalid_index)
+          return;
+        if (state.pore.empty())
+        {
+          state.pore.assign(topology.n_channels(), 0);
+          state.pore_pressure.assign(topology.n_channels(), 0);
+        }
+        state.pore[which]          = 1;
+        state.pore_pressure[which] = cavitation_pressure(mechanics, s.channel_half_width[which]);
+        result.pores.emplace_back(which, tension.strain_rate * t);
+        solve_at(state, s);
+      }
+    };
+    // Gas area of the pores: their channels plus the liquid they supplied.
+    double pore_supplied = 0, last_pore_supply = 0;
+    const auto pore_area = [&](const NetworkSolution &s)
+    {
+      double area = pore_supplied;
+      for (unsigned c = 0; c < topology.n_channels(); ++c)
+        if (is_pore(state, c))
+          area += s.channel_half_width[c] *
+                  (system.faces().channel[c][0].length() + system.faces().channel[c][1].length());
+      return area;
+    };
+
     NetworkSolution solution, second;
     try
     {
       solve_at(state, solution);
+      nucleate(solution);
     }
     catch (const LockedError &e)
     {
@@ -247,6 +301,8 @@ namespace hottear::micro
                                          t,
                                          tension.strain_rate,
                                          0));
+    result.history.back().pore_area = pore_area(solution);
+    last_pore_supply                = solution.pore_supply;
     if (solidifying)
       result.history.back().temperature = solidifying->temperature();
     if (on_step)
@@ -394,9 +450,12 @@ namespace hottear::micro
         }
       if (result.ended_early)
         break;
+      double end_pore_supply = 0; // before this step's nucleations: the step's pores
       try
       {
         solve_at(state, solution);
+        end_pore_supply = solution.pore_supply;
+        nucleate(solution);
       }
       catch (const LockedError &e)
       {
@@ -416,6 +475,9 @@ namespace hottear::micro
                                            t,
                                            tension.strain_rate,
                                            result.n_steps));
+      pore_supplied += 0.5 * dt * (last_pore_supply + end_pore_supply);
+      last_pore_supply                = solution.pore_supply;
+      result.history.back().pore_area = pore_area(solution);
       if (solidifying)
         result.history.back().temperature = solidifying->temperature();
       if (on_step)

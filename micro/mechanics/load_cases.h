@@ -40,6 +40,14 @@ namespace hottear::micro
     bool ideal_feeding = true;
     /** Pressure P_0 on the top side (on its grains, and on the liquid when fed), Pa. */
     double pressure = 0;
+    /**
+     * Pore nucleation (spec section 6): after each accepted step, the liquid
+     * channel whose mean pressure lies furthest below its cavitation
+     * pressure p_gas - I/h becomes a pore, and the step is solved again,
+     * until no channel is below (MechanicsParameters::impregnation_factor,
+     * pore_gas_pressure). Off: pressures may fall without bound.
+     */
+    bool cavitation = false;
     /** Called at the start and after every accepted step (pictures, output); optional. */
     std::function<void(const TensionStep &)> observer;
   };
@@ -96,13 +104,21 @@ namespace hottear::micro
     unsigned n_bridges  = 0;
     unsigned n_steps    = 0;
     double min_pressure = 0, max_pressure = 0;
-    /** Cavitation pressure -I/h of the widest liquid film, Pa. */
+    /** Cavitation pressure p_gas - I/h of the widest liquid film (pc_max), Pa. */
     double widest_cavitation_pressure = 0;
-    /** Channels whose mean pressure is below their cavitation pressure -I/h. */
+    /** Liquid channels whose mean pressure is below their cavitation pressure. */
     unsigned n_cavitating = 0;
+    /** Channels holding a pore. */
+    unsigned n_pores = 0;
+    /**
+     * Gas area of the pores, m^2 per unit depth: their channels (h (L_a +
+     * L_b) each) plus the liquid they pushed into the network since they
+     * nucleated (NetworkSolution::pore_supply integrated over time).
+     */
+    double pore_area = 0;
     /** Dissipation rate, W/m. */
     double dissipation = 0;
-    /** Liquid area sum 2 h L over liquid channels, m^2 per unit depth. */
+    /** Liquid area sum 2 h L over liquid channels (not bridges, not pores), m^2 per unit depth. */
     double liquid_area = 0;
     /** Liquid fed through the boundary per unit time, m^2/s. */
     double feeding_rate = 0;
@@ -126,6 +142,8 @@ namespace hottear::micro
     unsigned n_steps = 0, n_rejected = 0, n_solves = 0;
     /** Strain at which each bridge formed, in order. */
     std::vector<std::pair<unsigned, double>> closures;
+    /** Channel and strain of each pore nucleation, in order. */
+    std::vector<std::pair<unsigned, double>> pores;
     double wall_seconds = 0;
     double assembly_seconds = 0;
     SolverStatistics solver;

@@ -523,7 +523,8 @@ namespace hottear::micro
   {
     const auto start = Clock::now();
     if (state.displacement.size() != topo.n_grains() || state.bridged.size() != topo.n_channels() ||
-        (!state.pore.empty() && state.pore.size() != topo.n_channels()))
+        (!state.pore.empty() &&
+         (state.pore.size() != topo.n_channels() || state.pore_pressure.size() != topo.n_channels())))
       throw std::invalid_argument(
           "NetworkSystem::solve: the state does not belong to this topology");
     if (!shrinkage_velocity.empty() && shrinkage_velocity.size() != topo.n_channels())
@@ -633,9 +634,8 @@ namespace hottear::micro
         applied[n_vertices + 2 * k + 1] += force.y();
       }
 
-    // Pores: the gas pushes both faces at the pore pressure p_gas - I/h of
-    // the channel's current half-width; a vertex touching several pores
-    // takes the highest (the least suction: the widest meniscus).
+    // Pores: the gas pushes both faces at the pore's pressure; a vertex
+    // touching several pores takes the highest (the least suction).
     work.pore_assigned.assign(pore_channels.empty() ? 0 : n_vertices, 0);
     for (const unsigned c : pore_channels)
     {
@@ -648,7 +648,7 @@ namespace hottear::micro
           << " has closed through (half-width " << h << " m): the grains interpenetrate";
         throw MechanicsError(m.str());
       }
-      const double p = cavitation_pressure(parameters, h) - reference;
+      const double p = state.pore_pressure[c] - reference;
       for (const unsigned v : ch.vertices)
         if (is_pore_vertex[v])
         {
@@ -856,7 +856,7 @@ namespace hottear::micro
     for (const unsigned c : pore_channels)
     {
       const Channel &ch         = topo.channels[c];
-      const double p            = cavitation_pressure(parameters, half_widths[c]);
+      const double p            = state.pore_pressure[c];
       solution.channel_force[c] = { p * solid_faces_.channel[c][0].length() * ch.normal,
                                     -p * solid_faces_.channel[c][1].length() * ch.normal };
     }

@@ -33,6 +33,14 @@ namespace hottear::micro
      * Empty: no pores.
      */
     std::vector<char> pore;
+    /**
+     * Per channel: the pressure of its pore, Pa (where pore is set): the
+     * cavitation pressure p_gas - I/h at nucleation, then fixed. (A
+     * pressure following -I/h of the widening pore would rise as it
+     * opens and inflate it without bound: measured, grains at 2 m/s within
+     * 10^-6 strain.)
+     */
+    std::vector<double> pore_pressure;
     /** Macroscopic displacement gradient of periodic RVEs (unused for box RVEs). */
     Eigen::Matrix2d displacement_gradient = Eigen::Matrix2d::Zero();
   };

@@ -557,6 +557,7 @@ TEST(Mechanics, PoreHoldsItsVerticesAtThePorePressureAndFeedsTheLiquid)
   const BoundaryConditions conditions = tension_conditions(topology.box, tension(false, -20e3));
   NetworkState state                  = reference_state(topology);
   state.pore.assign(topology.n_channels(), 0);
+  state.pore_pressure.assign(topology.n_channels(), 0);
   // An interior channel away from the sides.
   unsigned pore = 0;
   for (unsigned c = 0; c < topology.n_channels(); ++c)
@@ -566,7 +567,8 @@ TEST(Mechanics, PoreHoldsItsVerticesAtThePorePressureAndFeedsTheLiquid)
       pore = c;
       break;
     }
-  state.pore[pore] = 1;
+  state.pore[pore]          = 1;
+  state.pore_pressure[pore] = 2e3 - mechanics.impregnation_factor / half_width(topology.channels[pore].height, 0.92);
   NetworkSystem system(topology, solid, mechanics);
   const NetworkSolution s = system.solve(state, conditions);
   const Channel &ch       = topology.channels[pore];
@@ -612,4 +614,54 @@ TEST(Mechanics, PoreHoldsItsVerticesAtThePorePressureAndFeedsTheLiquid)
   state.pore[pore]              = 0;
   const NetworkSolution without = system.solve(state, conditions);
   EXPECT_EQ(without.pore_supply, 0);
+}
+
+// The cavitation scene of spec section 6 (uniform g = 0.92 here): without
+// feeding the suction grows with the strain until the mean pressure of the
+// widest films reaches p_c = -I/h; they become pores, which then hold their
+// vertices at p_c: no liquid channel is ever left below its cavitation
+// pressure, the gas area grows, and the stress stays far below that of the
+// same run without cavitation (which locks with unbounded suction).
+TEST(Mechanics, PoresNucleateWhereThePressureReachesTheCavitationPressure)
+{
+  const Topology topology = random_rve(200);
+  const SolidState solid  = uniform_solid_state(topology, 0.92);
+  MechanicsParameters mechanics;
+  mechanics.impregnation_factor = 1.0;
+  StepParameters steps;
+  TensionParameters t = tension(false, -120e3);
+  t.final_strain      = 0.04;
+  t.cavitation        = true;
+  const TensionResult with =
+      run_tension_test(topology, solid, mechanics, t, steps, reference_state(topology));
+  t.cavitation = false;
+  const TensionResult without =
+      run_tension_test(topology, solid, mechanics, t, steps, reference_state(topology));
+
+  ASSERT_FALSE(with.pores.empty());
+  const double first_pore = with.pores.front().second;
+  unsigned last_pores  = 0;
+  double last_area     = 0;
+  for (const TensionRecord &r : with.history)
+  {
+    EXPECT_EQ(r.n_cavitating, 0u) << "strain " << r.strain;
+    EXPECT_GE(r.n_pores, last_pores);
+    EXPECT_LT(r.mass_imbalance, 1e-10) << "strain " << r.strain;
+    EXPECT_LT(r.force_imbalance, 1e-10) << "strain " << r.strain;
+    if (r.strain > first_pore)
+    {
+      EXPECT_GT(r.pore_area, 0) << "strain " << r.strain;
+      EXPECT_GE(r.pore_area, last_area * (1 - 1e-9)) << "strain " << r.strain;
+    }
+    last_pores = r.n_pores;
+    last_area  = r.pore_area;
+  }
+  // Before the first pore both runs are the same run.
+  for (std::size_t k = 0; k < with.history.size() && with.history[k].strain < first_pore; ++k)
+    EXPECT_EQ(with.history[k].stress_xx, without.history[k].stress_xx) << "strain " << with.history[k].strain;
+  // The run without cavitation goes below p_c: that is where the pores came from.
+  double lowest_margin = 0;
+  for (const TensionRecord &r : without.history)
+    lowest_margin = std::max(lowest_margin, double(r.n_cavitating));
+  EXPECT_GT(lowest_margin, 0);
 }
