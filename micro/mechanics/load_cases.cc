@@ -291,24 +291,30 @@ namespace hottear::micro
       result.end_reason  = e.what();
       return finish();
     }
-    result.history.push_back(make_record(topology,
-                                         system.solid_state(),
-                                         system.faces(),
-                                         mechanics,
-                                         conditions,
-                                         state,
-                                         solution,
-                                         t,
-                                         tension.strain_rate,
-                                         0));
-    result.history.back().pore_area = pore_area(solution);
-    last_pore_supply                = solution.pore_supply;
-    if (solidifying)
-      result.history.back().temperature = solidifying->temperature();
-    if (on_step)
-      on_step(result.history.back());
-    if (tension.observer)
-      tension.observer({ 0, 0., state, solution, system.solid_state(), result.history.back() });
+    // One row of the history (and the observers) after the solve of the current state.
+    const auto record = [&]()
+    {
+      result.history.push_back(make_record(topology,
+                                           system.solid_state(),
+                                           system.faces(),
+                                           mechanics,
+                                           conditions,
+                                           state,
+                                           solution,
+                                           t,
+                                           tension.strain_rate,
+                                           result.n_steps));
+      TensionRecord &r = result.history.back();
+      r.pore_area      = pore_area(solution);
+      last_pore_supply = solution.pore_supply;
+      if (solidifying)
+        r.temperature = solidifying->temperature();
+      if (on_step)
+        on_step(r);
+      if (tension.observer)
+        tension.observer({ result.n_steps, r.strain, state, solution, system.solid_state(), r });
+    };
+    record();
 
     double dt_next = steps.control == StepControl::adaptive ? 0.1 * dt_max : dt_max;
     while (t < t_final * (1 - 1e-12))
@@ -465,30 +471,8 @@ namespace hottear::micro
         result.end_reason  = m.str();
         break;
       }
-      result.history.push_back(make_record(topology,
-                                           system.solid_state(),
-                                           system.faces(),
-                                           mechanics,
-                                           conditions,
-                                           state,
-                                           solution,
-                                           t,
-                                           tension.strain_rate,
-                                           result.n_steps));
       pore_supplied += 0.5 * dt * (last_pore_supply + end_pore_supply);
-      last_pore_supply                = solution.pore_supply;
-      result.history.back().pore_area = pore_area(solution);
-      if (solidifying)
-        result.history.back().temperature = solidifying->temperature();
-      if (on_step)
-        on_step(result.history.back());
-      if (tension.observer)
-        tension.observer({ result.n_steps,
-                           result.history.back().strain,
-                           state,
-                           solution,
-                           system.solid_state(),
-                           result.history.back() });
+      record();
     }
     result.final_solution = solution;
     return finish();
