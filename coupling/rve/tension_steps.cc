@@ -53,8 +53,6 @@ namespace hottear::coupling
   {
     if (step.step == 0 || step.step % scene.save_every == 0)
     {
-      if (!step.state.pore.empty())
-        pores = step.state.pore;
       save(step.step, step.strain, step.record.stress_xx, step.state, step.solution, step.solid);
       pending.reset();
       return;
@@ -93,6 +91,11 @@ namespace hottear::coupling
     std::ostringstream number;
     number << std::setw(6) << std::setfill('0') << step;
     const std::string base = directory + "step_" + number.str();
+    // The pores of the step drawn (the state's flags; none before the first).
+    if (state.pore.empty())
+      std::fill(pores.begin(), pores.end(), 0);
+    else
+      pores = state.pore;
     const micro::StepView view{ topology, solid, state, solution, pores };
     if (scene.step_svg || scene.step_png)
     {

@@ -88,7 +88,7 @@ namespace hottear::coupling
     std::optional<Kept> pending;
     unsigned saved           = 0;
     unsigned last_saved_step = static_cast<unsigned>(-1);
-    /** No cavitation model yet: every channel liquid or bridged. */
+    /** Pore flags of the step being saved (from its state; all 0 before the first pore). */
     std::vector<char> pores;
   };
 } // namespace hottear::coupling

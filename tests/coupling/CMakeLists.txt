@@ -236,3 +236,14 @@ if(HOTTEAR_MPIEXEC)
             -DOUTDIR=${RUNS}/cast_micro_path_two_ranks -P ${CMAKE_CURRENT_SOURCE_DIR}/check_cast.cmake)
   set_tests_properties(coupling.run.cast_micro_path_two_ranks PROPERTIES LABELS "coupling;mpi" TIMEOUT 300)
 endif()
+
+# The cavitation scene with saved steps: the screen line counts the pores,
+# pores.csv lists them, the last saved step is drawn.
+add_test(NAME coupling.run.cavitation_steps
+  COMMAND ${CMAKE_COMMAND} -DHOTTEAR=$<TARGET_FILE:hottear>
+          "-DARGS=rve;${PROJECT_SOURCE_DIR}/examples/rve_cavitation.prm;--set;Output/Save every=30;--set;Output/Step pictures=svg"
+          "-DEXPECT=12 pores \\(first at strain 0.0165.*saved 4 steps"
+          "-DFILES=pores.csv;history.csv;steps/step_000065.svg;summary.json"
+          "-DHEADER=channel,grain_a,grain_b,strain,pore_pressure_Pa"
+          -DOUTDIR=${RUNS}/cavitation_steps -P ${CMAKE_CURRENT_SOURCE_DIR}/check_cast.cmake)
+set_tests_properties(coupling.run.cavitation_steps PROPERTIES LABELS coupling)
