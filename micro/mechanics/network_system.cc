@@ -315,6 +315,14 @@ namespace hottear::micro
       if (p.empty())
         p.assign(n_free_velocities, 0);
       face_total[root] += solid_faces_.channel[c][0].length() + solid_faces_.channel[c][1].length();
+      // A film between two grains of one rigid cluster pushes it with no net
+      // force: its two faces differ in length only by the clipping of
+      // non-uniform solid (the vertex pockets close the contour). Counting
+      // that difference left pockets enclosed by one cluster unpinned and
+      // their pressure determined by it alone: a singular matrix (measured:
+      // a cooled gs = 0.94 RVE without feeding at 2.96 % strain).
+      if (clusters.cluster_of[ch.grains[0]] == clusters.cluster_of[ch.grains[1]])
+        continue;
       for (unsigned side = 0; side < 2; ++side)
       {
         const unsigned k  = clusters.cluster_of[ch.grains[side]];

@@ -665,3 +665,38 @@ TEST(Mechanics, PoresNucleateWhereThePressureReachesTheCavitationPressure)
     lowest_margin = std::max(lowest_margin, double(r.n_cavitating));
   EXPECT_GT(lowest_margin, 0);
 }
+
+// The same pocket with non-uniform solid: the film's two faces now differ in
+// length (clipping), which must not count as a net push on the one cluster
+// enclosing it (it did, and left the pocket's pressure to a tiny coupling:
+// every backend reported a singular matrix).
+TEST(Mechanics, PocketInsideOneClusterIsSealedForNonUniformSolid)
+{
+  const Topology topology = random_rve(60);
+  SolidState solid        = uniform_solid_state(topology, 0.92);
+  std::mt19937 random(11);
+  std::uniform_real_distribution<double> g(0.88, 0.96);
+  for (double &s : solid.channel_solid_fraction)
+    s = g(random);
+  for (double &s : solid.face_solid_fraction)
+    s = g(random);
+  NetworkState state = reference_state(topology);
+  unsigned pocket    = invalid_index;
+  for (unsigned c = 0; c < topology.n_channels() && pocket == invalid_index; ++c)
+    if (topology.vertices[topology.channels[c].vertices[0]].sides == 0 &&
+        topology.vertices[topology.channels[c].vertices[1]].sides == 0)
+      pocket = c;
+  ASSERT_NE(pocket, invalid_index);
+  for (unsigned c = 0; c < topology.n_channels(); ++c)
+    for (const unsigned v : topology.channels[pocket].vertices)
+      if (c != pocket && (topology.channels[c].vertices[0] == v || topology.channels[c].vertices[1] == v))
+        state.bridged[c] = 1;
+  NetworkSystem system(topology, solid, MechanicsParameters());
+  const auto &faces = system.faces().channel[pocket];
+  ASSERT_GT(std::abs(faces[0].length() - faces[1].length()), 1e-3 * faces[0].length());
+  NetworkSolution s;
+  ASSERT_NO_THROW(s = system.solve(state, tension_conditions(topology.box, tension(false, 1e4))));
+  EXPECT_EQ(s.n_sealed_pockets, 1u);
+  EXPECT_LT(s.force_imbalance, 1e-10);
+  EXPECT_LT(s.backward_error, 1e-14);
+}
