@@ -17,6 +17,7 @@ add_library(hottear_micro
   output/rve_pictures.cc
   output/network_tables.cc
   output/curve_plot.cc
+  output/error_bar_plot.cc
   output/step_pictures.cc
   output/step_vtu.cc
   channel/channel_element.cc

@@ -14,6 +14,7 @@
 #include <coupling/driver/commands.h>
 #include <coupling/rve/rve_plots.h>
 #include <coupling/rve/rve_scene.h>
+#include <coupling/rve/sweep.h>
 #include <coupling/rve/tension_steps.h>
 #include <coupling/scene/output_directory.h>
 #include <coupling/scene/scene_io.h>
@@ -552,6 +553,9 @@ end
       return 0;
     }
     read_scene(prm, command_line);
+    // Sweep lists: the cartesian product of cases, each a run_scene of its own.
+    if (sweep_requested(prm))
+      return run_sweep(prm, command_line, run_scene);
     return run_scene(prm, command_line, command_line.scene_file);
   }
 

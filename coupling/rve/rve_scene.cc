@@ -8,6 +8,7 @@
 #include <string>
 
 #include <coupling/rve/rve_scene.h>
+#include <coupling/rve/sweep.h>
 #include <coupling/scene/scene_io.h>
 
 namespace hottear::coupling
@@ -277,6 +278,8 @@ namespace hottear::coupling
                       "Step pictures: also draw every grain's initial solid outline, dashed (the "
                       "initial RVE outline is always drawn dashed).");
     prm.leave_subsection();
+
+    declare_sweep_parameters(prm);
   }
 
   RveScene
