@@ -28,6 +28,36 @@ if(HOTTEAR_WITH_DEALII AND HOTTEAR_BUILD_TESTS)
     history.csv closures.csv)
 endif()
 
+# The sweep examples, shortened (two seeds, small strains, fewer values):
+# sweep_summary.json must hold the quantities, in physical ranges.
+if(HOTTEAR_WITH_DEALII AND HOTTEAR_BUILD_TESTS)
+  function(hottear_sweep_example name args expect)
+    add_test(NAME example.${name}
+      COMMAND ${CMAKE_COMMAND} -DHOTTEAR=$<TARGET_FILE:hottear>
+              "-DARGS=rve;${CMAKE_CURRENT_SOURCE_DIR}/${name}.prm;${args}" "-DEXPECT=${expect}" "-DFILES=${ARGN}"
+              "-DCASES=case_000;case_001" -DOUTDIR=${CMAKE_CURRENT_BINARY_DIR}/${name}
+              -P ${PROJECT_SOURCE_DIR}/tests/coupling/check_sweep.cmake)
+    set_tests_properties(example.${name} PROPERTIES LABELS coupling)
+  endfunction()
+  # gs 0.92, 0.94, 0.96 x 2 seeds to 0.3 %: the stress grows with gs.
+  hottear_sweep_example(rve_tension_sweep
+    "--set;Load/Final strain=0.003;--set;Sweep/Seeds=1, 2;--set;Sweep/Report strains=0.001, 0.003"
+    "n_cases=6;n_groups=3;groups/0/parameters/solid_fraction=0.92;groups/2/parameters/solid_fraction=0.96;groups/0/n_seeds=2;groups/0/quantities/stress_xx_Pa_at_0.003/n=2;groups/0/quantities/stress_xx_Pa_at_0.003/mean=0.01..10;groups/2/quantities/stress_xx_Pa_at_0.003/mean=0.01..100;groups/0/quantities/stress_xx_no_feeding_Pa_at_0.003/mean=0.01..10;groups/0/quantities/gs_1pct_isolated/n=0..2"
+    sweep_stress_xx_Pa_at_0.003.svg case_005/history_no_feeding.csv)
+  hottear_sweep_example(rve_tension_975
+    "--set;Load/Final strain=0.002;--set;Sweep/Seeds=1, 2;--set;Sweep/Report strains=0.002"
+    "n_cases=2;n_groups=1;groups/0/parameters/solid_fraction=0.975;groups/0/parameters/feeding=ideal;groups/0/quantities/stress_xx_Pa_at_0.002/n=2;groups/0/quantities/stress_xx_Pa_at_0.002/mean=0.01..1000"
+    case_001/history.csv)
+  hottear_sweep_example(rve_permeability_sweep
+    "--set;Sweep/Solid fractions=0.9, 0.96;--set;Sweep/Seeds=1, 2"
+    "n_cases=4;n_groups=2;groups/0/quantities/K_xx_m2/n=2;groups/0/quantities/K_xx_m2/mean=1e-15..1e-12;groups/0/quantities/K_yy_m2/mean=1e-15..1e-12;groups/1/quantities/K_xx_m2/mean=1e-18..1e-13"
+    sweep_K_xx_m2.svg case_003/permeability.csv)
+  hottear_sweep_example(rve_size_study
+    "--set;Sweep/Numbers of grains=100, 200;--set;Sweep/Seeds=1, 2"
+    "n_cases=4;n_groups=2;groups/0/parameters/n_grains=100;groups/1/parameters/n_grains=200;groups/1/quantities/K_xx_m2/n=2;groups/1/quantities/K_xx_m2/mean=1e-14..1e-13;groups/1/quantities/K_xx_m2/ci95_half_width=0..1e-13"
+    sweep_K_xx_m2.svg)
+endif()
+
 # The casting with the micro solidification path, shortened to 120 s.
 if(HOTTEAR_WITH_DEALII AND HOTTEAR_BUILD_TESTS)
   add_test(NAME example.cast_micro_path

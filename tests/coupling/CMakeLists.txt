@@ -236,3 +236,71 @@ if(HOTTEAR_MPIEXEC)
             -DOUTDIR=${RUNS}/cast_micro_path_two_ranks -P ${CMAKE_CURRENT_SOURCE_DIR}/check_cast.cmake)
   set_tests_properties(coupling.run.cast_micro_path_two_ranks PROPERTIES LABELS "coupling;mpi" TIMEOUT 300)
 endif()
+
+# Sweeps (subsection Sweep): the cartesian product of cases on threads,
+# sweep_cases.csv and mean / 95 % CI over seeds in sweep_summary.csv/.json.
+function(hottear_expect_sweep name files cases expect)
+  add_test(NAME coupling.sweep.${name}
+    COMMAND ${CMAKE_COMMAND} -DHOTTEAR=$<TARGET_FILE:hottear> "-DARGS=${ARGN}"
+            "-DEXPECT=${expect}" "-DFILES=${files}" "-DCASES=${cases}" -DOUTDIR=${RUNS}/sweep_${name}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/check_sweep.cmake)
+  set_tests_properties(coupling.sweep.${name} PROPERTIES LABELS coupling)
+endfunction()
+# 2 solid fractions x 3 seeds, both feedings: 2 groups of 3 seeds; the
+# stresses (Pa) and the onset strain within the 0.5 % pulled.
+hottear_expect_sweep(tension_both
+  "sweep_stress_xx_Pa_at_0.004.svg;sweep_onset_strain.svg;case_000/history_no_feeding.csv"
+  "case_000;case_001;case_002;case_003;case_004;case_005"
+  "n_cases=6;n_groups=2;groups/0/parameters/solid_fraction=0.92;groups/1/parameters/solid_fraction=0.94;groups/0/n_seeds=3;groups/0/quantities/stress_xx_Pa_at_0.004/n=3;groups/0/quantities/stress_xx_Pa_at_0.004/mean=0.01..1;groups/0/quantities/stress_xx_Pa_at_0.004/ci95_half_width=0..1;groups/0/quantities/stress_xx_no_feeding_Pa_at_0.004/mean=0.01..1;groups/0/quantities/onset_strain/mean=0..0.005"
+  rve ${SCENES}/sweep_small.prm)
+# One seed: no confidence interval (null), the mean is the case's value.
+hottear_expect_sweep(one_seed "" "case_000;case_001"
+  "n_cases=2;groups/0/n_seeds=1;groups/0/quantities/K_xx_m2/n=1;groups/0/quantities/K_xx_m2/mean=1e-15..1e-12;groups/0/quantities/K_xx_m2/ci95_half_width=null;groups/0/quantities/K_xx_m2/ci95=null;groups/1/quantities/K_yy_m2/mean=1e-15..1e-12"
+  rve ${SCENES}/small.prm --set "Load/Case=permeability" --set "Solidification/Model=uniform"
+  --set "Sweep/Strain rates=" --set "Sweep/Pressures=0, 1000")
+# A cooled RVE reports gs_1pct_isolated; the cases are the same on 1 and 2 threads.
+hottear_expect_sweep(cooled_permeability "sweep_K_xx_m2.svg;case_003/solidification.csv" "case_000;case_003"
+  "n_cases=4;groups/1/parameters/solid_fraction=0.96;groups/1/quantities/K_xx_m2/mean=1e-17..1e-13;groups/0/quantities/gs_1pct_isolated/n=0..2"
+  rve ${SCENES}/small.prm --set "Load/Case=permeability" --set "Sweep/Solid fractions=0.9, 0.96"
+  --set "Sweep/Seeds=1, 2" --set "Sweep/Threads=2")
+add_test(NAME coupling.sweep.threads_agree
+  COMMAND bash -c "set -e; for t in 1 2; do $<TARGET_FILE:hottear> rve ${SCENES}/sweep_small.prm --set 'Sweep/Threads='$t --set 'Solver/Backend=klu' --output ${RUNS}/sweep_threads_$t > /dev/null; cut -d, -f1-9,11- ${RUNS}/sweep_threads_$t/sweep_cases.csv > ${RUNS}/sweep_threads_$t.csv; done; diff ${RUNS}/sweep_threads_1.csv ${RUNS}/sweep_threads_2.csv && echo 'same results on 1 and 2 threads'")
+set_tests_properties(coupling.sweep.threads_agree PROPERTIES LABELS coupling)
+add_test(NAME coupling.sweep.validate
+  COMMAND ${CMAKE_COMMAND} -DHOTTEAR=$<TARGET_FILE:hottear> -DSUCCESS=ON
+          "-DARGS=rve;${SCENES}/sweep_small.prm;--validate;--output;${RUNS}/sweep_validate"
+          "-DEXPECT=scene '.*sweep_small.prm' is valid \\(a sweep of 6 cases\\)" -DOUTDIR=${RUNS}/sweep_validate
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.cmake)
+set_tests_properties(coupling.sweep.validate PROPERTIES LABELS coupling)
+# Bad sweep entries: a message naming the entry and the scene, no files.
+hottear_expect_failure(sweep_solid_fraction_pattern
+  "Line 5 of file .*sweep_bad_solid_fraction.prm: The entry value 0.92, 1.5 for the entry named Solid fractions does not match the given pattern"
+  rve ${SCENES}/sweep_bad_solid_fraction.prm --output ${RUNS}/sweep_solid_fraction_pattern)
+hottear_expect_failure(sweep_solid_fraction_one
+  "Scene '.*small.prm': Sweep/Solid fractions = 1: each solid fraction must lie in \\(0, 1\\)"
+  rve ${SCENES}/small.prm --set "Sweep/Solid fractions=0.9, 1" --output ${RUNS}/sweep_solid_fraction_one)
+hottear_expect_failure(sweep_empty_value
+  "Line 5 of file .*sweep_empty_value.prm: The entry value 1, , 3 for the entry named Seeds does not match the given pattern"
+  rve ${SCENES}/sweep_empty_value.prm --output ${RUNS}/sweep_empty_value)
+hottear_expect_failure(sweep_duplicate
+  "Sweep/Solid fractions lists 0.9 twice: each value runs once \\(use Sweep/Seeds for repetitions\\)"
+  rve ${SCENES}/small.prm --set "Sweep/Solid fractions=0.9, 0.9" --output ${RUNS}/sweep_duplicate)
+hottear_expect_failure(sweep_zero_grains
+  "--set \"Sweep/Numbers of grains=0, 10\": The string 0, 10 does not match the given pattern"
+  rve ${SCENES}/small.prm --set "Sweep/Numbers of grains=0, 10" --output ${RUNS}/sweep_zero_grains)
+hottear_expect_failure(sweep_negative_strain_rate
+  "--set \"Sweep/Strain rates=4e-3, -1e-3\": The string 4e-3, -1e-3 does not match the given pattern"
+  rve ${SCENES}/small.prm --set "Load/Case=tension" --set "Sweep/Strain rates=4e-3, -1e-3" --output ${RUNS}/sweep_negative_strain_rate)
+hottear_expect_failure(sweep_zero_strain_rate
+  "Scene '.*small.prm': Sweep/Strain rates = 0: each strain rate must be positive \\(1/s\\)"
+  rve ${SCENES}/small.prm --set "Load/Case=tension" --set "Sweep/Strain rates=0" --output ${RUNS}/sweep_zero_strain_rate)
+hottear_expect_failure(sweep_bad_feeding
+  "--set \"Sweep/Feeding modes=ideal, sometimes\": The string ideal, sometimes does not match the given pattern"
+  rve ${SCENES}/small.prm --set "Sweep/Feeding modes=ideal, sometimes" --output ${RUNS}/sweep_bad_feeding)
+hottear_expect_failure(sweep_case_check
+  "Sweep case_000 \\(Feeding = ideal\\): Scene '.*small.prm': Load/Case = tension needs Microstructure/Boundary = box"
+  rve ${SCENES}/small.prm --set "Load/Case=tension" --set "Microstructure/Boundary=periodic"
+  --set "Sweep/Feeding modes=ideal, none" --output ${RUNS}/sweep_case_check)
+hottear_expect_failure(sweep_report_strain
+  "Sweep/Report strains = 0: each strain must be positive"
+  rve ${SCENES}/small.prm --set "Sweep/Seeds=1, 2" --set "Sweep/Report strains=0" --output ${RUNS}/sweep_report_strain)
