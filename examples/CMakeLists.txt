@@ -42,7 +42,7 @@ if(HOTTEAR_WITH_DEALII AND HOTTEAR_BUILD_TESTS)
   # gs 0.92, 0.94, 0.96 x 2 seeds to 0.3 %: the stress grows with gs.
   hottear_sweep_example(rve_tension_sweep
     "--set;Load/Final strain=0.003;--set;Sweep/Seeds=1, 2;--set;Sweep/Report strains=0.001, 0.003"
-    "n_cases=6;n_groups=3;groups/0/parameters/solid_fraction=0.92;groups/2/parameters/solid_fraction=0.96;groups/0/n_seeds=2;groups/0/quantities/stress_xx_Pa_at_0.003/n=2;groups/0/quantities/stress_xx_Pa_at_0.003/mean=0.01..10;groups/2/quantities/stress_xx_Pa_at_0.003/mean=0.01..100;groups/0/quantities/stress_xx_no_feeding_Pa_at_0.003/mean=0.01..10;groups/0/quantities/gs_1pct_isolated/n=0..2"
+    "n_cases=6;n_groups=3;groups/0/parameters/solid_fraction=0.92;groups/2/parameters/solid_fraction=0.96;groups/0/n_seeds=2;groups/0/quantities/stress_xx_Pa_at_0.003/n=2;groups/0/quantities/stress_xx_Pa_at_0.003/mean=0.01..10;groups/2/quantities/stress_xx_Pa_at_0.003/mean=0.01..100;groups/0/quantities/stress_xx_no_feeding_Pa_at_0.003/mean=0.01..10;groups/0/quantities/gs_1pct_isolated/n=0..2;departure_measure=initial ratio;groups/0/quantities/onset_strain/mean=0..0.003"
     sweep_stress_xx_Pa_at_0.003.svg case_005/history_no_feeding.csv)
   hottear_sweep_example(rve_tension_975
     "--set;Load/Final strain=0.002;--set;Sweep/Seeds=1, 2;--set;Sweep/Report strains=0.002"

@@ -54,7 +54,8 @@ namespace hottear::coupling
       std::vector<Axis> axes;
       unsigned n_threads = 1;
       std::vector<double> report_strains;
-      double departure_threshold = 0.1;
+      double departure_threshold         = 0.1;
+      DepartureMeasure departure_measure = DepartureMeasure::relative;
     };
 
     constexpr std::size_t seed_axis = 1;
@@ -207,6 +208,9 @@ namespace hottear::coupling
            dealii::Utilities::split_string_list(prm.get("Report strains"), ','))
         sweep.report_strains.push_back(std::stod(value));
       sweep.departure_threshold = prm.get_double("Departure threshold");
+      sweep.departure_measure   = prm.get("Departure measure") == "initial ratio"
+                                      ? DepartureMeasure::initial_ratio
+                                      : DepartureMeasure::relative;
       prm.leave_subsection();
 
       for (Axis &axis : sweep.axes)
@@ -344,8 +348,9 @@ namespace hottear::coupling
         {
           for (const double e : sweep.report_strains)
             q.emplace_back("stress_xx_no_feeding_Pa_at_" + strain_tag(e), stress_at(*second, e));
-          q.emplace_back("onset_strain",
-                         departure_strain(first, *second, sweep.departure_threshold));
+          q.emplace_back(
+              "onset_strain",
+              departure_strain(first, *second, sweep.departure_threshold, sweep.departure_measure));
         }
         q.emplace_back("final_strain", json_value(summary, "final_strain", present));
         if (both)
@@ -510,7 +515,10 @@ namespace hottear::coupling
             << ",\n  \"confidence\": \"95 % two-sided, Student t with n - 1 degrees of freedom "
                "over the seeds; "
                "null for n < 2\",\n  \"departure_threshold\": "
-            << json_number(sweep.departure_threshold) << ",\n  \"groups\": [\n";
+            << json_number(sweep.departure_threshold) << ",\n  \"departure_measure\": \""
+            << (sweep.departure_measure == DepartureMeasure::relative ? "relative"
+                                                                      : "initial ratio")
+            << "\",\n  \"groups\": [\n";
         for (std::size_t k = 0; k < groups.size(); ++k)
         {
           const Group &g = groups[k];
@@ -655,6 +663,15 @@ namespace hottear::coupling
         Double(0),
         "Load/Feeding = both: the onset strain is the first strain where "
         "|stress_none - stress_ideal| / |stress_ideal| exceeds this relative difference.");
+    prm.declare_entry(
+        "Departure measure",
+        "relative",
+        dealii::Patterns::Selection("relative|initial ratio"),
+        "Load/Feeding = both, the difference d compared with the departure threshold: relative: "
+        "d = |stress_none - stress_ideal| / |stress_ideal| (0 when it exceeds the threshold from "
+        "the start: the no-flux side stiffens the RVE at once); initial ratio: d = |r / r_0 - 1| "
+        "with r = stress_none / stress_ideal and r_0 its value at strain 0 (when the curves "
+        "start to diverge).");
     prm.leave_subsection();
   }
 

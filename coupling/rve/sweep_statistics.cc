@@ -116,21 +116,35 @@ namespace hottear::coupling
   }
 
   double
-  departure_strain(const StressCurve &ideal, const StressCurve &none, const double threshold)
+  departure_strain(const StressCurve &ideal,
+                   const StressCurve &none,
+                   const double threshold,
+                   const DepartureMeasure measure)
   {
+    double initial_ratio = 1;
+    if (measure == DepartureMeasure::initial_ratio)
+    {
+      const double s_id = stress_at(ideal, 0), s_none = stress_at(none, 0);
+      if (!std::isfinite(s_id) || !std::isfinite(s_none) || s_id == 0 || s_none == 0)
+        return nan;
+      initial_ratio = s_none / s_id;
+    }
     double previous_strain = nan, previous_excess = nan;
     for (std::size_t k = 0; k < none.strain.size(); ++k)
     {
       const double strain = none.strain[k];
       const double s_id   = stress_at(ideal, strain);
-      if (!(strain > 0) || !std::isfinite(s_id) || s_id == 0)
+      if (!std::isfinite(s_id) || s_id == 0)
         continue;
-      const double excess = std::abs(none.stress[k] - s_id) / std::abs(s_id) - threshold;
+      const double d      = measure == DepartureMeasure::relative
+                                ? std::abs(none.stress[k] - s_id) / std::abs(s_id)
+                                : std::abs(none.stress[k] / s_id / initial_ratio - 1);
+      const double excess = d - threshold;
       if (excess > 0)
       {
         if (!std::isfinite(previous_excess))
           return strain;
-        // Linear in the relative difference between the two records.
+        // Linear in the difference between the two records.
         return previous_strain +
                (strain - previous_strain) * (-previous_excess) / (excess - previous_excess);
       }

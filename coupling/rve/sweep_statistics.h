@@ -47,13 +47,29 @@ namespace hottear::coupling
   double
   stress_at(const StressCurve &curve, double strain);
 
+  /** How departure_strain() measures the difference of no feeding from ideal feeding. */
+  enum class DepartureMeasure
+  {
+    /** d = |stress_none - stress_ideal| / |stress_ideal|. */
+    relative,
+    /**
+     * d = |(stress_none / stress_ideal) / (stress_none / stress_ideal at
+     * strain 0) - 1|: the growth of the ratio beyond its value at the start,
+     * where the no-flux side already stiffens the RVE.
+     */
+    initial_ratio
+  };
+
   /**
    * The first strain at which no feeding departs from ideal feeding: where
-   * |stress_none - stress_ideal| / |stress_ideal| first exceeds
-   * @p threshold, evaluated at the no-feeding records (ideal interpolated
-   * there) and linearly interpolated between the last record below and
-   * the first above. NaN if it never does.
+   * the difference d (@p measure) first exceeds @p threshold, evaluated at
+   * the no-feeding records (ideal interpolated there) and linearly
+   * interpolated between the last record below and the first above; 0 if
+   * it exceeds at strain 0. NaN if it never does.
    */
   double
-  departure_strain(const StressCurve &ideal, const StressCurve &none, double threshold);
+  departure_strain(const StressCurve &ideal,
+                   const StressCurve &none,
+                   double threshold,
+                   DepartureMeasure measure = DepartureMeasure::relative);
 } // namespace hottear::coupling

@@ -251,7 +251,7 @@ endfunction()
 hottear_expect_sweep(tension_both
   "sweep_stress_xx_Pa_at_0.004.svg;sweep_onset_strain.svg;case_000/history_no_feeding.csv"
   "case_000;case_001;case_002;case_003;case_004;case_005"
-  "n_cases=6;n_groups=2;groups/0/parameters/solid_fraction=0.92;groups/1/parameters/solid_fraction=0.94;groups/0/n_seeds=3;groups/0/quantities/stress_xx_Pa_at_0.004/n=3;groups/0/quantities/stress_xx_Pa_at_0.004/mean=0.01..1;groups/0/quantities/stress_xx_Pa_at_0.004/ci95_half_width=0..1;groups/0/quantities/stress_xx_no_feeding_Pa_at_0.004/mean=0.01..1;groups/0/quantities/onset_strain/mean=0..0.005"
+  "n_cases=6;n_groups=2;groups/0/parameters/solid_fraction=0.92;groups/1/parameters/solid_fraction=0.94;groups/0/n_seeds=3;groups/0/quantities/stress_xx_Pa_at_0.004/n=3;groups/0/quantities/stress_xx_Pa_at_0.004/mean=0.01..1;groups/0/quantities/stress_xx_Pa_at_0.004/ci95_half_width=0..1;groups/0/quantities/stress_xx_no_feeding_Pa_at_0.004/mean=0.01..1;groups/0/quantities/onset_strain/mean=0..0.005;departure_measure=relative"
   rve ${SCENES}/sweep_small.prm)
 # One seed: no confidence interval (null), the mean is the case's value.
 hottear_expect_sweep(one_seed "" "case_000;case_001"
