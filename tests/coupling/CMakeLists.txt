@@ -304,3 +304,10 @@ hottear_expect_failure(sweep_case_check
 hottear_expect_failure(sweep_report_strain
   "Sweep/Report strains = 0: each strain must be positive"
   rve ${SCENES}/small.prm --set "Sweep/Seeds=1, 2" --set "Sweep/Report strains=0" --output ${RUNS}/sweep_report_strain)
+# The sweep statistics (no MPI, no deal.II objects).
+add_executable(coupling_sweep_statistics_test sweep_statistics_test.cc)
+target_link_libraries(coupling_sweep_statistics_test PRIVATE hottear_coupling GTest::gtest_main)
+gtest_discover_tests(coupling_sweep_statistics_test
+  PROPERTIES LABELS "coupling"
+  DISCOVERY_TIMEOUT 60
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
