@@ -597,12 +597,31 @@ namespace hottear::coupling
           c.y.push_back(s.mean);
           c.half_width.push_back(s.ci95_half_width);
         }
+        // Nothing to plot (e.g. gs_1pct_isolated never reached); logarithmic over decades.
+        double lo = std::numeric_limits<double>::infinity(), hi = 0;
+        bool any = false;
+        for (const micro::ErrorBarCurve &c : curves)
+          for (const double y : c.y)
+            if (std::isfinite(y))
+            {
+              any = true;
+              if (y > 0)
+                lo = std::min(lo, y), hi = std::max(hi, y);
+            }
+        if (!any)
+          continue;
+        bool all_positive = true;
+        for (const micro::ErrorBarCurve &c : curves)
+          for (const double y : c.y)
+            all_positive = all_positive && !(y <= 0);
+        const bool log_y = all_positive && hi > 0 && hi / lo > 30;
         micro::write_error_bar_svg(curves,
                                    sweep.axes[x_axis].column,
                                    name,
                                    name + " against " + sweep.axes[x_axis].column +
                                        " (mean, 95 % CI over seeds)",
-                                   output.file("sweep_" + name + ".svg"));
+                                   output.file("sweep_" + name + ".svg"),
+                                   log_y);
       }
     }
   } // namespace
