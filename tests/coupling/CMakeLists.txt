@@ -311,3 +311,7 @@ gtest_discover_tests(coupling_sweep_statistics_test
   PROPERTIES LABELS "coupling"
   DISCOVERY_TIMEOUT 60
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+# With cavitation the cases' strain_first_pore gets its mean and CI over seeds.
+hottear_expect_sweep(cavitation_first_pore "" "case_000;case_001"
+  "n_cases=2;groups/0/n_seeds=2;groups/0/quantities/strain_first_pore/n=2;groups/0/quantities/strain_first_pore/mean=0.005..0.04;groups/0/quantities/strain_first_pore/ci95_half_width=0..0.1"
+  rve ${PROJECT_SOURCE_DIR}/examples/rve_cavitation.prm --set "Sweep/Seeds=1, 2" --set "Output/Save every=0")
