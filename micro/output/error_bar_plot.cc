@@ -1,4 +1,5 @@
 #include <micro/output/atomic_file.h>
+#include <micro/output/plot_axes.h>
 #include <micro/output/error_bar_plot.h>
 
 #include <algorithm>
@@ -8,37 +9,8 @@
 
 namespace hottear::micro
 {
-  namespace
-  {
-    /** About five round tick values covering [lo, hi]. */
-    std::vector<double>
-    ticks(const double lo, const double hi)
-    {
-      const double span = hi - lo;
-      const double raw  = span / 5;
-      const double mag  = std::pow(10., std::floor(std::log10(raw)));
-      double step       = mag;
-      for (const double m : { 1., 2., 5., 10. })
-        if (m * mag >= raw)
-        {
-          step = m * mag;
-          break;
-        }
-      std::vector<double> t;
-      for (double v = std::ceil(lo / step) * step; v <= hi + 1e-9 * span; v += step)
-        t.push_back(std::abs(v) < 1e-12 * span ? 0. : v);
-      return t;
-    }
-
-    std::string
-    label_of(const double v)
-    {
-      std::ostringstream s;
-      s.precision(4);
-      s << v;
-      return s.str();
-    }
-  } // namespace
+  using internal::label_of;
+  using internal::ticks;
 
   void
   write_error_bar_svg(const std::vector<ErrorBarCurve> &curves,
@@ -102,15 +74,7 @@ namespace hottear::micro
       out << "<line x1=\"" << X(t) << "\" y1=\"" << top + ph << "\" x2=\"" << X(t) << "\" y2=\""
           << top << "\" stroke=\"#ddd\"/><text x=\"" << X(t) << "\" y=\"" << top + ph + 16
           << "\" text-anchor=\"middle\">" << label_of(t) << "</text>\n";
-    std::vector<double> y_ticks;
-    if (log_y)
-    {
-      const int step = std::max(1, static_cast<int>(std::ceil((y_hi - y_lo) / 8)));
-      for (int e = static_cast<int>(y_lo); e <= static_cast<int>(y_hi); e += step)
-        y_ticks.push_back(std::pow(10., e));
-    }
-    else
-      y_ticks = ticks(y_lo, y_hi);
+    const std::vector<double> y_ticks = internal::y_axis_ticks(y_lo, y_hi, log_y);
     for (const double t : y_ticks)
       out << "<line x1=\"" << left << "\" y1=\"" << Y(t) << "\" x2=\"" << left + pw << "\" y2=\""
           << Y(t) << "\" stroke=\"#ddd\"/><text x=\"" << left - 6 << "\" y=\"" << Y(t) + 4
