@@ -16,6 +16,7 @@
 #include <coupling/rve/rve_scene.h>
 #include <coupling/rve/sweep.h>
 #include <coupling/rve/tension_steps.h>
+#include <coupling/scene/json_text.h>
 #include <coupling/scene/output_directory.h>
 #include <coupling/scene/scene_io.h>
 
@@ -24,7 +25,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <limits>
 #include <iomanip>
 #include <iostream>
 #include <limits>
@@ -75,28 +75,6 @@ end
 
     /** Extra "key": value lines of summary.json (values already JSON). */
     using JsonFields = std::vector<std::pair<std::string, std::string>>;
-
-    std::string
-    json_string(const std::string &text)
-    {
-      std::string quoted = "\"";
-      for (const char c : text)
-      {
-        if (c == '"' || c == '\\')
-          quoted += '\\';
-        quoted += c;
-      }
-      return quoted + "\"";
-    }
-
-    std::string
-    json_number(const double value)
-    {
-      std::ostringstream s;
-      s.precision(15);
-      s << value;
-      return s.str();
-    }
 
     void
     write_summary(const micro::Topology &topology,
@@ -424,7 +402,7 @@ end
         { "largest_cluster_fraction", json_number(last.percolation.largest_cluster_fraction) },
         { "isolated_channel_fraction", json_number(last.percolation.isolated_channel_fraction) },
         { "gs_1pct_isolated",
-          std::isnan(result.gs_1pct_isolated) ? "null" : json_number(result.gs_1pct_isolated) },
+          json_number(result.gs_1pct_isolated) },
         { "solidification_time_s", json_number(result.wall_seconds) }
       };
       cooling.insert(cooling.end(), fields.begin(), fields.end());

@@ -8,6 +8,7 @@
 #include <coupling/rve/rve_scene.h>
 #include <coupling/rve/sweep.h>
 #include <coupling/rve/sweep_statistics.h>
+#include <coupling/scene/json_text.h>
 #include <coupling/scene/output_directory.h>
 
 #include <boost/property_tree/json_parser.hpp>
@@ -378,30 +379,6 @@ namespace hottear::coupling
       s.precision(10);
       s << value;
       return s.str();
-    }
-
-    std::string
-    json_number(const double value)
-    {
-      if (!std::isfinite(value))
-        return "null";
-      std::ostringstream s;
-      s.precision(15);
-      s << value;
-      return s.str();
-    }
-
-    std::string
-    json_string(const std::string &text)
-    {
-      std::string quoted = "\"";
-      for (const char c : text)
-      {
-        if (c == '"' || c == '\\')
-          quoted += '\\';
-        quoted += c;
-      }
-      return quoted + "\"";
     }
 
     /** One parameter combination without the seed, and its cases. */
