@@ -28,6 +28,8 @@ add_library(hottear_micro
   solver/mpi_session.cc
   mechanics/network_system.cc
   mechanics/load_cases.cc
+  mechanics/tension_stepping.cc
+  mechanics/tension_run.cc
   coalescence/coalescence.cc
 )
 target_include_directories(hottear_micro PUBLIC ${PROJECT_SOURCE_DIR})

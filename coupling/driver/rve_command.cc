@@ -217,10 +217,12 @@ end
       const double final_strain = result.history.empty() ? 0 : result.history.back().strain;
       const double final_stress = result.history.empty() ? 0 : result.history.back().stress_xx;
       if (result.ended_early)
-        std::cout << "    the load path ended early at strain " << final_strain << ": " << result.end_reason << "\n";
-      std::cout << "    " << result.n_steps << " steps (" << result.n_rejected << " rejected), " << result.n_solves
-                << " solves, final strain " << final_strain << ", stress_xx " << final_stress << " Pa, "
-                << result.closures.size() << " bridges formed";
+        std::cout << "    the load path ended early (" << micro::status_name(result.status) << ") at strain "
+                  << final_strain << ": " << result.end_reason << "\n";
+      std::cout << "    " << result.n_steps << " steps (" << result.n_rejected << " rejected, " << result.n_located
+                << " shortened to closures), " << result.n_solves << " solves, final strain " << final_strain
+                << ", stress_xx " << final_stress << " Pa, " << result.closures.size() << " bridges formed, "
+                << result.held.size() << " repulsive films held at d/2";
       if (t.cavitation)
         std::cout << ", " << result.pores.size() << " pores"
                   << (result.pores.empty() ? std::string()
@@ -260,7 +262,13 @@ end
           std::to_string(result.history.empty() ? topology.n_grains()
                                                 : result.history.back().n_clusters) },
         { "ended_early", result.ended_early ? "true" : "false" },
+        { "end_status", json_string(micro::status_name(result.status)) },
         { "end_reason", json_string(result.end_reason) },
+        { "torn_strain", json_number(result.torn_strain) },
+        { "n_films_held", std::to_string(result.held.size()) },
+        { "n_located_steps", std::to_string(result.n_located) },
+        { "max_film_loss", json_number(result.max_film_loss) },
+        { "max_closure_error", json_number(result.max_closure_error) },
         { "solver_backend", json_string(backend_name(result.solver)) },
         { "max_backward_error", json_number(result.solver.max_backward_error) },
         { "analysis_time_s", json_number(result.solver.analysis_seconds) },

@@ -397,6 +397,8 @@ namespace hottear::coupling
     result.feeding_both               = prm.get("Feeding") == "both";
     result.tension.pressure           = prm.get_double("Pressure");
     result.tension.cavitation         = prm.get_bool("Cavitation");
+    // The coalescence rule under load: the same boundaries as the cooling's.
+    result.tension.coalescence        = result.solidification.coalescence;
     const std::string direction       = prm.get("Direction");
     result.permeability_directions    = { { direction != "y", direction != "x" } };
     result.permeability_pressure_drop = prm.get_double("Pressure drop");

@@ -1,5 +1,6 @@
 #include <micro/base/exceptions.h>
 #include <micro/mechanics/load_cases.h>
+#include <micro/mechanics/tension_run.h>
 #include <micro/tessellation/union_find.h>
 
 #include <algorithm>
@@ -12,21 +13,6 @@ namespace hottear::micro
 {
   namespace
   {
-    /** Rate of change of every channel's half-width, dh/dt = (V_b - V_a) . n / 2. */
-    std::vector<double>
-    closure_rates(const Topology &topology, const NetworkSolution &solution)
-    {
-      std::vector<double> rate(topology.n_channels());
-      for (unsigned c = 0; c < topology.n_channels(); ++c)
-      {
-        const Channel &ch = topology.channels[c];
-        rate[c] =
-            0.5 * (solution.grain_velocity[ch.grains[1]] - solution.grain_velocity[ch.grains[0]])
-                      .dot(ch.normal);
-      }
-      return rate;
-    }
-
     /** Is some vertex on side @p to reached from side @p from through liquid channels and films? */
     bool
     liquid_connects(const Topology &topology,
@@ -49,14 +35,6 @@ namespace hottear::micro
         if ((topology.vertices[v].sides & side_bit(to)) && reached[sets.find(v)])
           return true;
       return false;
-    }
-
-    std::string
-    at_step(const unsigned step, const double strain)
-    {
-      std::ostringstream s;
-      s << "step " << step << " (strain " << strain << "): ";
-      return s.str();
     }
 
     TensionRecord
@@ -193,289 +171,45 @@ namespace hottear::micro
       throw InputError("the adaptive step control estimates its error with Heun's scheme: "
                        "set the time scheme to heun");
 
-    const BoundaryConditions conditions = tension_conditions(topology.box, tension);
-    const double t_final                = tension.final_strain / tension.strain_rate;
-    const double dt_max                 = steps.max_strain_increment / tension.strain_rate;
-    const double closed                 = 0.5 * mechanics.coalescence_distance;
-    const double f                      = steps.closure_fraction;
-
     if (solidifying && !(cooling_rate < 0))
       throw InputError(
           "a tension test that solidifies during the load needs a cooling rate < 0 K/s");
-    NetworkSystem system(topology, solidifying ? solidifying->solid_state() : solid, mechanics);
-    std::vector<double> shrinkage;
-    TensionResult result;
-    result.final_state  = initial;
-    NetworkState &state = result.final_state;
-    double t            = 0;
+    if (!(steps.closure_tolerance > 0 && steps.closure_tolerance < 1e-3))
+      throw InputError("the closure tolerance must lie in (0, 1e-3)");
 
-    const auto finish = [&]()
+    const BoundaryConditions conditions = tension_conditions(topology.box, tension);
+    const auto record = [&](const NetworkSystem &system,
+                            const NetworkState &state,
+                            const NetworkSolution &solution,
+                            const double time,
+                            const unsigned n_steps)
     {
-      result.wall_seconds =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      result.assembly_seconds = system.assembly_seconds();
-      result.solver           = system.solver_statistics();
-      return result;
+      return make_record(topology,
+                         system.solid_state(),
+                         system.faces(),
+                         mechanics,
+                         conditions,
+                         state,
+                         solution,
+                         time,
+                         tension.strain_rate,
+                         n_steps);
     };
-    // Solutions are solved into (their storage reused: no page faults per step).
-    const auto solve_at = [&](const NetworkState &s, NetworkSolution &into)
-    {
-      ++result.n_solves;
-      try
-      {
-        system.solve(s, conditions, shrinkage, into);
-      }
-      catch (const MechanicsError &e)
-      {
-        throw MechanicsError(at_step(result.n_steps, tension.strain_rate * t) + e.what());
-      }
-    };
-
-    // Pore nucleation after a solve: the channel furthest below its
-    // cavitation pressure becomes a pore, then solve again, until none is.
-    const auto nucleate = [&](NetworkSolution &s)
-    {
-      if (!tension.cavitation)
-        return;
-      for (unsigned round = 0; round < topology.n_channels(); ++round)
-      {
-        double worst   = 0;
-        unsigned which = invalid_index;
-        for (unsigned c = 0; c < topology.n_channels(); ++c)
-          if (!state.bridged[c] && !is_pore(state, c))
-          {
-            const Channel &ch = topology.channels[c];
-            const double p =
-                0.5 * (s.vertex_pressure[ch.vertices[0]] + s.vertex_pressure[ch.vertices[1]]);
-            const double deficit = cavitation_pressure(mechanics, s.channel_half_width[c]) - p;
-            if (deficit > worst)
-            {
-              worst = deficit;
-              which = c;
-            }
-          }
-        if (which == invalid_index)
-          return;
-        if (state.pore.empty())
-        {
-          state.pore.assign(topology.n_channels(), 0);
-          state.pore_pressure.assign(topology.n_channels(), 0);
-        }
-        state.pore[which]          = 1;
-        state.pore_pressure[which] = cavitation_pressure(mechanics, s.channel_half_width[which]);
-        result.pores.emplace_back(which, tension.strain_rate * t);
-        solve_at(state, s);
-      }
-    };
-    // Gas area of the pores: their channels plus the liquid they supplied.
-    double pore_supplied = 0, last_pore_supply = 0;
-    const auto pore_area = [&](const NetworkSolution &s)
-    {
-      double area = pore_supplied;
-      for (unsigned c = 0; c < topology.n_channels(); ++c)
-        if (is_pore(state, c))
-          area += s.channel_half_width[c] *
-                  (system.faces().channel[c][0].length() + system.faces().channel[c][1].length());
-      return area;
-    };
-
-    NetworkSolution solution, second;
-    try
-    {
-      solve_at(state, solution);
-      nucleate(solution);
-    }
-    catch (const LockedError &e)
-    {
-      result.ended_early = true;
-      result.end_reason  = e.what();
-      return finish();
-    }
-    // One row of the history (and the observers) after the solve of the current state.
-    const auto record = [&]()
-    {
-      result.history.push_back(make_record(topology,
-                                           system.solid_state(),
-                                           system.faces(),
-                                           mechanics,
-                                           conditions,
-                                           state,
-                                           solution,
-                                           t,
-                                           tension.strain_rate,
-                                           result.n_steps));
-      TensionRecord &r = result.history.back();
-      r.pore_area      = pore_area(solution);
-      last_pore_supply = solution.pore_supply;
-      if (solidifying)
-        r.temperature = solidifying->temperature();
-      if (on_step)
-        on_step(r);
-      if (tension.observer)
-        tension.observer({ result.n_steps, r.strain, state, solution, system.solid_state(), r });
-    };
-    record();
-
-    double dt_next = steps.control == StepControl::adaptive ? 0.1 * dt_max : dt_max;
-    while (t < t_final * (1 - 1e-12))
-    {
-      if (result.n_steps >= steps.max_steps)
-      {
-        result.ended_early = true;
-        result.end_reason  = "the step limit was reached";
-        break;
-      }
-      std::vector<double> rate1 = closure_rates(topology, solution);
-      if (solidifying)
-        for (unsigned c = 0; c < topology.n_channels(); ++c)
-          rate1[c] -=
-              shrinkage.empty()
-                  ? 0.
-                  : shrinkage[c] / std::max(solidifying->parameters().alloy.shrinkage, 1e-300);
-      const std::vector<double> &h1 = solution.channel_half_width;
-
-      // Step length: control, closure guard, events.
-      double dt = std::min(dt_next, t_final - t);
-      for (unsigned c = 0; c < topology.n_channels(); ++c)
-        if (!state.bridged[c] && rate1[c] < 0)
-        {
-          const double to_closure = h1[c] - closed;
-          double limit            = to_closure / -rate1[c];
-          if (steps.control != StepControl::fixed && to_closure > f * h1[c])
-            limit = f * h1[c] / -rate1[c];
-          dt = std::min(dt, limit);
-        }
-
-      NetworkState next = state;
-      std::vector<double> rate2;
-      bool accepted = true;
-      double error  = 0;
-      if (steps.scheme == TimeScheme::forward_euler)
-        for (unsigned g = 0; g < topology.n_grains(); ++g)
-          next.displacement[g] += dt * solution.grain_velocity[g];
-      else
-      {
-        NetworkState predictor = state;
-        for (unsigned g = 0; g < topology.n_grains(); ++g)
-          predictor.displacement[g] += dt * solution.grain_velocity[g];
-        try
-        {
-          solve_at(predictor, second);
-        }
-        catch (const LockedError &e)
-        {
-          result.ended_early = true;
-          result.end_reason  = e.what();
-          break;
-        }
-        for (unsigned g = 0; g < topology.n_grains(); ++g)
-          next.displacement[g] +=
-              0.5 * dt * (solution.grain_velocity[g] + second.grain_velocity[g]);
-        rate2 = closure_rates(topology, second);
-        for (unsigned c = 0; c < topology.n_channels(); ++c)
-          if (!state.bridged[c])
-            error = std::max(error,
-                             0.5 * dt * std::abs(rate2[c] - rate1[c]) / (steps.tolerance * h1[c]));
-        if (steps.control == StepControl::adaptive && error > 1)
-          accepted = false;
-      }
-
-      // New half-widths: closures become bridges, interpenetration is rejected.
-      std::vector<unsigned> closing;
-      for (unsigned c = 0; c < topology.n_channels() && accepted; ++c)
-        if (!state.bridged[c])
-        {
-          const double h =
-              channel_geometry(topology, system.solid_state(), system.faces(), next, c).h;
-          if (h <= 0)
-            accepted = false;
-          else if (h <= closed * (1 + 1e-9))
-            closing.push_back(c);
-        }
-      if (!accepted)
-      {
-        ++result.n_rejected;
-        dt_next = steps.control == StepControl::adaptive
-                      ? dt * std::max(0.2, 0.9 / std::sqrt(error))
-                      : 0.5 * dt;
-        if (dt_next < 1e-14 * t_final)
-          throw MechanicsError(
-              at_step(result.n_steps, tension.strain_rate * t) +
-              "the step length underflowed: films close faster than the step control can follow");
-        continue;
-      }
-
-      t += dt;
-      ++result.n_steps;
-      for (const unsigned c : closing)
-      {
-        next.bridged[c] = 1;
-        result.closures.emplace_back(c, tension.strain_rate * t);
-      }
-      state = next;
-      if (solidifying)
-      {
-        // The structure keeps solidifying: new solid, coalescence bridges,
-        // films closed by solidification and deformation together.
-        solidifying->advance(solidifying->temperature() + cooling_rate * dt, dt);
-        system.set_solid_state(solidifying->solid_state());
-        shrinkage = solidifying->shrinkage_velocities();
-        for (unsigned c = 0; c < topology.n_channels(); ++c)
-          if (!state.bridged[c] &&
-              (solidifying->bridged()[c] ||
-               channel_geometry(topology, system.solid_state(), system.faces(), state, c).h <=
-                   closed * (1 + 1e-9)))
-          {
-            state.bridged[c] = 1;
-            result.closures.emplace_back(c, tension.strain_rate * t);
-          }
-      }
-      if (steps.control == StepControl::adaptive)
-        dt_next = dt * std::min(2.0, 0.9 / std::sqrt(std::max(error, 1e-4)));
-      else
-        dt_next = dt_max;
-
-      // Faces that no longer face each other mean the channel list is out of date.
-      for (unsigned c = 0; c < topology.n_channels() && !result.ended_early; ++c)
-        if (!state.bridged[c])
-        {
-          const ChannelGeometry g =
-              channel_geometry(topology, system.solid_state(), system.faces(), state, c);
-          const double slip = std::abs(g.relative_displacement.dot(topology.channels[c].tangent));
-          if (slip > std::max(g.overlap.L, 0.25 * mechanics.material.mean_grain_diameter))
-          {
-            std::ostringstream m;
-            m << "grains " << topology.channels[c].grains[0] << " and "
-              << topology.channels[c].grains[1] << " have slid past each other at strain "
-              << tension.strain_rate * t << " (tangential displacement " << slip
-              << " m, face length " << g.overlap.L
-              << " m, a quarter grain diameter): the neighbours have changed";
-            result.ended_early = true;
-            result.end_reason  = m.str();
-          }
-        }
-      if (result.ended_early)
-        break;
-      double end_pore_supply = 0; // before this step's nucleations: the step's pores
-      try
-      {
-        solve_at(state, solution);
-        end_pore_supply = solution.pore_supply;
-        nucleate(solution);
-      }
-      catch (const LockedError &e)
-      {
-        std::ostringstream m;
-        m << e.what() << " at strain " << tension.strain_rate * t;
-        result.ended_early = true;
-        result.end_reason  = m.str();
-        break;
-      }
-      pore_supplied += 0.5 * dt * (last_pore_supply + end_pore_supply);
-      record();
-    }
-    result.final_solution = solution;
-    return finish();
+    TensionRun run(topology,
+                   solid,
+                   mechanics,
+                   tension,
+                   steps,
+                   initial,
+                   conditions,
+                   on_step,
+                   solidifying,
+                   cooling_rate,
+                   record);
+    TensionResult result = run.run();
+    result.wall_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return result;
   }
 
   PermeabilityResult

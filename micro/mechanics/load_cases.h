@@ -1,5 +1,6 @@
 #pragma once
 
+#include <micro/coalescence/coalescence.h>
 #include <micro/mechanics/network_system.h>
 #include <micro/solidification/rve_solidification.h>
 
@@ -48,6 +49,15 @@ namespace hottear::micro
      * pore_gas_pressure). Off: pressures may fall without bound.
      */
     bool cavitation = false;
+    /**
+     * Grain-boundary data of the coalescence rule for films pressed to d/2
+     * (spec section 2): attractive boundaries bridge, repulsive ones stay
+     * films until the temperature has fallen their Delta T_b (never, at a
+     * frozen structure). Its coalescence_distance is not used
+     * (MechanicsParameters::coalescence_distance is d). A solidifying run
+     * takes the solidification's parameters instead.
+     */
+    CoalescenceParameters coalescence;
     /** Called at the start and after every accepted step (pictures, output); optional. */
     std::function<void(const TensionStep &)> observer;
   };
@@ -85,7 +95,42 @@ namespace hottear::micro
     double tolerance = 1e-2;
     /** Give up after this many steps. */
     unsigned max_steps = 1000000;
+    /**
+     * Relative tolerance of the closure events: a film bridges (or is held)
+     * when its half-width lies within d/2 (1 +- closure_tolerance); a step
+     * that would take a film further below d/2 is shortened to the event.
+     */
+    double closure_tolerance = 1e-7;
+    /** Largest relative mass or force imbalance of any row accepted after a solve. */
+    double balance_tolerance = 1e-10;
+    /**
+     * Tearing (spec section 6, docs/theory.md): the RVE is torn when some
+     * grain moves faster than this multiple of the pull velocity eps_dot L_V
+     * (the load path no longer controls the motion). 0: never.
+     */
+    double tear_velocity_ratio = 100;
   };
+
+  /** How a tension test ended. */
+  enum class TensionStatus
+  {
+    /** The final strain was reached. */
+    completed,
+    /** A rigid cluster spans sides with different imposed velocities. */
+    locked,
+    /** The load path no longer resists the imposed motion (StepParameters::tear_velocity_ratio). */
+    torn,
+    /** Faces slid past each other: the channel list would need revising. */
+    neighbours_changed,
+    /** The balances of a solve could not be restored to StepParameters::balance_tolerance. */
+    unbalanced,
+    /** StepParameters::max_steps was reached. */
+    step_limit
+  };
+
+  /** "completed", "locked", "torn", "neighbours changed", "unbalanced", "step limit". */
+  const char *
+  status_name(TensionStatus status);
 
   /** One row of history.csv. */
   struct TensionRecord
@@ -139,9 +184,24 @@ namespace hottear::micro
     bool ended_early = false;
     /** Why it ended early, empty otherwise. */
     std::string end_reason;
-    unsigned n_steps = 0, n_rejected = 0, n_solves = 0;
+    TensionStatus status = TensionStatus::completed;
+    /** Strain at which the RVE tore (status torn), NaN otherwise. */
+    double torn_strain = std::numeric_limits<double>::quiet_NaN();
+    /**
+     * Steps taken, rejected (interpenetration, closure bound, error) and
+     * shortened to locate a closure event; solves.
+     */
+    unsigned n_steps = 0, n_rejected = 0, n_located = 0, n_solves = 0;
     /** Strain at which each bridge formed, in order. */
     std::vector<std::pair<unsigned, double>> closures;
+    /** Repulsive films that reached d/2 and are held there (channel, strain), in order. */
+    std::vector<std::pair<unsigned, double>> held;
+    /** Largest |h - d/2| / (d/2) of a film when it bridged or was held. */
+    double max_closure_error = 0;
+    /** Largest fraction of its half-width a liquid film lost in an accepted step. */
+    double max_film_loss = 0;
+    /** Smallest h / (d/2) of a held film over the run (1 while none is held). */
+    double min_held_ratio = 1;
     /** Channel and strain of each pore nucleation, in order. */
     std::vector<std::pair<unsigned, double>> pores;
     double wall_seconds = 0;

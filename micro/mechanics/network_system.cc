@@ -121,6 +121,15 @@ namespace hottear::micro
     // the L_c -> 0 rule is taken from the edge instead.
     if (geometry.overlap.L <= 0)
       geometry.overlap.L = c.length;
+    // Lever lengths stay on their faces: beyond a slip of the faces' own
+    // lengths the centred overlap would make them negative (the tension
+    // test stops there, slid_past()); clamped, each face's two pieces still
+    // sum to its length, so the contours stay closed.
+    ChannelOverlap &o = geometry.overlap;
+    o.L_ja            = std::clamp(o.L_ja, 0., o.L_a);
+    o.L_ia            = o.L_a - o.L_ja;
+    o.L_jb            = std::clamp(o.L_jb, 0., o.L_b);
+    o.L_ib            = o.L_b - o.L_jb;
     return geometry;
   }
 
@@ -172,12 +181,67 @@ namespace hottear::micro
           "NetworkSystem: the solid state does not belong to this topology");
     solid        = new_solid;
     solid_faces_ = solid_faces(topo, solid);
+    // The boundary films, the liquid vertices and the sealed pockets follow
+    // from the solid (a face reaching g = 1 carries no film any more): the
+    // next solve rebuilds the layout.
+    layout_stale = true;
   }
 
   const SolverStatistics &
   NetworkSystem::solver_statistics() const
   {
     return solver.statistics();
+  }
+
+  double
+  NetworkSystem::componentwise_residual(const Eigen::VectorXd &rhs,
+                                        const Eigen::VectorXd &x,
+                                        Eigen::VectorXd &residual)
+  {
+    residual                    = rhs;
+    Eigen::VectorXd &magnitude  = work.refinement_magnitude;
+    magnitude                   = rhs.cwiseAbs();
+    for (int q = 0; q < matrix.outerSize(); ++q)
+      for (Eigen::SparseMatrix<double>::InnerIterator entry(matrix, q); entry; ++entry)
+      {
+        residual[entry.row()] -= entry.value() * x[q];
+        magnitude[entry.row()] += std::abs(entry.value() * x[q]);
+      }
+    double omega = 0;
+    for (Eigen::Index i = 0; i < residual.size(); ++i)
+      if (magnitude[i] > 0)
+        omega = std::max(omega, std::abs(residual[i]) / magnitude[i]);
+    return omega;
+  }
+
+  void
+  NetworkSystem::refine(const Eigen::VectorXd &rhs, Eigen::VectorXd &x, NetworkSolution &solution)
+  {
+    // Near locking the pressures span ten orders of magnitude (films at
+    // d/2 against open ones): the normwise backward error stays at 1e-17
+    // while the rows of the small pressures are wrong in their sixth digit
+    // (measured: mass balance 3e-6). Fixed-precision iterative refinement
+    // with the kept factorization drives the componentwise (Oettli-Prager)
+    // backward error, which the balances measure row by row, to round-off.
+    Eigen::VectorXd &residual = work.residual, &correction = work.correction;
+    double omega               = componentwise_residual(rhs, x, residual);
+    solution.refinement_steps  = 0;
+    solution.initial_componentwise_backward_error = omega;
+    for (unsigned k = 0; k < parameters.max_refinement_steps && omega > parameters.refinement_target;
+         ++k)
+    {
+      solver.solve(residual, correction);
+      Eigen::VectorXd &candidate = work.candidate;
+      candidate                  = x + correction;
+      const double next          = componentwise_residual(rhs, candidate, work.candidate_residual);
+      if (!(next < omega)) // stagnation: keep the better iterate
+        break;
+      x.swap(candidate);
+      residual.swap(work.candidate_residual);
+      omega = next;
+      ++solution.refinement_steps;
+    }
+    solution.componentwise_backward_error = omega;
   }
 
   void
@@ -543,7 +607,7 @@ namespace hottear::micro
           "NetworkSystem::solve: a mean pressure gradient needs a periodic RVE; "
           "impose side pressures on a box RVE");
 
-    bool rebuild = row_of.empty() || state.bridged != bridged_in_layout ||
+    bool rebuild = row_of.empty() || layout_stale || state.bridged != bridged_in_layout ||
                    state.pore != pores_in_layout ||
                    conditions.fix_all_grains != layout_fix_all_grains;
     std::vector<unsigned> signature;
@@ -554,6 +618,7 @@ namespace hottear::micro
     {
       build_layout(state, conditions);
       layout_signature = signature;
+      layout_stale     = false;
     }
     const auto after_layout = Clock::now();
     phases.layout += std::chrono::duration<double>(after_layout - start).count();
@@ -788,7 +853,10 @@ namespace hottear::micro
     assembly_time += seconds_since(start);
     phases.scaling += seconds_since(after_elements);
 
-    Eigen::VectorXd &x = work.x;
+    Eigen::VectorXd &x           = work.x;
+    double direct_backward_error = 0;
+    solution.refinement_steps    = 0;
+    solution.componentwise_backward_error = solution.initial_componentwise_backward_error = 0;
     try
     {
       // Nothing to solve for (every channel bridged, grains fixed): no liquid moves.
@@ -798,6 +866,8 @@ namespace hottear::micro
       {
         solver.factorize_borrowed(matrix); // kept unchanged until the next solve
         solver.solve(scaled_rhs, x);
+        direct_backward_error = solver.statistics().last_backward_error;
+        refine(scaled_rhs, x, solution);
         x.array() *= scale.array();
       }
     }
@@ -920,7 +990,7 @@ namespace hottear::micro
       const unsigned k           = clusters.cluster_of[g];
       solution.grain_velocity[g] = Point(value[n_vertices + 2 * k], value[n_vertices + 2 * k + 1]);
     }
-    solution.backward_error   = n_rows == 0 ? 0. : solver.statistics().last_backward_error;
+    solution.backward_error   = direct_backward_error; // of the direct solve (the refinement's corrections have their own)
     solution.n_sealed_pockets = n_sealed;
     for (const double p : solution.vertex_pressure)
       if (!std::isfinite(p))

@@ -66,6 +66,13 @@ namespace hottear::micro
     ConstraintMethod constraints = ConstraintMethod::elimination;
     /** Penalty factor (relative to the row's diagonal) for ConstraintMethod::penalty. */
     double penalty_factor = 1e14;
+    /**
+     * Iterative refinement after each solve: while the componentwise
+     * backward error of the scaled system exceeds refinement_target, at most
+     * max_refinement_steps corrections with the kept factorization (0: none).
+     */
+    unsigned max_refinement_steps = 4;
+    double refinement_target      = 1e-14;
     SolverSettings solver;
   };
 
@@ -182,6 +189,13 @@ namespace hottear::micro
     double force_imbalance = 0;
     /** Backward error of the linear solve. */
     double backward_error = 0;
+    /**
+     * Componentwise (Oettli-Prager) backward error of the scaled system
+     * after iterative refinement, and before it; refinement steps taken.
+     */
+    double componentwise_backward_error         = 0;
+    double initial_componentwise_backward_error = 0;
+    unsigned refinement_steps                   = 0;
     /** Liquid pockets with no pressure reference and no effect on the grains (pinned). */
     unsigned n_sealed_pockets = 0;
     /**
@@ -291,8 +305,10 @@ namespace hottear::micro
     }
 
     /**
-     * New solid fractions (a solidifying RVE): the faces are recomputed; the
-     * layout is kept (it depends on the bridges, not on the solid).
+     * New solid fractions (a solidifying RVE): the faces are recomputed and
+     * the next solve rebuilds the layout (the boundary films, liquid
+     * vertices and sealed pockets follow from the solid: a vertex whose last
+     * film solidified leaves the system).
      */
     void
     set_solid_state(const SolidState &new_solid);
@@ -308,6 +324,19 @@ namespace hottear::micro
     struct Layout;
     void
     build_layout(const NetworkState &state, const BoundaryConditions &conditions);
+
+    /**
+     * rhs - A x of the scaled matrix into @p residual; returns the
+     * componentwise backward error max_i |r_i| / (|A||x| + |b|)_i.
+     */
+    double
+    componentwise_residual(const Eigen::VectorXd &rhs,
+                           const Eigen::VectorXd &x,
+                           Eigen::VectorXd &residual);
+
+    /** Iterative refinement of the scaled solution @p x (MechanicsParameters::refinement_target). */
+    void
+    refine(const Eigen::VectorXd &rhs, Eigen::VectorXd &x, NetworkSolution &solution);
 
     /**
      * The element matrix @p K of liquid channel @p e rotated to the global
@@ -339,6 +368,8 @@ namespace hottear::micro
     /** Channels holding a pore (from the layout's state). */
     std::vector<unsigned> pore_channels;
     bool layout_fix_all_grains = false;
+    /** The solid changed since the layout was built (set_solid_state). */
+    bool layout_stale = false;
     std::vector<int> row_of;      ///< extended -> matrix row, -1 when imposed
     std::vector<char> is_imposed; ///< extended unknown imposed (value known)
     std::vector<char> is_liquid_vertex;
@@ -368,6 +399,8 @@ namespace hottear::micro
       Eigen::VectorXd known, applied, rhs, scale, x, value, total, magnitude;
       std::vector<double> film_conductance, pocket_supply;
       std::vector<char> pore_assigned;
+      /** Iterative refinement: residuals, correction, trial iterate, |A||x| + |b|. */
+      Eigen::VectorXd residual, correction, candidate, candidate_residual, refinement_magnitude;
     } work;
     double assembly_time = 0;
     PhaseTimes phases;

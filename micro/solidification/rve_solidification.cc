@@ -114,6 +114,17 @@ namespace hottear::micro
   void
   RveSolidification::advance(const double temperature, const double time_step)
   {
+    advance(temperature, time_step, {}, 0);
+  }
+
+  void
+  RveSolidification::advance(const double temperature,
+                             const double time_step,
+                             const std::vector<double> &opening,
+                             const double tolerance)
+  {
+    if (!opening.empty() && opening.size() != topology->n_channels())
+      throw std::invalid_argument("RveSolidification::advance: one opening per channel expected");
     if (time_step > 0)
       triangles.advance(temperature, time_step);
     time_ += time_step;
@@ -124,16 +135,21 @@ namespace hottear::micro
     {
       const double g = triangles.solid_fraction(c);
       const double H = topology->channels[c].height;
-      if (!bridged_[c] && H * (1 - std::sqrt(g)) <= closed)
+      const double o = opening.empty() ? 0. : opening[c];
+      if (!bridged_[c] && H * (1 - std::sqrt(g)) + o <= closed * (1 + tolerance))
       {
         if (std::isnan(closure_temperature_[c]))
           closure_temperature_[c] = T;
         if (eutectic || T <= closure_temperature_[c] - bridging_undercooling(misorientation_[c], parameters_.coalescence))
           bridged_[c] = 1;
       }
-      // A repulsive film waiting for its undercooling is held at h = d/2.
-      const double held               = H > closed ? (1 - closed / H) * (1 - closed / H) : 1.;
-      state.channel_solid_fraction[c] = bridged_[c] ? g : std::min(g, held);
+      // A repulsive film waiting for its undercooling is held at h = d/2:
+      // its solid stops where H(1 - sqrt g) + o = d/2. Pressed further by
+      // the grains (o falls), the solid already there stays.
+      const double rest = closed - o; // the part of d/2 the solid leaves
+      const double held = rest > 0 && rest < H ? (1 - rest / H) * (1 - rest / H) : 1.;
+      const double cap  = opening.empty() ? held : std::max(held, state.channel_solid_fraction[c]);
+      state.channel_solid_fraction[c] = bridged_[c] ? g : std::min(g, cap);
     }
     for (unsigned f = 0; f < topology->n_boundary_faces(); ++f)
       state.face_solid_fraction[f] = face_triangle[f] == invalid_index ? 1. : triangles.solid_fraction(face_triangle[f]);

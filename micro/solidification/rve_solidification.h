@@ -75,6 +75,20 @@ namespace hottear::micro
     void
     advance(double temperature, double time_step);
 
+    /**
+     * The same for a deforming RVE: channel c's film is H(1 - sqrt g) +
+     * @p opening[c] wide (the mechanical opening, m, from
+     * mechanical_openings()), and the coalescence rule applies to that
+     * total: a film reaches d/2 when it lies within d/2 (1 + @p tolerance);
+     * a held film's solid stops where the total is d/2 (and never melts
+     * back when the grains press it further).
+     */
+    void
+    advance(double temperature,
+            double time_step,
+            const std::vector<double> &opening,
+            double tolerance);
+
     double
     temperature() const
     {

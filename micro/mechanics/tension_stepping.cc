@@ -1,0 +1,90 @@
+#include <micro/mechanics/tension_stepping.h>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace hottear::micro
+{
+  std::vector<double>
+  bridging_undercoolings(const Topology &topology, const CoalescenceParameters &parameters)
+  {
+    std::vector<double> undercooling(topology.n_channels(), 0);
+    for (unsigned c = 0; c < topology.n_channels(); ++c)
+    {
+      const Channel &ch = topology.channels[c];
+      undercooling[c]   = bridging_undercooling(misorientation(topology.grains[ch.grains[0]].orientation,
+                                                             topology.grains[ch.grains[1]].orientation),
+                                              parameters);
+    }
+    return undercooling;
+  }
+
+  std::vector<double>
+  half_widths(const Topology &topology,
+              const SolidState &solid,
+              const SolidFaces &faces,
+              const NetworkState &state)
+  {
+    std::vector<double> h(topology.n_channels());
+    for (unsigned c = 0; c < topology.n_channels(); ++c)
+      h[c] = channel_geometry(topology, solid, faces, state, c).h;
+    return h;
+  }
+
+  std::vector<double>
+  mechanical_openings(const Topology &topology, const NetworkState &state)
+  {
+    std::vector<double> opening(topology.n_channels());
+    for (unsigned c = 0; c < topology.n_channels(); ++c)
+    {
+      const Channel &ch     = topology.channels[c];
+      const Point relative = state.displacement[ch.grains[1]] - state.displacement[ch.grains[0]] +
+                             state.displacement_gradient * ch.offset;
+      opening[c] = 0.5 * relative.dot(ch.normal);
+    }
+    return opening;
+  }
+
+  std::string
+  balance_failure(const NetworkSolution &solution, const double tolerance)
+  {
+    if (solution.mass_imbalance <= tolerance && solution.force_imbalance <= tolerance)
+      return {};
+    std::ostringstream m;
+    m << "the balances cannot be restored (mass imbalance " << solution.mass_imbalance
+      << ", force imbalance " << solution.force_imbalance << " against " << tolerance
+      << "; componentwise backward error " << solution.initial_componentwise_backward_error
+      << " before and " << solution.componentwise_backward_error << " after "
+      << solution.refinement_steps
+      << " refinement steps): the network is too ill-conditioned to go on, the run stops "
+         "before writing this step";
+    return m.str();
+  }
+
+  std::string
+  slid_past(const Topology &topology,
+            const SolidState &solid,
+            const SolidFaces &faces,
+            const NetworkState &state)
+  {
+    for (unsigned c = 0; c < topology.n_channels(); ++c)
+    {
+      if (state.bridged[c])
+        continue;
+      const ChannelGeometry g = channel_geometry(topology, solid, faces, state, c);
+      // A face that solidified away (strongly non-uniform g) has no overlap
+      // to lose: the element's L_c -> 0 rule covers it.
+      if (g.overlap.L_c > 0 || !(g.overlap.L_a > 0 && g.overlap.L_b > 0))
+        continue;
+      std::ostringstream m;
+      m << "grains " << topology.channels[c].grains[0] << " and " << topology.channels[c].grains[1]
+        << " have slid past each other (channel " << c << ", tangential displacement "
+        << std::abs(g.relative_displacement.dot(topology.channels[c].tangent))
+        << " m, face lengths " << g.overlap.L_a << " and " << g.overlap.L_b
+        << " m: the faces no longer overlap): the neighbours have changed";
+      return m.str();
+    }
+    return {};
+  }
+} // namespace hottear::micro
