@@ -101,6 +101,12 @@ namespace hottear::micro
      * that would take a film further below d/2 is shortened to the event.
      */
     double closure_tolerance = 1e-7;
+    /**
+     * Pore nucleation events (cavitating runs): a step that takes a film's
+     * pressure below its p_c by more than this fraction of |p_c| is undone
+     * and shortened to the nucleation.
+     */
+    double nucleation_tolerance = 1e-6;
     /** Largest relative mass or force imbalance of any row accepted after a solve. */
     double balance_tolerance = 1e-10;
     /**
@@ -146,7 +152,12 @@ namespace hottear::micro
     /** Volume average (1/A) sum_g F_g (x) x_g of the external forces on the grains, Pa. */
     Eigen::Matrix2d average_stress = Eigen::Matrix2d::Zero();
     unsigned n_clusters = 0;
+    /** Solid bridges (held repulsive films not counted). */
     unsigned n_bridges  = 0;
+    /** Repulsive films held at d/2 as contacts (rigid, like bridges, but liquid). */
+    unsigned n_held = 0;
+    /** Channels whose faces no longer overlap (slid past their own length). */
+    unsigned n_slid_faces = 0;
     unsigned n_steps    = 0;
     double min_pressure = 0, max_pressure = 0;
     /** Cavitation pressure p_gas - I/h of the widest liquid film (pc_max), Pa. */
@@ -200,8 +211,11 @@ namespace hottear::micro
     double max_closure_error = 0;
     /** Largest fraction of its half-width a liquid film lost in an accepted step. */
     double max_film_loss = 0;
-    /** Smallest h / (d/2) of a held film over the run (1 while none is held). */
-    double min_held_ratio = 1;
+    /**
+     * Channels whose faces slid past each other (no overlap left: the
+     * trigger of a neighbour revision), with the strain, in order.
+     */
+    std::vector<std::pair<unsigned, double>> slid_faces;
     /** Channel and strain of each pore nucleation, in order. */
     std::vector<std::pair<unsigned, double>> pores;
     double wall_seconds = 0;

@@ -123,8 +123,8 @@ namespace hottear::micro
       geometry.overlap.L = c.length;
     // Lever lengths stay on their faces: beyond a slip of the faces' own
     // lengths the centred overlap would make them negative (the tension
-    // test stops there, slid_past()); clamped, each face's two pieces still
-    // sum to its length, so the contours stay closed.
+    // test records it, faces_slid_past()); clamped, each face's two pieces
+    // still sum to its length, so the contours stay closed.
     ChannelOverlap &o = geometry.overlap;
     o.L_ja            = std::clamp(o.L_ja, 0., o.L_a);
     o.L_ia            = o.L_a - o.L_ja;
@@ -901,6 +901,7 @@ namespace hottear::micro
     solution.dissipation     = 0;
     solution.mass_imbalance  = 0;
     solution.force_imbalance = 0;
+    solution.worst_mass_vertex = invalid_index;
     solution.side_reaction   = { { 0, 0, 0, 0 } };
     solution.pore_supply     = 0;
     solution.channel_flux.assign(topo.n_channels(), { 0, 0 });
@@ -965,9 +966,13 @@ namespace hottear::micro
         solution.pore_supply += total[v];
       else if (is_imposed[v] && !sealed_vertex[v])
         solution.vertex_supply[v] = total[v];
-      else if (magnitude[v] > 0)
-        solution.mass_imbalance =
-            std::max(solution.mass_imbalance, std::abs(total[v]) / magnitude[v]);
+      else if (magnitude[v] > 0 && std::abs(total[v]) / magnitude[v] > solution.mass_imbalance)
+      {
+        // Free vertices, and the pinned root of each sealed pocket: its
+        // balance is the pocket's volume rate, which pinning does not enforce.
+        solution.mass_imbalance     = std::abs(total[v]) / magnitude[v];
+        solution.worst_mass_vertex  = v;
+      }
     }
     solution.cluster_reaction.assign(n_clusters, Point::Zero());
     for (unsigned k = 0; k < n_clusters; ++k)
@@ -992,6 +997,7 @@ namespace hottear::micro
     }
     solution.backward_error   = direct_backward_error; // of the direct solve (the refinement's corrections have their own)
     solution.n_sealed_pockets = n_sealed;
+    solution.sealed_root      = sealed_root;
     for (const double p : solution.vertex_pressure)
       if (!std::isfinite(p))
         throw MechanicsError("non-finite pressure after the solve");

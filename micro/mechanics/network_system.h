@@ -184,9 +184,17 @@ namespace hottear::micro
     std::array<double, 4> side_reaction = { { 0, 0, 0, 0 } };
     /** Dissipation U^T S U over all channels, W/m. */
     double dissipation = 0;
-    /** Largest relative imbalance of mass over free vertices and of force over free clusters. */
+    /**
+     * Largest relative imbalance of mass over free vertices and the pinned
+     * roots of sealed pockets (the pocket's volume rate), and of force over
+     * free clusters.
+     */
     double mass_imbalance  = 0;
     double force_imbalance = 0;
+    /** The vertex of mass_imbalance (invalid_index when it is 0). */
+    unsigned worst_mass_vertex = invalid_index;
+    /** Per vertex: the root of its sealed pocket (invalid_index elsewhere). */
+    std::vector<unsigned> sealed_root;
     /** Backward error of the linear solve. */
     double backward_error = 0;
     /**

@@ -92,6 +92,7 @@ namespace hottear::micro
     undercooling       = bridging_undercoolings(
         topology, solidifying ? solidifying->parameters().coalescence : tension.coalescence);
     held.assign(topology.n_channels(), 0);
+    slid.assign(topology.n_channels(), 0);
   }
 
   bool
@@ -172,6 +173,9 @@ namespace hottear::micro
   {
     result.history.push_back(make_record(system, state, solution, t, result.n_steps));
     TensionRecord &r = result.history.back();
+    r.n_held         = static_cast<unsigned>(std::count(held.begin(), held.end(), 1));
+    r.n_bridges -= r.n_held; // held films are rigid contacts in the state, not bridges
+    r.n_slid_faces   = static_cast<unsigned>(result.slid_faces.size());
     r.pore_area      = pore_area(solution);
     last_pore_supply = solution.pore_supply;
     if (solidifying)
@@ -199,13 +203,15 @@ namespace hottear::micro
     const std::vector<double> &h = solution.channel_half_width;
     const double arrived         = closed * (1 + steps.closure_tolerance);
     for (unsigned c = 0; c < topology.n_channels(); ++c)
-      if (is_open(c) && rate[c] < 0)
+      if (is_open(c) && rate[c] != 0)
       {
         double limit = std::numeric_limits<double>::infinity();
-        if (!held[c] && h[c] > arrived)
+        if (rate[c] < 0 && !held[c] && h[c] > arrived)
           limit = (h[c] - closed) / -rate[c];
+        // Closing and opening films alike (an opening pore runs away
+        // exponentially: the bound resolves it until the tear is detected).
         if (steps.control != StepControl::fixed)
-          limit = std::min(limit, steps.closure_fraction * h[c] / -rate[c]);
+          limit = std::min(limit, steps.closure_fraction * h[c] / std::abs(rate[c]));
         dt = std::min(dt, limit);
       }
     return dt;
@@ -241,12 +247,7 @@ namespace hottear::micro
   }
 
   TensionRun::Verdict
-  TensionRun::judge(const Trial &trial,
-                    double &dt,
-                    std::vector<double> &h_lo,
-                    std::vector<double> &h_hi,
-                    double &lo,
-                    double &hi)
+  TensionRun::judge(Trial &trial, double &dt, Bracket &bracket)
   {
     const std::vector<double> &h1 = solution.channel_half_width;
     const unsigned n              = topology.n_channels();
@@ -268,7 +269,7 @@ namespace hottear::micro
       double worst = 0;
       for (unsigned c = 0; c < n; ++c)
         if (is_open(c))
-          worst = std::max(worst, (h1[c] - trial.h[c]) / h1[c]);
+          worst = std::max(worst, std::abs(h1[c] - trial.h[c]) / h1[c]);
       if (worst > steps.closure_fraction * (1 + 1e-12))
       {
         dt *= std::max(0.1, 0.95 * steps.closure_fraction / worst);
@@ -277,42 +278,82 @@ namespace hottear::micro
     }
     // Closure events: films not yet at d/2 that this trial takes below it.
     // The step is shortened until the first of them lands within the
-    // tolerance band (regula falsi between the last trials below and above;
-    // aiming at the band's upper half keeps it from converging one-sided).
+    // tolerance band: F(dt) = min over those films of h - target changes
+    // sign between the bracket's ends, and the Illinois variant of regula
+    // falsi finds its root (superlinearly, where plain regula falsi stalls
+    // on one side of a curved h(dt)).
+    const double F = closure_margin(trial.h);
     const double tol = steps.closure_tolerance, target = closed * (1 + 0.5 * tol);
-    const double upper = closed * (1 + tol), lower = closed * (1 - tol);
-    bool crossed = false, landed = false;
-    for (unsigned c = 0; c < n; ++c)
-      if (is_open(c) && !held[c] && h1[c] > upper)
-      {
-        crossed = crossed || trial.h[c] < lower;
-        landed  = landed || (trial.h[c] >= lower && trial.h[c] <= upper);
-      }
-    if (!crossed && (landed || !std::isfinite(hi)))
+    arrival          = closed * (1 + tol);
+    const bool crossed = F < closed * (1 - tol) - target;
+    const bool landed  = !crossed && F <= closed * (1 + tol) - target;
+    if (!crossed && (landed || !std::isfinite(bracket.hi)))
       return Verdict::accept;
     if (crossed)
     {
-      hi   = dt;
-      h_hi = trial.h;
+      bracket.hi        = dt;
+      bracket.F_hi      = F;
+      bracket.true_F_hi = F;
+      bracket.hi_trial  = trial;
+      if (bracket.last > 0)
+        bracket.F_lo *= 0.5;
+      bracket.last = 1;
     }
     else
     {
-      lo   = dt;
-      h_lo = trial.h;
+      bracket.lo        = dt;
+      bracket.F_lo      = F;
+      bracket.true_F_lo = F;
+      bracket.lo_trial  = trial;
+      if (bracket.last < 0)
+        bracket.F_hi *= 0.5;
+      bracket.last = -1;
     }
-    double next = hi;
-    for (unsigned c = 0; c < n; ++c)
-      if (is_open(c) && !held[c] && h1[c] > upper && h_hi[c] < lower)
-        next = std::min(next, lo + (hi - lo) * (h_lo[c] - target) / (h_lo[c] - h_hi[c]));
-    dt = std::clamp(next, lo + 1e-3 * (hi - lo), hi - 1e-3 * (hi - lo));
+    const double width = bracket.hi - bracket.lo;
+    if (width <= 1e-12 * bracket.hi)
+    {
+      // Of the two ends, the trial nearer the band is taken (the first
+      // trial above the band, at lo = 0, is the step's start: no step).
+      if (!crossed && std::abs(bracket.true_F_hi) < std::abs(F))
+      {
+        std::swap(trial, bracket.hi_trial);
+        dt = bracket.hi;
+      }
+      else if (crossed && bracket.lo > 0 && std::abs(bracket.true_F_lo) < std::abs(F))
+      {
+        std::swap(trial, bracket.lo_trial);
+        dt = bracket.lo;
+      }
+      // The bracket shrank to round-off in t but the margin still jumps
+      // across the band: near locking the solve resolves the half-widths
+      // only to ~1e-15 m (ill-conditioned velocities). Take this trial; the
+      // films within this resolution of d/2 arrive.
+      arrival = std::max(closed * (1 + tol), closure_margin(trial.h) + target);
+      return Verdict::accept;
+    }
+    dt = bracket.lo + width * bracket.F_lo / (bracket.F_lo - bracket.F_hi);
+    dt = std::clamp(dt, bracket.lo + 1e-9 * width, bracket.hi - 1e-9 * width);
     return Verdict::locate;
+  }
+
+  double
+  TensionRun::closure_margin(const std::vector<double> &h) const
+  {
+    const std::vector<double> &h1 = solution.channel_half_width;
+    const double upper            = closed * (1 + steps.closure_tolerance);
+    const double target           = closed * (1 + 0.5 * steps.closure_tolerance);
+    double F                      = std::numeric_limits<double>::infinity();
+    for (unsigned c = 0; c < topology.n_channels(); ++c)
+      if (is_open(c) && !held[c] && h1[c] > upper)
+        F = std::min(F, h[c] - target);
+    return F;
   }
 
   void
   TensionRun::accept(const double dt, Trial &trial)
   {
     const std::vector<double> &h1 = solution.channel_half_width;
-    const double upper            = closed * (1 + steps.closure_tolerance);
+    const double upper            = arrival;
     t += dt;
     ++result.n_steps;
     const double strain = tension.strain_rate * t;
@@ -321,30 +362,25 @@ namespace hottear::micro
       if (!is_open(c))
         continue;
       result.max_film_loss = std::max(result.max_film_loss, (h1[c] - trial.h[c]) / h1[c]);
-      if (held[c] || h1[c] <= upper || trial.h[c] > upper)
+      if (held[c] || h1[c] <= closed * (1 + steps.closure_tolerance) || trial.h[c] > upper)
         continue;
       // Arrived at d/2: the coalescence rule (spec section 2).
       result.max_closure_error =
           std::max(result.max_closure_error, std::abs(trial.h[c] - closed) / closed);
+      // Both kinds stop moving relative to each other (a held film is a
+      // rigid contact, docs/theory.md); only attractive ones are bridges.
+      trial.next.bridged[c] = 1;
       if (undercooling[c] > 0)
       {
         held[c] = 1;
         result.held.emplace_back(c, strain);
       }
       else
-      {
-        trial.next.bridged[c] = 1;
         result.closures.emplace_back(c, strain);
-      }
     }
     state = std::move(trial.next);
     if (solidifying)
       solidify(dt);
-    for (unsigned c = 0; c < topology.n_channels(); ++c)
-      if (held[c] && is_open(c))
-        result.min_held_ratio = std::min(
-            result.min_held_ratio,
-            channel_geometry(topology, system.solid_state(), system.faces(), state, c).h / closed);
   }
 
   void
@@ -364,6 +400,11 @@ namespace hottear::micro
     const std::vector<double> h = half_widths(topology, system.solid_state(), system.faces(), state);
     for (unsigned c = 0; c < topology.n_channels(); ++c)
     {
+      if (held[c] && solidifying->bridged()[c])
+      {
+        held[c] = 0; // its Delta T_b has passed: the contact is a bridge now
+        result.closures.emplace_back(c, strain);
+      }
       if (!is_open(c))
         continue;
       if (solidifying->bridged()[c])
@@ -371,9 +412,12 @@ namespace hottear::micro
         state.bridged[c] = 1;
         result.closures.emplace_back(c, strain);
       }
-      else if (!held[c] && h[c] <= upper)
+      else if (h[c] <= upper)
       {
-        held[c] = 1;
+        // Closed by solidification and deformation together: a repulsive
+        // boundary waiting for its undercooling (attractive ones bridged).
+        state.bridged[c] = 1;
+        held[c]          = 1;
         result.held.emplace_back(c, strain);
       }
     }
@@ -406,6 +450,107 @@ namespace hottear::micro
     }
   }
 
+  double
+  TensionRun::take_step(double dt)
+  {
+    Trial trial;
+    Bracket fresh;
+    fresh.F_lo      = closure_margin(solution.channel_half_width);
+    Bracket bracket = fresh;
+    for (unsigned located = 0;;)
+    {
+      evaluate(dt, trial);
+      const Verdict verdict = judge(trial, dt, bracket);
+      if (verdict == Verdict::accept)
+        break;
+      if (verdict == Verdict::reject)
+      {
+        ++result.n_rejected;
+        bracket = fresh;
+      }
+      else if (++result.n_located, ++located > max_location_trials)
+        throw MechanicsError(at_step(result.n_steps, tension.strain_rate * t) +
+                             "a closure could not be located within the closure tolerance");
+      if (dt < 1e-14 * t_final)
+        throw MechanicsError(at_step(result.n_steps, tension.strain_rate * t) +
+                             "the step length underflowed: films close faster than the step "
+                             "control can follow");
+    }
+    dt_next = steps.control == StepControl::adaptive
+                  ? dt * std::min(2.0, 0.9 / std::sqrt(std::max(trial.error, 1e-4)))
+                  : dt_max;
+    accept(dt, trial);
+    const std::vector<char> slid_now =
+        faces_slid_past(topology, system.solid_state(), system.faces(), state);
+    for (unsigned c = 0; c < topology.n_channels(); ++c)
+      if (slid_now[c] && !slid[c])
+      {
+        slid[c] = 1;
+        result.slid_faces.emplace_back(c, tension.strain_rate * t);
+      }
+    const std::string too_far = slid_too_far(topology,
+                                             system.solid_state(),
+                                             system.faces(),
+                                             state,
+                                             mechanics.material.mean_grain_diameter);
+    if (!too_far.empty())
+      throw RunEnded{ TensionStatus::neighbours_changed,
+                      at_step(result.n_steps, tension.strain_rate * t) + too_far };
+    solve_at(state, solution);
+    last_step = dt;
+    return dt;
+  }
+
+  double
+  TensionRun::worst_deficit(const NetworkSolution &s) const
+  {
+    double worst = -std::numeric_limits<double>::infinity();
+    for (unsigned c = 0; c < topology.n_channels(); ++c)
+      if (!state.bridged[c] && !is_pore(state, c))
+      {
+        const Channel &ch = topology.channels[c];
+        const double p_c  = cavitation_pressure(mechanics, s.channel_half_width[c]);
+        const double p =
+            0.5 * (s.vertex_pressure[ch.vertices[0]] + s.vertex_pressure[ch.vertices[1]]);
+        worst = std::max(worst, (p_c - p) / std::abs(p_c));
+      }
+    return worst;
+  }
+
+  TensionRun::Snapshot
+  TensionRun::snapshot() const
+  {
+    return { state,
+             solution,
+             t,
+             dt_next,
+             result.n_steps,
+             result.closures.size(),
+             result.held.size(),
+             result.slid_faces.size(),
+             result.max_film_loss,
+             result.max_closure_error,
+             held,
+             slid };
+  }
+
+  void
+  TensionRun::restore(const Snapshot &s)
+  {
+    state                    = s.state;
+    solution                 = s.solution;
+    t                        = s.t;
+    dt_next                  = s.dt_next;
+    result.n_steps           = s.n_steps;
+    result.closures.resize(s.n_closures);
+    result.held.resize(s.n_held);
+    result.slid_faces.resize(s.n_slid);
+    result.max_film_loss     = s.max_film_loss;
+    result.max_closure_error = s.max_closure_error;
+    held                     = s.held;
+    slid                     = s.slid;
+  }
+
   TensionResult
   TensionRun::run()
   {
@@ -433,13 +578,14 @@ namespace hottear::micro
       for (unsigned c = 0; c < topology.n_channels(); ++c)
         if (is_open(c) && h0[c] <= closed * (1 + steps.closure_tolerance))
         {
+          state.bridged[c] = 1;
           if (undercooling[c] > 0)
-            held[c] = 1;
-          else
           {
-            state.bridged[c] = 1;
-            result.closures.emplace_back(c, 0.);
+            held[c] = 1;
+            result.held.emplace_back(c, 0.);
           }
+          else
+            result.closures.emplace_back(c, 0.);
         }
       solve_at(state, solution);
       nucleate(solution);
@@ -456,49 +602,37 @@ namespace hottear::micro
     }
     record();
 
-    double dt_next = steps.control == StepControl::adaptive ? 0.1 * dt_max : dt_max;
+    dt_next = steps.control == StepControl::adaptive ? 0.1 * dt_max : dt_max;
     try
     {
       while (t < t_final * (1 - 1e-12))
       {
         if (result.n_steps >= steps.max_steps)
           throw RunEnded{ TensionStatus::step_limit, "the step limit was reached" };
+        // Cavitating runs locate the nucleation of the next pore as well:
+        // a step that takes a film's pressure below its p_c by more than
+        // the tolerance is undone and shortened (the pore would otherwise
+        // start from an overshoot that jumps the grains' velocities).
+        const bool locate_pores = tension.cavitation && !solidifying;
+        const Snapshot before   = locate_pores ? snapshot() : Snapshot();
         double dt = step_bound(std::min(dt_next, t_final - t), closing_rates());
-        Trial trial;
-        std::vector<double> h_lo = solution.channel_half_width, h_hi;
-        double lo = 0, hi = std::numeric_limits<double>::infinity();
-        for (unsigned located = 0;;)
+        const double G_start = locate_pores ? worst_deficit(solution) : 0.;
+        for (unsigned located = 0;; ++located)
         {
-          evaluate(dt, trial);
-          const Verdict verdict = judge(trial, dt, h_lo, h_hi, lo, hi);
-          if (verdict == Verdict::accept)
+          const double taken = take_step(dt);
+          if (!locate_pores)
             break;
-          if (verdict == Verdict::reject)
-          {
-            ++result.n_rejected;
-            lo = 0, hi = std::numeric_limits<double>::infinity();
-            h_lo = solution.channel_half_width;
-          }
-          else if (++result.n_located, ++located > max_location_trials)
-            throw MechanicsError(at_step(result.n_steps, tension.strain_rate * t) +
-                                 "a closure could not be located within the closure tolerance");
-          if (dt < 1e-14 * t_final)
-            throw MechanicsError(at_step(result.n_steps, tension.strain_rate * t) +
-                                 "the step length underflowed: films close faster than the step "
-                                 "control can follow");
+          const double G = worst_deficit(solution);
+          if (G <= steps.nucleation_tolerance || located >= max_location_trials)
+            break;
+          restore(before);
+          ++result.n_located;
+          // Linear in the deficit from the step's start (<= 0) to here.
+          dt = taken * std::clamp((0 - G_start) / (G - G_start), 1e-6, 1 - 1e-6);
         }
-        dt_next = steps.control == StepControl::adaptive
-                      ? dt * std::min(2.0, 0.9 / std::sqrt(std::max(trial.error, 1e-4)))
-                      : dt_max;
-        accept(dt, trial);
-        const std::string slid = slid_past(topology, system.solid_state(), system.faces(), state);
-        if (!slid.empty())
-          throw RunEnded{ TensionStatus::neighbours_changed,
-                          at_step(result.n_steps, tension.strain_rate * t) + slid };
-        solve_at(state, solution);
         const double end_pore_supply = solution.pore_supply; // before this step's nucleations
         nucleate(solution);
-        pore_supplied += 0.5 * dt * (last_pore_supply + end_pore_supply);
+        pore_supplied += 0.5 * last_step * (last_pore_supply + end_pore_supply);
         record();
         check_load_path();
       }

@@ -3,6 +3,7 @@
 #include <micro/mechanics/load_cases.h>
 
 #include <functional>
+#include <limits>
 #include <vector>
 
 namespace hottear::micro
@@ -74,14 +75,28 @@ namespace hottear::micro
     step_bound(double dt, const std::vector<double> &rate) const;
     void
     evaluate(double dt, Trial &trial);
-    /** Judges a trial; on reject or locate, sets @p dt to the next trial's length. */
+    /** A closure event's bracket: step lengths and closure margins (Illinois). */
+    struct Bracket
+    {
+      double lo = 0, hi = std::numeric_limits<double>::infinity(), F_lo = 0, F_hi = 0;
+      /** F at both ends before any Illinois halving, and the trials there. */
+      double true_F_lo = 0, true_F_hi = 0;
+      Trial lo_trial, hi_trial;
+      /** Which end the last trial replaced (-1 lo, +1 hi, 0 none). */
+      int last = 0;
+    };
+    /**
+     * Judges a trial; on reject or locate, sets @p dt to the next trial's
+     * length; on accept, @p trial and @p dt are the step to take.
+     */
     Verdict
-    judge(const Trial &trial,
-          double &dt,
-          std::vector<double> &h_lo,
-          std::vector<double> &h_hi,
-          double &lo,
-          double &hi);
+    judge(Trial &trial, double &dt, Bracket &bracket);
+    /**
+     * min (h - d/2 (1 + tol/2)) over the films not yet at d/2 at the
+     * step's start (+infinity without any), m.
+     */
+    double
+    closure_margin(const std::vector<double> &h) const;
     /** Bridges or holds the films that arrived at d/2, commits the state. */
     void
     accept(double dt, Trial &trial);
@@ -92,6 +107,31 @@ namespace hottear::micro
     check_load_path();
     bool
     is_open(unsigned c) const;
+    /**
+     * One step from dt on: trials until one is accepted, the coalescence
+     * rule, the sliding checks, the solve of the new state; returns the
+     * step length taken, s.
+     */
+    double
+    take_step(double dt);
+    /** Largest (p_c - p) / |p_c| over the liquid films of @p s (< 0: none cavitates). */
+    double
+    worst_deficit(const NetworkSolution &s) const;
+    /** What take_step() changes, to undo a step that overshot a nucleation. */
+    struct Snapshot
+    {
+      NetworkState state;
+      NetworkSolution solution;
+      double t = 0, dt_next = 0;
+      unsigned n_steps = 0;
+      std::size_t n_closures = 0, n_held = 0, n_slid = 0;
+      double max_film_loss = 0, max_closure_error = 0;
+      std::vector<char> held, slid;
+    };
+    Snapshot
+    snapshot() const;
+    void
+    restore(const Snapshot &s);
 
     const Topology &topology;
     const MechanicsParameters &mechanics;
@@ -110,9 +150,15 @@ namespace hottear::micro
     std::vector<double> shrinkage;
     /** Per channel: Delta T_b of its boundary (0: attractive), K. */
     std::vector<double> undercooling;
-    /** Per channel: a repulsive film held at d/2. */
+    /** Per channel: a repulsive film held at d/2 (a rigid contact: bridged in the state). */
     std::vector<char> held;
+    /** Per channel: its faces slid past each other (recorded in result.slid_faces). */
+    std::vector<char> slid;
     double t = 0, t_final, dt_max, closed, v_pull;
+    /** Step control's next trial length, and the length of the last step taken, s. */
+    double dt_next = 0, last_step = 0;
+    /** Films at most this wide at the accepted trial's end arrive at d/2 (judge()), m. */
+    double arrival = 0;
     double pore_supplied = 0, last_pore_supply = 0;
   };
 } // namespace hottear::micro

@@ -48,15 +48,28 @@ namespace hottear::micro
   balance_failure(const NetworkSolution &solution, double tolerance);
 
   /**
-   * Empty while every liquid channel's faces still overlap; otherwise the
-   * neighbour-change message naming the first channel whose faces slid
-   * past each other (overlap L_c = 0: the tangential displacement reached
-   * the faces' own lengths, where the centred lever lengths would turn
-   * negative).
+   * Per channel, whether its faces no longer overlap in @p state (L_c = 0:
+   * the tangential displacement reached the faces' own lengths; bridges
+   * and faces that solidified away excluded). Such a channel's element
+   * takes the L_c -> 0 rule with its lever lengths clamped to the faces:
+   * the trigger of a neighbour revision.
+   */
+  std::vector<char>
+  faces_slid_past(const Topology &topology,
+                  const SolidState &solid,
+                  const SolidFaces &faces,
+                  const NetworkState &state);
+
+  /**
+   * Empty while every slip stays within max(face length, @p mean_grain_diameter / 4);
+   * otherwise the message naming the first pair beyond: new neighbours
+   * would meet without a channel between them, and the run must stop
+   * (until the channel list is revised).
    */
   std::string
-  slid_past(const Topology &topology,
-            const SolidState &solid,
-            const SolidFaces &faces,
-            const NetworkState &state);
+  slid_too_far(const Topology &topology,
+               const SolidState &solid,
+               const SolidFaces &faces,
+               const NetworkState &state,
+               double mean_grain_diameter);
 } // namespace hottear::micro

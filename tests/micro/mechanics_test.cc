@@ -532,8 +532,12 @@ TEST(Mechanics, NeighbourChangeStopsTheLoadPath)
   const TensionResult r =
       run_tension_test(topology, solid, MechanicsParameters(), t, steps, reference_state(topology));
   ASSERT_TRUE(r.ended_early);
-  EXPECT_NE(r.end_reason.find("have slid past each other at strain"), std::string::npos)
+  EXPECT_NE(r.end_reason.find("have slid past each other (channel"), std::string::npos)
       << r.end_reason;
+  EXPECT_EQ(r.status, TensionStatus::neighbours_changed);
+  // Faces slid past their own length before (flagged, the revision trigger).
+  EXPECT_FALSE(r.slid_faces.empty());
+  EXPECT_LT(r.slid_faces.front().second, r.history.back().strain);
   EXPECT_NE(r.end_reason.find("the neighbours have changed"), std::string::npos) << r.end_reason;
   ASSERT_GT(r.history.size(), 2u);
   EXPECT_LT(r.history.back().strain, t.final_strain);
@@ -656,9 +660,15 @@ TEST(Mechanics, PoresNucleateWhereThePressureReachesTheCavitationPressure)
     last_pores = r.n_pores;
     last_area  = r.pore_area;
   }
-  // Before the first pore both runs are the same run.
-  for (std::size_t k = 0; k < with.history.size() && with.history[k].strain < first_pore; ++k)
+  // Before the first pore both runs are the same run, until the cavitating
+  // one shortens a step to locate the nucleation.
+  std::size_t k = 0;
+  for (; k < with.history.size() && with.history[k].strain < first_pore &&
+         with.history[k].strain == without.history[k].strain;
+       ++k)
     EXPECT_EQ(with.history[k].stress_xx, without.history[k].stress_xx) << "strain " << with.history[k].strain;
+  ASSERT_GT(k, 10u);
+  EXPECT_GE(first_pore, with.history[k - 1].strain);
   // The run without cavitation goes below p_c: that is where the pores came from.
   double lowest_margin = 0;
   for (const TensionRecord &r : without.history)

@@ -11,9 +11,11 @@
 
 #include "lattices.h"
 
+#include <algorithm>
 #include <cmath>
 
 using namespace hottear::micro;
+using hottear::micro::testing::hexagonal_lattice;
 using hottear::micro::testing::random_box_rve;
 using hottear::micro::testing::square_lattice;
 
@@ -107,8 +109,9 @@ TEST(TensionStepping, ClosureBoundAndClosureEventsHoldOnTheCorrectedHalfWidths)
 }
 
 // Item 4, under load: a film pressed to d/2 bridges when its boundary is
-// attractive; a repulsive one stays a film at d/2, held by its lubrication
-// resistance, when the temperature does not fall (frozen structure).
+// attractive; a repulsive one stays a film at d/2 (a rigid contact, not a
+// bridge) when the temperature does not fall (frozen structure). Before,
+// both bridged.
 TEST(TensionStepping, RepulsiveFilmPressedToHalfTheDistanceStaysAFilm)
 {
   MechanicsParameters mechanics;
@@ -132,12 +135,21 @@ TEST(TensionStepping, RepulsiveFilmPressedToHalfTheDistanceStaysAFilm)
     ASSERT_FALSE(r.held.empty()) << "a repulsive film reached d/2";
     for (const auto &[c, strain] : r.held)
     {
-      EXPECT_FALSE(r.final_state.bridged[c]) << "channel " << c;
+      for (const auto &closure : r.closures)
+        EXPECT_NE(closure.first, c) << "a held film is no bridge";
       EXPECT_GT(bridging_undercoolings(topology, t.coalescence)[c], 0);
       const double h = channel_geometry(topology, solid, solid_faces(topology, solid), r.final_state, c).h;
-      EXPECT_GT(h, 0.99 * closed) << "held at d/2 by its lubrication resistance";
+      EXPECT_NEAR(h, closed, 1e-6 * closed) << "held at d/2 (a rigid contact)";
     }
-    EXPECT_GT(r.min_held_ratio, 0.99);
+    // The last record counts the films held by its strain.
+    std::size_t held_by_then = 0;
+    for (const auto &entry : r.held)
+      held_by_then += entry.second <= r.history.back().strain;
+    EXPECT_EQ(r.history.back().n_held, held_by_then);
+    std::size_t bridged_by_then = 0;
+    for (const auto &entry : r.closures)
+      bridged_by_then += entry.second <= r.history.back().strain;
+    EXPECT_EQ(r.history.back().n_bridges, bridged_by_then);
     for (const auto &[c, strain] : r.closures)
       EXPECT_EQ(bridging_undercoolings(topology, t.coalescence)[c], 0) << "only attractive films bridge";
   }
@@ -169,20 +181,28 @@ TEST(TensionStepping, BalancesHoldNearLockingOrTheRunStops)
       << status_name(r.status) << ": " << r.end_reason;
 }
 
-// Item 8: lever lengths stay on their faces beyond any slip, and the
-// sliding limit is the faces' own length (their overlap vanishing).
-TEST(TensionStepping, LeverLengthsAreClampedAndTheSlidingLimitIsTheFaceLength)
+// Item 8: lever lengths stay on their faces beyond any slip, and a face is
+// flagged as slid past (the neighbour-revision trigger) exactly when the
+// slip reaches the faces' own length (their overlap vanishing).
+TEST(TensionStepping, LeverLengthsAreClampedAndFacesSlidPastTheirOwnLengthAreFlagged)
 {
-  const Topology topology = random_box_rve(50, 3);
+  const Topology topology = tessellate(hexagonal_lattice(6, 6, 100e-6, false), BoundaryKind::box);
   const SolidState solid  = uniform_solid_state(topology, 0.9);
   const SolidFaces faces  = solid_faces(topology, solid);
-  unsigned c              = 0;
-  while (topology.channels[c].grains[0] == topology.channels[c].grains[1])
-    ++c;
+  // An interior channel (both grains away from the sides).
+  unsigned c = 0;
+  for (; c < topology.n_channels(); ++c)
+  {
+    const Point x = 0.5 * (topology.grains[topology.channels[c].grains[0]].nucleus +
+                           topology.grains[topology.channels[c].grains[1]].nucleus);
+    if (x.x() > 250e-6 && x.x() < 350e-6 && x.y() > 200e-6 && x.y() < 320e-6)
+      break;
+  }
+  ASSERT_LT(c, topology.n_channels());
   const Channel &ch  = topology.channels[c];
   NetworkState state = reference_state(topology);
   const double L     = channel_geometry(topology, solid, faces, state, c).overlap.L;
-  for (const double slip : { 0.3, 0.99, 1.01, 2.5 })
+  for (const double slip : { 0.3, 0.99, 1.01, 1.5 })
   {
     state.displacement[ch.grains[1]] = slip * L * ch.tangent;
     const ChannelOverlap o           = channel_geometry(topology, solid, faces, state, c).overlap;
@@ -198,7 +218,34 @@ TEST(TensionStepping, LeverLengthsAreClampedAndTheSlidingLimitIsTheFaceLength)
     }
     EXPECT_NEAR(o.L_ia + o.L_ja, o.L_a, 1e-15);
     EXPECT_NEAR(o.L_ib + o.L_jb, o.L_b, 1e-15);
-    const std::string message = slid_past(topology, solid, faces, state);
-    EXPECT_EQ(message.empty(), o.L_c > 0) << "slip " << slip << ": " << message;
+    // This channel and the parallel one on the far side of grain b slide
+    // past (the other four faces of the hexagon slide by half as much).
+    const std::vector<char> slid = faces_slid_past(topology, solid, faces, state);
+    EXPECT_EQ(slid[c] != 0, slip >= 1) << "slip " << slip;
+    EXPECT_EQ(std::count(slid.begin(), slid.end(), 1), slip >= 1 ? 2 : 0) << "slip " << slip;
   }
+}
+
+// Item 9: a tear (grains far faster than the pull) ends the run with the
+// status, its strain and the record of that moment; here the threshold is
+// set below the pull velocity itself, so the first solve after the first
+// step already counts as torn.
+TEST(TensionStepping, TearEndsTheRunWithItsStrainAndKeepsThatRecord)
+{
+  const Topology topology = random_box_rve(60, 3);
+  const SolidState solid  = uniform_solid_state(topology, 0.92);
+  StepParameters steps;
+  steps.tear_velocity_ratio = 0.5;
+  unsigned observed         = 0;
+  TensionParameters t       = no_feeding(0.01);
+  t.observer                = [&](const TensionStep &) { ++observed; };
+  const TensionResult r =
+      run_tension_test(topology, solid, MechanicsParameters(), t, steps, reference_state(topology));
+  EXPECT_EQ(r.status, TensionStatus::torn);
+  EXPECT_TRUE(r.ended_early);
+  EXPECT_EQ(r.history.size(), 2u);
+  EXPECT_EQ(observed, 2u) << "the torn moment is observed (its pictures are kept)";
+  EXPECT_DOUBLE_EQ(r.torn_strain, r.history.back().strain);
+  EXPECT_EQ(r.end_reason.rfind("the RVE has torn at strain ", 0), 0u) << r.end_reason;
+  EXPECT_STREQ(status_name(r.status), "torn");
 }
