@@ -170,7 +170,8 @@ end
       out << "time_s,strain,stress_xx_Pa,stress_yy_Pa,stress_xy_Pa,n_clusters,n_steps,n_bridges,"
              "avg_stress_xx_Pa,avg_stress_yy_Pa,avg_stress_xy_Pa,p_min_Pa,max_pressure_Pa,"
              "pc_max_Pa,n_cavitating,n_pores,pore_area_m2,dissipation_W_per_m,liquid_area_m2,"
-             "feeding_rate_m2_per_s,backward_error,mass_imbalance,force_imbalance,solid_fraction"
+             "feeding_rate_m2_per_s,backward_error,mass_imbalance,force_imbalance,solid_fraction,n_held,"
+             "n_slid_faces"
           << (solidifying ? ",temperature_K" : "") << "\n";
       for (const micro::TensionRecord &r : result.history)
       {
@@ -180,7 +181,8 @@ end
             << r.min_pressure << ',' << r.max_pressure << ',' << r.widest_cavitation_pressure << ','
             << r.n_cavitating << ',' << r.n_pores << ',' << r.pore_area << ',' << r.dissipation << ','
             << r.liquid_area << ',' << r.feeding_rate << ','
-            << r.backward_error << ',' << r.mass_imbalance << ',' << r.force_imbalance << ',' << r.solid_fraction;
+            << r.backward_error << ',' << r.mass_imbalance << ',' << r.force_imbalance << ',' << r.solid_fraction
+            << ',' << r.n_held << ',' << r.n_slid_faces;
         if (solidifying)
           out << ',' << r.temperature;
         out << '\n';
@@ -220,7 +222,7 @@ end
         std::cout << "    the load path ended early (" << micro::status_name(result.status) << ") at strain "
                   << final_strain << ": " << result.end_reason << "\n";
       std::cout << "    " << result.n_steps << " steps (" << result.n_rejected << " rejected, " << result.n_located
-                << " shortened to closures), " << result.n_solves << " solves, final strain " << final_strain
+                << " shortened to closures or nucleations), " << result.n_solves << " solves, final strain " << final_strain
                 << ", stress_xx " << final_stress << " Pa, " << result.closures.size() << " bridges formed, "
                 << result.held.size() << " repulsive films held at d/2";
       if (t.cavitation)

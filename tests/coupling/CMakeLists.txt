@@ -238,12 +238,14 @@ if(HOTTEAR_MPIEXEC)
 endif()
 
 # The cavitation scene with saved steps: the screen line counts the pores,
-# pores.csv lists them, the last saved step is drawn.
+# pores.csv lists them, the last saved step is drawn. (Before the nucleation
+# was located: 12 pores within 1e-5 strain of the first at 0.0165, a runaway
+# of the step's overshoot, then a neighbour change at step 65.)
 add_test(NAME coupling.run.cavitation_steps
   COMMAND ${CMAKE_COMMAND} -DHOTTEAR=$<TARGET_FILE:hottear>
           "-DARGS=rve;${PROJECT_SOURCE_DIR}/examples/rve_cavitation.prm;--set;Output/Save every=30;--set;Output/Step pictures=svg"
-          "-DEXPECT=12 pores \\(first at strain 0.0165.*saved 4 steps"
-          "-DFILES=pores.csv;history.csv;steps/step_000065.svg;summary.json"
+          "-DEXPECT=26 pores \\(first at strain 0.01642.*saved 8 steps"
+          "-DFILES=pores.csv;history.csv;steps/step_000204.svg;summary.json"
           "-DHEADER=channel,grain_a,grain_b,strain,pore_pressure_Pa"
           -DOUTDIR=${RUNS}/cavitation_steps -P ${CMAKE_CURRENT_SOURCE_DIR}/check_cast.cmake)
 set_tests_properties(coupling.run.cavitation_steps PROPERTIES LABELS coupling)
@@ -321,6 +323,13 @@ gtest_discover_tests(coupling_sweep_statistics_test
   PROPERTIES LABELS "coupling"
   DISCOVERY_TIMEOUT 60
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+# Issue 12 item 5: solidifying during the load, the stock 0.975 example runs
+# to its end (it locks at 1.45 % strain) instead of stopping at step 12 with
+# "vertex 286 has no liquid conductance" (the boundary films and liquid
+# vertices now follow the solid).
+hottear_expect_sweep(solidify_during_load "" "case_000"
+  "n_cases=1;groups/0/quantities/stress_xx_Pa_at_0.01/n=1"
+  rve ${PROJECT_SOURCE_DIR}/examples/rve_tension_975.prm --set "Solidification/Solidify during load=true" --set "Sweep/Seeds=1")
 # With cavitation the cases' strain_first_pore gets its mean and CI over seeds.
 hottear_expect_sweep(cavitation_first_pore "" "case_000;case_001"
   "n_cases=2;groups/0/n_seeds=2;groups/0/quantities/strain_first_pore/n=2;groups/0/quantities/strain_first_pore/mean=0.005..0.04;groups/0/quantities/strain_first_pore/ci95_half_width=0..0.1"

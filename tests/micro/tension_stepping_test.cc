@@ -4,6 +4,7 @@
 
 #include <micro/mechanics/load_cases.h>
 #include <micro/mechanics/tension_stepping.h>
+#include <micro/solidification/rve_solidification.h>
 #include <micro/microstructure/nuclei.h>
 #include <micro/tessellation/tessellation.h>
 
@@ -152,6 +153,53 @@ TEST(TensionStepping, RepulsiveFilmPressedToHalfTheDistanceStaysAFilm)
     EXPECT_EQ(r.history.back().n_bridges, bridged_by_then);
     for (const auto &[c, strain] : r.closures)
       EXPECT_EQ(bridging_undercoolings(topology, t.coalescence)[c], 0) << "only attractive films bridge";
+  }
+}
+
+// Item 4, under cooling: solidifying during the load, a film that reached
+// d/2 (by deformation, solidification or both) bridges only once the
+// temperature has fallen its Delta T_b below the temperature at which it
+// got there; attractive ones bridge at once. Before, every film bridged
+// at d/2 (a repulsive one with -0.10 K of the 0.727 K it needs).
+TEST(TensionStepping, UnderCoolingRepulsiveFilmsBridgeOnlyAfterTheirUndercooling)
+{
+  const Topology topology = random_box_rve(100, 3);
+  RveSolidification rve(topology, RveSolidificationParameters());
+  CoolingParameters cooling;
+  cooling.target_solid_fraction = 0.92;
+  cool_to_solid_fraction(rve, cooling);
+  NetworkState initial = reference_state(topology);
+  initial.bridged      = rve.bridged();
+  const double T0      = rve.temperature();
+  TensionParameters t  = no_feeding(0.03);
+  const double rate    = -1.0;
+  const TensionResult r = run_tension_test(
+      topology, rve.solid_state(), MechanicsParameters(), t, StepParameters(), initial, {}, &rve, rate);
+  const std::vector<double> undercooling =
+      bridging_undercoolings(topology, rve.parameters().coalescence);
+  unsigned repulsive_bridges = 0;
+  for (const auto &[c, strain] : r.closures)
+  {
+    const double T = T0 + rate * strain / t.strain_rate;
+    ASSERT_FALSE(std::isnan(rve.closure_temperature()[c])) << "channel " << c;
+    EXPECT_LE(T, rve.closure_temperature()[c] - undercooling[c] + 1e-9) << "channel " << c;
+    repulsive_bridges += undercooling[c] > 0;
+  }
+  unsigned waiting = 0;
+  for (const auto &[c, strain] : r.held)
+    if (std::none_of(r.closures.begin(), r.closures.end(), [c = c](const auto &e) { return e.first == c; }))
+    {
+      ++waiting;
+      EXPECT_GT(rve.temperature(), rve.closure_temperature()[c] - undercooling[c]) << "channel " << c;
+    }
+  EXPECT_GT(r.closures.size(), 0u);
+  EXPECT_GT(r.held.size(), 0u);
+  ::testing::Test::RecordProperty("repulsive_bridges", repulsive_bridges);
+  ::testing::Test::RecordProperty("waiting", waiting);
+  for (const TensionRecord &record : r.history)
+  {
+    EXPECT_LT(record.mass_imbalance, 1e-10) << "strain " << record.strain;
+    EXPECT_LT(record.force_imbalance, 1e-10) << "strain " << record.strain;
   }
 }
 
