@@ -17,3 +17,11 @@ hottear_add_gtest(micro_tests micro
 target_link_libraries(micro_tests PRIVATE hottear_micro)
 target_compile_definitions(micro_tests PRIVATE
   HOTTEAR_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+
+# Convergence studies of the tension stepping (tens of seconds): "micro;slow".
+add_executable(micro_slow_tests tension_convergence_test.cc)
+target_link_libraries(micro_slow_tests PRIVATE hottear_micro GTest::gtest_main)
+gtest_discover_tests(micro_slow_tests
+  PROPERTIES LABELS "micro;slow"
+  DISCOVERY_TIMEOUT 60
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
