@@ -18,19 +18,25 @@ if(HOTTEAR_WITH_DEALII AND HOTTEAR_BUILD_TESTS)
   hottear_example(rve_hexagonal
     "n_grains=137;boundary=box;euler_characteristic=2;solid_fraction=0.95=1e-12;K_xx_m2=1.387960653605635e-14=1e-8;K_yy_m2=1.387960653605635e-14=1e-8;K_xx_from_boundary_flux_m2=1.387960653605635e-14=1e-8"
     permeability.csv)
-  # The reference tension test reaches 4 % strain; stress from this code's first run (regression, 1e-6).
-  # Without feeding it locks at 3.4864 % (converged value 3.4860 %, docs/benchmarks.md).
+  # The reference tension test reaches 4 % strain; stress regression (1e-6).
+  # Issue 12: 0.526619 -> 0.541449 Pa, all of it from the lever lengths now
+  # clamped on the 20 faces that slid past their own length (without the
+  # clamp: 0.5266); 92 -> 99 steps (the closure bound on the corrected rates).
   hottear_example(rve_tension_200
-    "n_grains=200;load_case=tension;final_strain=0.04=1e-12;ended_early=OFF;n_steps=92;final_stress_xx_Pa=0.526618975028302=1e-6"
+    "n_grains=200;load_case=tension;final_strain=0.04=1e-12;ended_early=OFF;end_status=completed;n_steps=99;final_stress_xx_Pa=0.54144862493304=1e-6"
     history.csv closures.csv)
+  # Without feeding it stops at 3.48573 %, just before locking (old: locked
+  # at 3.4864 %), where a nearly sealed pocket's volume rate breaks the mass
+  # balance (docs/theory.md section 7).
   hottear_example(rve_tension_no_feeding
-    "load_case=tension;ended_early=ON;final_strain=0.0348644=1e-4"
+    "load_case=tension;ended_early=ON;end_status=unbalanced;final_strain=0.0348573=1e-4"
     history.csv closures.csv)
-  # The cavitation scene: the first pore at 1.656 % strain (this code's first
-  # run, regression 1e-3); the RVE then tears open until grains slide past
-  # each other (the channel list no longer holds), which ends the load path.
+  # The cavitation scene: the first pore, located, at 1.6423 % strain
+  # (converged to 4e-6, docs/theory.md; before 1.656 %, an overshoot), p_c
+  # of the widest film reaching P_0 there; the pores then follow gradually
+  # until grains slide past each other at 3.69 %.
   hottear_example(rve_cavitation
-    "load_case=tension;ended_early=ON;strain_first_pore=0.01655997=1e-3;pc_max_Pa=-111326=1e-2"
+    "load_case=tension;ended_early=ON;end_status=neighbours changed;strain_first_pore=0.0164229=1e-3;pc_max_Pa=-120000=1e-3"
     history.csv closures.csv pores.csv cavitation_pressure.svg)
 endif()
 

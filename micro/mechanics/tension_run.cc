@@ -174,7 +174,8 @@ namespace hottear::micro
     result.history.push_back(make_record(system, state, solution, t, result.n_steps));
     TensionRecord &r = result.history.back();
     r.n_held         = static_cast<unsigned>(std::count(held.begin(), held.end(), 1));
-    r.n_bridges -= r.n_held; // held films are rigid contacts in the state, not bridges
+    for (unsigned c = 0; c < topology.n_channels(); ++c)
+      r.n_bridges -= held[c] && state.bridged[c]; // rigid contacts are no bridges
     r.n_slid_faces   = static_cast<unsigned>(result.slid_faces.size());
     r.pore_area      = pore_area(solution);
     last_pore_supply = solution.pore_supply;
@@ -276,6 +277,15 @@ namespace hottear::micro
         return Verdict::reject;
       }
     }
+    // A held film (liquid at d/2) that this trial presses below the band
+    // is a contact from the step's start on.
+    pressed.clear();
+    for (unsigned c = 0; c < n; ++c)
+      if (is_open(c) && held[c] && trial.h[c] < closed * (1 - steps.closure_tolerance) &&
+          trial.h[c] < h1[c])
+        pressed.push_back(c);
+    if (!pressed.empty())
+      return Verdict::press;
     // Closure events: films not yet at d/2 that this trial takes below it.
     // The step is shortened until the first of them lands within the
     // tolerance band: F(dt) = min over those films of h - target changes
@@ -362,13 +372,22 @@ namespace hottear::micro
       if (!is_open(c))
         continue;
       result.max_film_loss = std::max(result.max_film_loss, (h1[c] - trial.h[c]) / h1[c]);
-      if (held[c] || h1[c] <= closed * (1 + steps.closure_tolerance) || trial.h[c] > upper)
+      if (held[c])
+      {
+        // A held film (liquid while nothing presses it) that the grains
+        // press at d/2 becomes a rigid contact: it cannot thin further.
+        if (trial.h[c] <= h1[c] && trial.h[c] <= upper)
+          trial.next.bridged[c] = 1;
+        continue;
+      }
+      if (h1[c] <= closed * (1 + steps.closure_tolerance) || trial.h[c] > upper)
         continue;
       // Arrived at d/2: the coalescence rule (spec section 2).
       result.max_closure_error =
           std::max(result.max_closure_error, std::abs(trial.h[c] - closed) / closed);
-      // Both kinds stop moving relative to each other (a held film is a
-      // rigid contact, docs/theory.md); only attractive ones are bridges.
+      // Pressed to d/2, both kinds stop moving relative to each other (a
+      // held film is a rigid contact while pressed, docs/theory.md); only
+      // attractive ones are bridges.
       trial.next.bridged[c] = 1;
       if (undercooling[c] > 0)
       {
@@ -402,10 +421,12 @@ namespace hottear::micro
     {
       if (held[c] && solidifying->bridged()[c])
       {
-        held[c] = 0; // its Delta T_b has passed: the contact is a bridge now
+        held[c]          = 0; // its Delta T_b has passed: a bridge now
+        state.bridged[c] = 1;
         result.closures.emplace_back(c, strain);
+        continue;
       }
-      if (!is_open(c))
+      if (!is_open(c) || held[c])
         continue;
       if (solidifying->bridged()[c])
       {
@@ -414,10 +435,9 @@ namespace hottear::micro
       }
       else if (h[c] <= upper)
       {
-        // Closed by solidification and deformation together: a repulsive
-        // boundary waiting for its undercooling (attractive ones bridged).
-        state.bridged[c] = 1;
-        held[c]          = 1;
+        // Closed by solidification (and deformation): a repulsive boundary
+        // waiting for its undercooling, a liquid film until pressed.
+        held[c] = 1;
         result.held.emplace_back(c, strain);
       }
     }
@@ -463,6 +483,17 @@ namespace hottear::micro
       const Verdict verdict = judge(trial, dt, bracket);
       if (verdict == Verdict::accept)
         break;
+      if (verdict == Verdict::press)
+      {
+        for (const unsigned c : pressed)
+          state.bridged[c] = 1;
+        solve_at(state, solution);
+        fresh.F_lo = closure_margin(solution.channel_half_width);
+        bracket    = fresh;
+        dt         = step_bound(dt, closing_rates());
+        ++result.n_located;
+        continue;
+      }
       if (verdict == Verdict::reject)
       {
         ++result.n_rejected;
@@ -578,14 +609,18 @@ namespace hottear::micro
       for (unsigned c = 0; c < topology.n_channels(); ++c)
         if (is_open(c) && h0[c] <= closed * (1 + steps.closure_tolerance))
         {
-          state.bridged[c] = 1;
+          // Held there by the solidification: repulsive films stay liquid
+          // until the grains press them (then rigid contacts, accept()).
           if (undercooling[c] > 0)
           {
             held[c] = 1;
             result.held.emplace_back(c, 0.);
           }
           else
+          {
+            state.bridged[c] = 1;
             result.closures.emplace_back(c, 0.);
+          }
         }
       solve_at(state, solution);
       nucleate(solution);

@@ -56,7 +56,9 @@ namespace hottear::micro
     {
       accept,
       reject,
-      locate
+      locate,
+      /** Held films were pressed: they become contacts, the step restarts. */
+      press
     };
 
     void
@@ -152,6 +154,8 @@ namespace hottear::micro
     std::vector<double> undercooling;
     /** Per channel: a repulsive film held at d/2 (a rigid contact: bridged in the state). */
     std::vector<char> held;
+    /** Held films the last judged trial pressed below d/2. */
+    std::vector<unsigned> pressed;
     /** Per channel: its faces slid past each other (recorded in result.slid_faces). */
     std::vector<char> slid;
     double t = 0, t_final, dt_max, closed, v_pull;

@@ -146,7 +146,7 @@ set_tests_properties(coupling.run.print_parameters PROPERTIES LABELS coupling
 
 # Mechanics through the driver: a small tension run and its bad inputs.
 hottear_expect_summary(small_tension "summary.json;history.csv;closures.csv;stress_strain.svg;cavitation_pressure.svg;parameters_used.prm"
-  "load_case=tension;final_strain=0.01=1e-12;ended_early=OFF;n_rejected_steps=0;n_saved_steps=0"
+  "load_case=tension;final_strain=0.01=1e-12;ended_early=OFF;end_status=completed;n_rejected_steps=2;n_saved_steps=0"
   rve ${SCENES}/small.prm --set "Load/Case=tension" --set "Load/Final strain=0.01")
 # Step pictures: the first, every 5th and the last step of 14 (0, 5, 10, 14),
 # each an SVG, a PNG (when rsvg-convert is there) and two VTU files in steps.pvd.
