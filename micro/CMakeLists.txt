@@ -21,6 +21,7 @@ add_library(hottear_micro
   output/step_pictures.cc
   output/step_vtu.cc
   channel/channel_element.cc
+  channel/boundary_film.cc
   solver/sparse_solver.cc
   solver/mumps_factorization.cc
   solver/klu_factorization.cc

@@ -168,15 +168,15 @@ end
       auto &out = history.stream();
       out.precision(10);
       out << "time_s,strain,stress_xx_Pa,stress_yy_Pa,stress_xy_Pa,n_clusters,n_steps,n_bridges,"
-             "avg_stress_xx_Pa,avg_stress_yy_Pa,avg_stress_xy_Pa,p_min_Pa,max_pressure_Pa,"
+             "effective_stress_xx_Pa,effective_stress_yy_Pa,effective_stress_xy_Pa,p_min_Pa,max_pressure_Pa,"
              "pc_max_Pa,n_cavitating,n_pores,pore_area_m2,dissipation_W_per_m,liquid_area_m2,"
              "feeding_rate_m2_per_s,backward_error,mass_imbalance,force_imbalance,solid_fraction"
           << (solidifying ? ",temperature_K" : "") << "\n";
       for (const micro::TensionRecord &r : result.history)
       {
         out << r.time << ',' << r.strain << ',' << r.stress_xx << ',' << r.stress_yy << ',' << r.stress_xy << ','
-            << r.n_clusters << ',' << r.n_steps << ',' << r.n_bridges << ',' << r.average_stress(0, 0) << ','
-            << r.average_stress(1, 1) << ',' << 0.5 * (r.average_stress(0, 1) + r.average_stress(1, 0)) << ','
+            << r.n_clusters << ',' << r.n_steps << ',' << r.n_bridges << ',' << r.effective_stress_xx << ','
+            << r.effective_stress_yy << ',' << r.effective_stress_xy << ','
             << r.min_pressure << ',' << r.max_pressure << ',' << r.widest_cavitation_pressure << ','
             << r.n_cavitating << ',' << r.n_pores << ',' << r.pore_area << ',' << r.dissipation << ','
             << r.liquid_area << ',' << r.feeding_rate << ','
@@ -245,12 +245,16 @@ end
                 << " s, factorization " << result.solver.factorization_seconds << " s, solve "
                 << result.solver.solve_seconds << " s, assembly " << result.assembly_seconds
                 << " s; largest backward error " << result.solver.max_backward_error << "\n";
+      const micro::TensionRecord *last = result.history.empty() ? nullptr : &result.history.back();
       JsonFields fields = {
         { "n_steps", std::to_string(result.n_steps) },
         { "n_rejected_steps", std::to_string(result.n_rejected) },
         { "n_solves", std::to_string(result.n_solves) },
         { "final_strain", json_number(final_strain) },
         { "final_stress_xx_Pa", json_number(final_stress) },
+        { "final_stress_yy_Pa", json_number(last ? last->stress_yy : 0.) },
+        { "final_effective_stress_xx_Pa", json_number(last ? last->effective_stress_xx : 0.) },
+        { "final_effective_stress_yy_Pa", json_number(last ? last->effective_stress_yy : 0.) },
         { "n_bridges_formed", std::to_string(result.closures.size()) },
         { "p_min_Pa", json_number(result.history.empty() ? 0. : p_min) },
         { "pc_max_Pa", json_number(result.history.empty() ? 0. : pc_max) },

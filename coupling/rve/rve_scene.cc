@@ -172,6 +172,14 @@ namespace hottear::coupling
                       Double(0, 1),
                       "Overlap, as a fraction of the face length, below which two faces no longer face "
                       "each other (no normal or shear resistance; the ends stay connected).");
+    prm.declare_entry("Flux frame",
+                      "junctions",
+                      Selection("junctions|reference"),
+                      "junctions: the fluxes a film draws from its vertices are taken relative to the "
+                      "vertex regions, which move with their grains (every side of a region counted: "
+                      "bridges, the RVE's sides, open mouths); a uniform velocity added to every grain "
+                      "changes nothing. reference: the source paper's element alone (its eqs. 23-24, "
+                      "drag on absolute tangential velocities), to reproduce the paper.");
     prm.leave_subsection();
 
     prm.enter_subsection("Load");
@@ -385,6 +393,7 @@ namespace hottear::coupling
     m.impregnation_factor         = prm.get_double("Impregnation factor");
     m.pore_gas_pressure           = prm.get_double("Pore gas pressure");
     m.material.minimum_overlap    = prm.get_double("Minimum overlap");
+    m.flux_frame = prm.get("Flux frame") == "reference" ? micro::FluxFrame::reference : micro::FluxFrame::junctions;
     m.material.mean_grain_diameter = result.random_nuclei.mean_grain_diameter;
     result.solidification.coalescence.coalescence_distance = m.coalescence_distance;
     prm.leave_subsection();

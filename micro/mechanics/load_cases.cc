@@ -75,42 +75,25 @@ namespace hottear::micro
       TensionRecord r;
       r.time           = time;
       r.strain         = strain_rate * time;
-      r.stress_xx      = solution.side_reaction[static_cast<unsigned>(Side::right)] / box.height;
-      r.stress_yy      = -solution.side_reaction[static_cast<unsigned>(Side::bottom)] / box.width;
+      // Total stresses: the force through a side, on its grains and on the
+      // liquid beside it (docs/theory.md section 7).
+      const auto through = [&](const Side s)
+      {
+        const unsigned k = static_cast<unsigned>(s);
+        return solution.side_reaction[k] + solution.side_liquid_force[k];
+      };
+      r.right_length   = solution.side_length[static_cast<unsigned>(Side::right)];
+      r.bottom_length  = solution.side_length[static_cast<unsigned>(Side::bottom)];
+      r.stress_xx      = through(Side::right) / r.right_length;
+      r.stress_yy      = -through(Side::bottom) / r.bottom_length;
+      r.stress_xy      = 0;
+      const double P_0 = conditions[Side::top].grain_pressure;
+      r.effective_stress_xx = r.stress_xx + P_0;
+      r.effective_stress_yy = r.stress_yy + P_0;
+      r.effective_stress_xy = r.stress_xy;
       r.n_steps        = n_steps;
       r.solid_fraction = micro::solid_fraction(topology, solid);
-
-      // External forces on the grains: boundary pressures and the constraint
-      // reactions, the latter shared by a cluster's grains on the imposing side.
       const Clusters clusters = find_clusters(topology, state);
-      std::vector<Point> force(topology.n_grains(), Point::Zero());
-      std::vector<std::array<unsigned, 2>> carriers(clusters.n_clusters(), { 0, 0 });
-      std::vector<std::array<char, 2>> carries(topology.n_grains(), { 0, 0 });
-      for (unsigned f = 0; f < topology.n_boundary_faces(); ++f)
-      {
-        const BoundaryFace &face  = topology.boundary_faces[f];
-        const SideCondition &side = conditions[face.side];
-        const double L            = faces.boundary_length[f];
-        const unsigned d          = (face.side == Side::left || face.side == Side::right) ? 0 : 1;
-        force[face.grain] -= side.grain_pressure * L * outward_normal(face.side);
-        if (side.fix_velocity && !carries[face.grain][d])
-        {
-          carries[face.grain][d] = 1;
-          ++carriers[clusters.cluster_of[face.grain]][d];
-        }
-      }
-      for (unsigned g = 0; g < topology.n_grains(); ++g)
-        for (unsigned d = 0; d < 2; ++d)
-          if (carries[g][d])
-          {
-            const unsigned k = clusters.cluster_of[g];
-            force[g][d] += solution.cluster_reaction[k][d] / carriers[k][d];
-          }
-      for (unsigned g = 0; g < topology.n_grains(); ++g)
-        r.average_stress +=
-            force[g] * (topology.grains[g].nucleus + state.displacement[g]).transpose();
-      r.average_stress /= box.area();
-      r.stress_xy = 0.5 * (r.average_stress(0, 1) + r.average_stress(1, 0));
 
       r.n_clusters   = clusters.n_clusters();
       r.min_pressure = std::numeric_limits<double>::infinity();

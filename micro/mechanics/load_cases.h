@@ -92,14 +92,34 @@ namespace hottear::micro
   {
     double time   = 0;
     double strain = 0;
-    /** Reaction on the pulled (right) side per unit length of it, Pa (positive in tension). */
+    /**
+     * Total stress (docs/theory.md section 7, "Stresses"), Pa, positive in
+     * tension: the force applied through a side per unit of its current
+     * length (right_length), grains (the constraint reaction) and liquid
+     * (the films and gaps beside the side) together. xx on the pulled
+     * (right) side, the work-conjugate of the imposed pull:
+     * (stress_xx + P_0) right_length V_pull = dissipation.
+     */
     double stress_xx = 0;
-    /** Minus the bottom reaction per unit width, Pa. */
+    /** Minus the total Y force on the bottom side per unit of its current length, Pa. */
     double stress_yy = 0;
-    /** Tangential reaction on the right side per unit length (zero: its grains slide freely in Y), Pa. */
+    /**
+     * Shear traction on the sides, Pa: zero, since no side imposes a
+     * tangential motion (the symmetry planes let their grains slide).
+     */
     double stress_xy = 0;
-    /** Volume average (1/A) sum_g F_g (x) x_g of the external forces on the grains, Pa. */
-    Eigen::Matrix2d average_stress = Eigen::Matrix2d::Zero();
+    /**
+     * Terzaghi effective stress sigma' = sigma + P_0 I, Pa: what the solid
+     * skeleton carries beyond the hydrostatic pressure P_0; unchanged by a
+     * uniform shift of P_0; effective_stress_xx right_length V_pull = dissipation.
+     */
+    double effective_stress_xx = 0, effective_stress_yy = 0, effective_stress_xy = 0;
+    /**
+     * Current lengths of the right and bottom sides the stresses are per,
+     * m: their boundary faces and the gaps between them
+     * (NetworkSolution::side_length).
+     */
+    double right_length = 0, bottom_length = 0;
     unsigned n_clusters = 0;
     unsigned n_bridges  = 0;
     unsigned n_steps    = 0;

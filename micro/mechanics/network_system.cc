@@ -74,6 +74,13 @@ namespace hottear::micro
       K.row(5) = ny * M.row(3) + ty * M.row(5);
     }
 
+    /** The imposed velocity of side @p s along its outward normal, m/s. */
+    double
+    side_normal_velocity(const BoundaryConditions &conditions, const Side s)
+    {
+      return conditions[s].velocity * outward_normal(s)[normal_component(s)];
+    }
+
     std::string
     grain_label(const Clusters &clusters, const unsigned cluster)
     {
@@ -227,6 +234,20 @@ namespace hottear::micro
             is_liquid_vertex[v] = 1;
         }
       }
+    face_has_film.assign(topo.n_boundary_faces(), 0);
+    for (const unsigned f : boundary_films)
+      face_has_film[f] = 1;
+
+    // In the junction frame a bridge's end sections are solid sides of the
+    // vertex regions: their motion changes the regions' area and the
+    // regions' pressure pushes them (docs/theory.md section 6).
+    const bool junctions = parameters.flux_frame == FluxFrame::junctions && !conditions.fix_all_grains;
+    element_channels = liquid_channels;
+    if (junctions)
+      for (unsigned c = 0; c < topo.n_channels(); ++c)
+        if (state.bridged[c] && (is_liquid_vertex[topo.channels[c].vertices[0]] ||
+                                 is_liquid_vertex[topo.channels[c].vertices[1]]))
+          element_channels.push_back(c);
 
     // Imposed unknowns: pressures on fed sides, grain velocities on constrained sides.
     is_imposed.assign(n_extended, 0);
@@ -373,17 +394,27 @@ namespace hottear::micro
     // Pattern: the union of the element cliques, built row by row from the
     // elements each row belongs to (no triplet list: at 10^6 grains that
     // would be 1.7 GB). Symmetric, so the column lists are the row lists.
-    element_unknowns.resize(liquid_channels.size());
+    element_unknowns.resize(element_channels.size());
     auto &extended = element_unknowns;
-    for (std::size_t e = 0; e < liquid_channels.size(); ++e)
+    for (std::size_t e = 0; e < element_channels.size(); ++e)
     {
-      const Channel &c  = topo.channels[liquid_channels[e]];
+      const Channel &c  = topo.channels[element_channels[e]];
       const unsigned ka = clusters.cluster_of[c.grains[0]], kb = clusters.cluster_of[c.grains[1]];
       extended[e] = { c.vertices[0],           c.vertices[1],       n_vertices + 2 * ka,
                       n_vertices + 2 * ka + 1, n_vertices + 2 * kb, n_vertices + 2 * kb + 1 };
     }
+    // A film couples its two vertices with its grain's velocity (the face
+    // pressure, the drag); with all grains fixed only the pressures.
+    film_unknowns.resize(boundary_films.size());
+    for (std::size_t e = 0; e < boundary_films.size(); ++e)
+    {
+      const BoundaryFace &face = topo.boundary_faces[boundary_films[e]];
+      const unsigned k         = clusters.cluster_of[face.grain];
+      film_unknowns[e]         = { face.vertices[0], face.vertices[1], n_vertices + 2 * k,
+                                   n_vertices + 2 * k + 1 };
+    }
     // Cliques: element e (channel) or n_elements + f (boundary film), as lists of rows.
-    const std::size_t n_elements = liquid_channels.size();
+    const std::size_t n_elements = element_channels.size();
     const auto clique            = [&](const std::size_t e, std::array<int, 6> &rows)
     {
       unsigned n = 0;
@@ -391,8 +422,8 @@ namespace hottear::micro
         for (const unsigned u : extended[e])
           rows[n++] = row_of[u];
       else
-        for (const unsigned u : topo.boundary_faces[boundary_films[e - n_elements]].vertices)
-          rows[n++] = row_of[u];
+        for (const unsigned u : film_unknowns[e - n_elements])
+          rows[n++] = u < n_vertices || !conditions.fix_all_grains ? row_of[u] : -1;
       return n;
     };
     std::vector<int> start(n_rows + 1, 0);
@@ -448,8 +479,8 @@ namespace hottear::micro
       const int begin = matrix.outerIndexPtr()[q], end = matrix.outerIndexPtr()[q + 1];
       return static_cast<int>(std::lower_bound(inner + begin, inner + end, r) - inner);
     };
-    slots.resize(liquid_channels.size());
-    for (std::size_t e = 0; e < liquid_channels.size(); ++e)
+    slots.resize(element_channels.size());
+    for (std::size_t e = 0; e < element_channels.size(); ++e)
       for (unsigned r = 0; r < 6; ++r)
         for (unsigned q = 0; q < 6; ++q)
         {
@@ -458,13 +489,62 @@ namespace hottear::micro
         }
     film_slots.resize(boundary_films.size());
     for (std::size_t e = 0; e < boundary_films.size(); ++e)
-      for (unsigned r = 0; r < 2; ++r)
-        for (unsigned q = 0; q < 2; ++q)
+      for (unsigned r = 0; r < 4; ++r)
+        for (unsigned q = 0; q < 4; ++q)
         {
-          const int R              = row_of[topo.boundary_faces[boundary_films[e]].vertices[r]];
-          const int Q              = row_of[topo.boundary_faces[boundary_films[e]].vertices[q]];
-          film_slots[e][2 * r + q] = (R >= 0 && Q >= 0) ? slot(R, Q) : -1;
+          const bool exists = (r < 2 && q < 2) || !conditions.fix_all_grains;
+          const int R = row_of[film_unknowns[e][r]], Q = row_of[film_unknowns[e][q]];
+          film_slots[e][4 * r + q] = (exists && R >= 0 && Q >= 0) ? slot(R, Q) : -1;
         }
+
+    // Junction frame: each liquid vertex moves with the mean of the grains
+    // of its elements (channels, bridges, films), counted once each.
+    junction_start.assign(junctions ? n_vertices + 1 : 1, 0);
+    junction_cluster.clear();
+    junction_weight.clear();
+    junction_slots.clear();
+    if (junctions)
+    {
+      std::vector<std::vector<unsigned>> grains_at(n_vertices);
+      for (const unsigned c : element_channels)
+        for (const unsigned v : topo.channels[c].vertices)
+          for (const unsigned g : topo.channels[c].grains)
+            grains_at[v].push_back(g);
+      for (const unsigned f : boundary_films)
+        for (const unsigned v : topo.boundary_faces[f].vertices)
+          grains_at[v].push_back(topo.boundary_faces[f].grain);
+      for (unsigned v = 0; v < n_vertices; ++v)
+      {
+        std::vector<unsigned> &g = grains_at[v];
+        std::sort(g.begin(), g.end());
+        g.erase(std::unique(g.begin(), g.end()), g.end());
+        const std::size_t first = junction_cluster.size();
+        if (is_liquid_vertex[v])
+          for (const unsigned grain : g)
+          {
+            const unsigned k = clusters.cluster_of[grain];
+            const auto end   = junction_cluster.end();
+            const auto found = std::find(junction_cluster.begin() + first, end, k);
+            if (found != end)
+              junction_weight[found - junction_cluster.begin()] += 1. / g.size();
+            else
+            {
+              junction_cluster.push_back(k);
+              junction_weight.push_back(1. / g.size());
+            }
+          }
+        junction_start[v + 1] = static_cast<unsigned>(junction_cluster.size());
+      }
+      junction_slots.resize(junction_cluster.size());
+      for (unsigned v = 0; v < n_vertices; ++v)
+        for (unsigned m = junction_start[v]; m < junction_start[v + 1]; ++m)
+          for (unsigned d = 0; d < 2; ++d)
+          {
+            const int P = row_of[v], V = row_of[n_vertices + 2 * junction_cluster[m] + d];
+            junction_slots[m][d]     = (P >= 0 && V >= 0) ? slot(P, V) : -1;
+            junction_slots[m][2 + d] = (P >= 0 && V >= 0) ? slot(V, P) : -1;
+          }
+    }
     diagonal_slot.resize(n_rows);
     for (unsigned r = 0; r < n_rows; ++r)
       diagonal_slot[r] = slot(static_cast<int>(r), static_cast<int>(r));
@@ -478,9 +558,18 @@ namespace hottear::micro
                          Eigen::Matrix<double, 6, 6> &K,
                          Eigen::Matrix<double, 6, 1> &offset) const
   {
-    const unsigned c_index         = liquid_channels[e];
+    const unsigned c_index         = element_channels[e];
     const Channel &c               = topo.channels[c_index];
     const ChannelGeometry geometry = channel_geometry(topo, solid, solid_faces_, state, c_index);
+    // A bridge is solid: no film, only the motion of its end sections and
+    // the vertex pressures on them (the antisymmetric part of E).
+    const bool bridge = e >= liquid_channels.size();
+    if (bridge)
+    {
+      rotate_to_global(c, channel_matrix(geometry.h, geometry.overlap, ChannelCoefficients()), K);
+      offset.setZero();
+      return geometry.h;
+    }
     if (!(geometry.h > 0))
     {
       std::ostringstream m;
@@ -511,6 +600,122 @@ namespace hottear::micro
     else
       offset = local_from_global(c).transpose() * (E * s);
     return geometry.h;
+  }
+
+  BoundaryFilm
+  NetworkSystem::film_of(const unsigned f) const
+  {
+    const BoundaryFace &face = topo.boundary_faces[f];
+    const Point along        = topo.vertices[face.vertices[1]].position -
+                        topo.vertices[face.vertices[0]].position;
+    return boundary_film(half_width(face.height, solid.face_solid_fraction[f]),
+                         solid_faces_.boundary_length[f],
+                         parameters.material.viscosity,
+                         outward_normal(face.side),
+                         along.normalized());
+  }
+
+  void
+  NetworkSystem::junction_terms(const BoundaryConditions &conditions,
+                                const double reference,
+                                Eigen::VectorXd &applied,
+                                Eigen::VectorXd &rhs,
+                                const std::function<void(unsigned, unsigned, int, double)> &scatter)
+  {
+    const unsigned n_vertices = topo.n_vertices();
+    const bool symmetric      = parameters.solver.symmetry == MatrixSymmetry::symmetric_indefinite;
+    work.wall_sweep.assign(n_vertices, Point::Zero());
+    work.junction_sweep.assign(n_vertices, Point::Zero());
+    for (unsigned v = 0; v < n_vertices; ++v)
+    {
+      if (!is_liquid_vertex[v] || topo.vertices[v].sides == 0)
+        continue;
+      // Inside the RVE the sections of a vertex's channels and bridges close
+      // its region (the corners of the grains' solid polygons; not where a
+      // face vanished, docs/theory.md). On a side the rest is the side
+      // itself: a constrained side takes its normal part (the along-side
+      // part closes), a free side is an open mouth, pressed from outside by
+      // the side's pressure.
+      Point open = -work.closure[v], wall = Point::Zero();
+      double outside = reference, wall_flux = 0;
+      bool free_side = false;
+      for (const Side s : all_sides)
+        if (topo.vertices[v].sides & side_bit(s))
+        {
+          if (conditions[s].fix_velocity)
+          {
+            const unsigned d = normal_component(s);
+            wall[d]          = open[d];
+            wall_flux += wall[d] * conditions[s].velocity;
+          }
+          else
+          {
+            free_side = true;
+            outside   = conditions[s].grain_pressure;
+          }
+        }
+      for (unsigned d = 0; d < 2; ++d)
+        if (wall[d] != 0 || !free_side)
+          open[d] = 0;
+      work.wall_sweep[v]     = wall;
+      work.junction_sweep[v] = open;
+      if (row_of[v] >= 0)
+        rhs[row_of[v]] -= (symmetric ? -1 : 1) * wall_flux;
+      for (unsigned m = junction_start[v]; m < junction_start[v + 1]; ++m)
+        for (unsigned d = 0; d < 2; ++d)
+        {
+          const unsigned u = n_vertices + 2 * junction_cluster[m] + d;
+          const double k   = junction_weight[m] * open[d];
+          scatter(v, u, junction_slots[m][d], k);
+          scatter(u, v, junction_slots[m][2 + d], -k);
+          // The gauge's uniform part and the outside pressure on a mouth.
+          const double force = k * (reference - outside);
+          applied[u] += force;
+          if (row_of[u] >= 0)
+            rhs[row_of[u]] += force;
+        }
+    }
+  }
+
+  void
+  NetworkSystem::junction_balances(const BoundaryConditions &conditions,
+                                   const double reference,
+                                   const Eigen::VectorXd &value,
+                                   const std::vector<Point> &junction_velocity,
+                                   NetworkSolution &solution)
+  {
+    const unsigned n_vertices = topo.n_vertices();
+    Eigen::VectorXd &total = work.total, &magnitude = work.magnitude;
+    for (unsigned v = 0; v < n_vertices; ++v)
+    {
+      if (!is_liquid_vertex[v] || topo.vertices[v].sides == 0)
+        continue;
+      const Point &wall = work.wall_sweep[v], &open = work.junction_sweep[v];
+      for (const Side s : all_sides)
+        if ((topo.vertices[v].sides & side_bit(s)) && conditions[s].fix_velocity)
+        {
+          const unsigned d = normal_component(s);
+          const double q   = wall[d] * conditions[s].velocity;
+          total[v] += q;
+          solution.vertex_region_rate += q;
+          magnitude[v] += std::abs(q);
+          // The vertex's liquid presses the side over the gap.
+          solution.side_liquid_force[static_cast<unsigned>(s)] -= wall[d] * (value[v] + reference);
+          solution.side_length[static_cast<unsigned>(s)] += wall[d] * outward_normal(s)[d];
+        }
+      const double q = open.dot(junction_velocity[v]);
+      total[v] += q;
+      solution.vertex_region_rate += q;
+      for (unsigned m = junction_start[v]; m < junction_start[v + 1]; ++m)
+        for (unsigned d = 0; d < 2; ++d)
+        {
+          const unsigned u = n_vertices + 2 * junction_cluster[m] + d;
+          const double k   = junction_weight[m] * open[d];
+          magnitude[v] += std::abs(k * value[u]);
+          total[u] -= k * value[v];
+          magnitude[u] += std::abs(k * value[v]);
+        }
+    }
   }
 
   NetworkSolution
@@ -635,7 +840,11 @@ namespace hottear::micro
         if (side.fix_velocity)
           known[n_vertices + 2 * k + normal_component(face.side)] = side.velocity;
         // In the gauge p - P_ref every boundary face also carries +P_ref L_b n
-        // (the closed contour moves the uniform part to the boundary).
+        // (the closed contour moves the uniform part to the boundary). A face
+        // with a film is pressed by the film's liquid (its element, whose
+        // P_ref part closes the contour), not by the side's pressure.
+        if (face_has_film[f])
+          continue;
         const Point force = -(side.grain_pressure - reference) * solid_faces_.boundary_length[f] *
                             outward_normal(face.side);
         applied[n_vertices + 2 * k] += force.x();
@@ -685,19 +894,35 @@ namespace hottear::micro
 
     // Element matrices are not stored (at 10^6 grains they would be 0.9 GB):
     // the balance pass after the solve computes them again.
-    const std::size_t n_elements     = liquid_channels.size();
+    const std::size_t n_elements     = element_channels.size();
     const auto &extended             = element_unknowns;
+    const bool junctions             = junction_start.size() > 1;
     std::vector<double> &half_widths = solution.channel_half_width;
     half_widths.assign(topo.n_channels(), 0);
     for (unsigned c = 0; c < topo.n_channels(); ++c)
       if (state.bridged[c] || is_pore(state, c))
         half_widths[c] = channel_geometry(topo, solid, solid_faces_, state, c).h;
+    std::vector<Point> &closure = work.closure;
+    if (junctions)
+      closure.assign(n_vertices, Point::Zero());
     double *values = matrix.valuePtr();
+    // Adds K(r, q) of unknowns (row u, column w) at a known slot, or moves a known column to the rhs.
+    const auto scatter = [&](const unsigned u, const unsigned w, const int slot, const double k)
+    {
+      const int R = row_of[u];
+      if (R < 0)
+        return;
+      const double sign = (symmetric && u < n_vertices) ? -1 : 1;
+      if (slot >= 0)
+        values[slot] += sign * k;
+      else if (is_imposed[w] && !penalty)
+        rhs[R] -= sign * k * known[w];
+    };
     Eigen::Matrix<double, 6, 6> K;
     Eigen::Matrix<double, 6, 1> offset;
     for (std::size_t e = 0; e < n_elements; ++e)
     {
-      half_widths[liquid_channels[e]] =
+      half_widths[element_channels[e]] =
           element(state, conditions, shrinkage_velocity, e, K, offset);
       for (unsigned r = 0; r < 6; ++r)
       {
@@ -707,46 +932,42 @@ namespace hottear::micro
         const double sign = (symmetric && r < 2) ? -1 : 1;
         rhs[R] -= sign * offset[r];
         for (unsigned q = 0; q < 6; ++q)
-        {
-          const int slot = slots[e][6 * r + q];
-          if (slot >= 0)
-            values[slot] += sign * K(r, q);
-          else if (is_imposed[extended[e][q]] && !penalty)
-            rhs[R] -= sign * K(r, q) * known[extended[e][q]];
-        }
+          scatter(extended[e][r], extended[e][q], slots[e][6 * r + q], K(r, q));
       }
+      if (junctions)
+        for (unsigned r = 0; r < 2; ++r)
+          closure[extended[e][r]] += Point(K(r, 2) + K(r, 4), K(r, 3) + K(r, 5));
     }
 
-    // Boundary films: Poiseuille flow in half a channel of half-width h_b, h_b^3 / (3 mu L_b).
-    std::vector<double> &film_conductance = work.film_conductance;
-    film_conductance.resize(boundary_films.size());
+    // Boundary films: half channels between a face and its side (boundary_film.h).
     for (std::size_t e = 0; e < boundary_films.size(); ++e)
     {
-      const unsigned f         = boundary_films[e];
-      const BoundaryFace &face = topo.boundary_faces[f];
-      const double g           = solid.face_solid_fraction[f];
-      const double h           = half_width(face.height, g);
-      const double L_b         = solid_faces_.boundary_length[f];
-      film_conductance[e] =
-          (h > 0 && L_b > 0) ? h * h * h / (3 * parameters.material.viscosity * L_b) : 0.;
-      const double sign = symmetric ? -1 : 1;
+      const unsigned f             = boundary_films[e];
+      const BoundaryFace &face     = topo.boundary_faces[f];
+      const BoundaryFilm film      = film_of(f);
+      const Eigen::Matrix4d F      = film_matrix(film);
+      const auto &unknowns         = film_unknowns[e];
+      const unsigned n_film        = conditions.fix_all_grains ? 2 : 4;
+      const double wall_velocity   = conditions.fix_all_grains ? 0. : side_normal_velocity(conditions, face.side);
+      for (unsigned r = 0; r < n_film; ++r)
+        for (unsigned q = 0; q < n_film; ++q)
+          scatter(unknowns[r], unknowns[q], film_slots[e][4 * r + q], F(r, q));
       for (unsigned r = 0; r < 2; ++r)
       {
-        const int R = row_of[face.vertices[r]];
-        if (R < 0)
-          continue;
-        for (unsigned q = 0; q < 2; ++q)
-        {
-          const double k = (r == q ? 1 : -1) * film_conductance[e];
-          const int slot = film_slots[e][2 * r + q];
-          if (slot >= 0)
-            values[slot] += sign * k;
-          else if (is_imposed[face.vertices[q]] && !penalty)
-            rhs[R] -= sign * k * known[face.vertices[q]];
-        }
+        // The side's own motion (known): (L_b/2) V_w drawn from each vertex.
+        const int R = row_of[unknowns[r]];
+        if (R >= 0)
+          rhs[R] -= (symmetric ? -1 : 1) * 0.5 * film.length * wall_velocity;
+        if (junctions)
+          closure[unknowns[r]] += film_sweep(film, r);
       }
     }
 
+    // Junction frame: what the elements' end sections leave open around a
+    // vertex region is a side of the RVE (moving with its imposed normal
+    // velocity) or an open mouth (moving with the vertex's grains).
+    if (junctions)
+      junction_terms(conditions, reference, applied, rhs, scatter);
     const auto after_elements = Clock::now();
     phases.elements += std::chrono::duration<double>(after_elements - after_layout).count();
 
@@ -833,12 +1054,31 @@ namespace hottear::micro
     solution.force_imbalance = 0;
     solution.side_reaction   = { { 0, 0, 0, 0 } };
     solution.pore_supply     = 0;
+    solution.vertex_region_rate = 0;
     solution.channel_flux.assign(topo.n_channels(), { 0, 0 });
     solution.channel_force.assign(topo.n_channels(), { Point::Zero(), Point::Zero() });
     solution.face_flux.assign(topo.n_boundary_faces(), 0);
+    solution.side_liquid_force = { { 0, 0, 0, 0 } };
+    solution.side_length       = { { 0, 0, 0, 0 } };
+    if (!conditions.fix_all_grains)
+      for (unsigned f = 0; f < topo.n_boundary_faces(); ++f)
+        if (conditions[topo.boundary_faces[f].side].fix_velocity)
+          solution.side_length[static_cast<unsigned>(topo.boundary_faces[f].side)] +=
+              solid_faces_.boundary_length[f];
+    // Junction frame: every liquid vertex moves with the mean of its grains.
+    std::vector<Point> &junction_velocity = work.junction_velocity;
+    if (junctions)
+    {
+      junction_velocity.assign(n_vertices, Point::Zero());
+      for (unsigned v = 0; v < n_vertices; ++v)
+        for (unsigned m = junction_start[v]; m < junction_start[v + 1]; ++m)
+          junction_velocity[v] +=
+              junction_weight[m] * Point(value[n_vertices + 2 * junction_cluster[m]],
+                                         value[n_vertices + 2 * junction_cluster[m] + 1]);
+    }
     for (std::size_t e = 0; e < n_elements; ++e)
     {
-      const unsigned c_index = liquid_channels[e];
+      const unsigned c_index = element_channels[e];
       element(state, conditions, shrinkage_velocity, e, K, offset);
       Eigen::Matrix<double, 6, 1> local;
       for (unsigned r = 0; r < 6; ++r)
@@ -850,7 +1090,13 @@ namespace hottear::micro
         total[extended[e][r]] += w[r];
         magnitude[extended[e][r]] += terms[r];
       }
+      if (e >= liquid_channels.size())
+        continue; // a bridge: no flux, no dissipation
       solution.channel_flux[c_index] = { w[0], w[1] };
+      if (junctions)
+        for (unsigned r = 0; r < 2; ++r)
+          solution.channel_flux[c_index][r] -=
+              Point(K(r, 2) + K(r, 4), K(r, 3) + K(r, 5)).dot(junction_velocity[extended[e][r]]);
       // Back from the gauge: the reference pressure on both faces.
       const Channel &c                = topo.channels[c_index];
       solution.channel_force[c_index] = {
@@ -871,16 +1117,42 @@ namespace hottear::micro
 
     for (std::size_t e = 0; e < boundary_films.size(); ++e)
     {
-      const BoundaryFace &face = topo.boundary_faces[boundary_films[e]];
-      const double p0 = value[face.vertices[0]], p1 = value[face.vertices[1]];
-      const double q                        = film_conductance[e] * (p0 - p1);
-      solution.face_flux[boundary_films[e]] = q;
-      total[face.vertices[0]] += q;
-      total[face.vertices[1]] -= q;
-      for (const unsigned v : face.vertices)
-        magnitude[v] += film_conductance[e] * (std::abs(p0) + std::abs(p1));
-      solution.dissipation += q * (p0 - p1);
+      const unsigned f         = boundary_films[e];
+      const BoundaryFace &face = topo.boundary_faces[f];
+      const BoundaryFilm film  = film_of(f);
+      const Eigen::Matrix4d F  = film_matrix(film);
+      const auto &unknowns     = film_unknowns[e];
+      const unsigned n_film    = conditions.fix_all_grains ? 2 : 4;
+      const double wall_velocity =
+          conditions.fix_all_grains ? 0. : side_normal_velocity(conditions, face.side);
+      Eigen::Vector4d local = Eigen::Vector4d::Zero();
+      for (unsigned r = 0; r < n_film; ++r)
+        local[r] = value[unknowns[r]];
+      Eigen::Vector4d w           = F * local;
+      const Eigen::Vector4d terms = F.cwiseAbs() * local.cwiseAbs();
+      for (unsigned r = 0; r < 2; ++r)
+      {
+        w[r] += 0.5 * film.length * wall_velocity;
+        magnitude[unknowns[r]] += std::abs(0.5 * film.length * wall_velocity);
+      }
+      for (unsigned r = 0; r < n_film; ++r)
+      {
+        total[unknowns[r]] += w[r];
+        magnitude[unknowns[r]] += terms[r];
+      }
+      double along = 0.5 * (w[0] - w[1]);
+      if (junctions)
+        along -= 0.5 * (film_sweep(film, 0).dot(junction_velocity[unknowns[0]]) -
+                        film_sweep(film, 1).dot(junction_velocity[unknowns[1]]));
+      solution.face_flux[f] = along;
+      solution.dissipation += film.conductance * (local[0] - local[1]) * (local[0] - local[1]);
+      // The film presses the side with its absolute pressure.
+      const unsigned d = normal_component(face.side);
+      solution.side_liquid_force[static_cast<unsigned>(face.side)] -=
+          0.5 * film.length * (local[0] + local[1] + 2 * reference) * film.normal[d];
     }
+    if (junctions)
+      junction_balances(conditions, reference, value, junction_velocity, solution);
 
     solution.vertex_pressure.resize(n_vertices);
     solution.vertex_supply.assign(n_vertices, 0);

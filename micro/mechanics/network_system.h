@@ -1,5 +1,6 @@
 #pragma once
 
+#include <micro/channel/boundary_film.h>
 #include <micro/channel/channel_element.h>
 #include <micro/mechanics/boundary_conditions.h>
 #include <micro/solid/solid_state.h>
@@ -8,6 +9,7 @@
 
 #include <Eigen/SparseCore>
 
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -49,6 +51,27 @@ namespace hottear::micro
   NetworkState
   reference_state(const Topology &topology);
 
+  /**
+   * The frame of the fluxes a channel draws from its end vertices
+   * (docs/theory.md section 6, "Frame of the fluxes").
+   */
+  enum class FluxFrame
+  {
+    /**
+     * Relative to the junctions: every vertex region moves with its grains,
+     * and its mass balance counts the motion of all its sides, the solid
+     * ones (bridges, the sides of the RVE, the open mouths of free sides)
+     * included. A uniform velocity added to every grain changes nothing.
+     */
+    junctions,
+    /**
+     * The source's element alone (its eqs. 23-24): fluxes in the reference
+     * frame, solid sides of the vertex regions not counted. Kept to
+     * reproduce the paper; not Galilean invariant.
+     */
+    reference
+  };
+
   /** Liquid film data and the grain material the mechanics needs. */
   struct MechanicsParameters
   {
@@ -64,6 +87,8 @@ namespace hottear::micro
      */
     double pore_gas_pressure     = 0;
     ConstraintMethod constraints = ConstraintMethod::elimination;
+    /** Frame of the vertex fluxes (junctions: invariant, the default; reference: the source's). */
+    FluxFrame flux_frame = FluxFrame::junctions;
     /** Penalty factor (relative to the row's diagonal) for ConstraintMethod::penalty. */
     double penalty_factor = 1e14;
     SolverSettings solver;
@@ -159,7 +184,10 @@ namespace hottear::micro
     /** Liquid supplied to each vertex from outside (imposed-pressure vertices), m^2/s per unit
      * depth. */
     std::vector<double> vertex_supply;
-    /** Per channel: fluxes drawn from its vertices i and j (zero for bridges), m^2/s. */
+    /**
+     * Per channel: fluxes drawn from its vertices i and j (zero for bridges),
+     * m^2/s; in the junction frame relative to the motion of each vertex.
+     */
     std::vector<std::array<double, 2>> channel_flux;
     /** Per boundary face: flux along its film from its vertex 0 to vertex 1 (zero without film),
      * m^2/s. */
@@ -175,6 +203,20 @@ namespace hottear::micro
      * (X for left/right, Y for bottom/top) on the clusters constrained there, N/m.
      */
     std::array<double, 4> side_reaction = { { 0, 0, 0, 0 } };
+    /**
+     * Per side: the same component of the force the side exerts on the
+     * liquid beside it (the boundary films and, in the junction frame, the
+     * gaps between the faces' ends), N/m. The total force applied through a
+     * constrained side is side_reaction + side_liquid_force.
+     */
+    std::array<double, 4> side_liquid_force = { { 0, 0, 0, 0 } };
+    /**
+     * Per constrained side: the length a uniform pressure acts on through
+     * it, m: its boundary faces and (junction frame) the gaps between their
+     * ends. A uniform pressure p puts -p times this length (along the
+     * outward normal) into side_reaction + side_liquid_force.
+     */
+    std::array<double, 4> side_length = { { 0, 0, 0, 0 } };
     /** Dissipation U^T S U over all channels, W/m. */
     double dissipation = 0;
     /** Largest relative imbalance of mass over free vertices and of force over free clusters. */
@@ -191,6 +233,15 @@ namespace hottear::micro
      * channels. Not part of vertex_supply.
      */
     double pore_supply = 0;
+    /**
+     * Junction frame: the rate at which the vertex regions grow, m^2/s per
+     * unit depth. They move with their grains, so their area changes with
+     * the grains' relative motion; the sum of the sweeps of the open sides
+     * (the sides of the RVE, the mouths of free sides) is that rate (for
+     * faces of equal length). The channels' liquid area sum 2 h L then
+     * changes by what is supplied minus this. Zero in the reference frame.
+     */
+    double vertex_region_rate = 0;
   };
 
   /**
@@ -322,6 +373,33 @@ namespace hottear::micro
             Eigen::Matrix<double, 6, 6> &K,
             Eigen::Matrix<double, 6, 1> &offset) const;
 
+    /** The film of boundary face @p f (its half-width, length and frame). */
+    BoundaryFilm
+    film_of(unsigned f) const;
+
+    /**
+     * Junction frame, assembly: the open rest of every vertex region (minus
+     * work.closure) moves with the side it lies on (its imposed normal
+     * velocity, a known term) or with the vertex's grains (their mean
+     * velocity, with the vertex pressure pushing them back and the side's
+     * outside pressure on an open mouth, into @p applied and @p rhs).
+     * @p scatter adds one matrix term (row unknown, column unknown, slot, value).
+     */
+    void
+    junction_terms(const BoundaryConditions &conditions,
+                   double reference,
+                   Eigen::VectorXd &applied,
+                   Eigen::VectorXd &rhs,
+                   const std::function<void(unsigned, unsigned, int, double)> &scatter);
+
+    /** Junction frame, after the solve: the same terms into the balances and the side forces. */
+    void
+    junction_balances(const BoundaryConditions &conditions,
+                      double reference,
+                      const Eigen::VectorXd &value,
+                      const std::vector<Point> &junction_velocity,
+                      NetworkSolution &solution);
+
     /** The network (not copied: it must outlive this object). */
     const Topology &topo;
     /** A copy of the solid fractions, and the solid faces they give. */
@@ -343,9 +421,28 @@ namespace hottear::micro
     std::vector<char> is_imposed; ///< extended unknown imposed (value known)
     std::vector<char> is_liquid_vertex;
     std::vector<unsigned> liquid_channels;
-    /** Boundary faces carrying a film along a symmetry plane (a half channel, Poiseuille only). */
+    /**
+     * Channels assembled as elements: liquid_channels, then (junction
+     * frame) the bridges touching a liquid vertex, which keep only their
+     * pressure-velocity coupling (the motion of their end sections).
+     */
+    std::vector<unsigned> element_channels;
+    /** Boundary faces carrying a film along a symmetry plane (a half channel). */
     std::vector<unsigned> boundary_films;
-    std::vector<std::array<int, 4>> film_slots;
+    /** Per boundary face: does it carry a film? */
+    std::vector<char> face_has_film;
+    /** Per film: 4 x 4 slots over (P_0, P_1, V_X, V_Y of its grain's cluster). */
+    std::vector<std::array<int, 16>> film_slots;
+    /** Per film: its 4 extended unknowns. */
+    std::vector<std::array<unsigned, 4>> film_unknowns;
+    /**
+     * Junction frame: per liquid vertex (CSR by junction_start) the clusters
+     * whose mean velocity is the vertex's, their weights and the slots of
+     * (P_v, V_kX), (P_v, V_kY), (V_kX, P_v), (V_kY, P_v).
+     */
+    std::vector<unsigned> junction_start, junction_cluster;
+    std::vector<double> junction_weight;
+    std::vector<std::array<int, 4>> junction_slots;
     std::vector<int> imposing_side; ///< per extended velocity unknown: side imposing it, or -1
     unsigned n_rows   = 0;
     unsigned n_sealed = 0;
@@ -366,6 +463,10 @@ namespace hottear::micro
     struct Workspace
     {
       Eigen::VectorXd known, applied, rhs, scale, x, value, total, magnitude;
+      /** Per vertex: sum of the sweep vectors of the elements' end sections (junction frame). */
+      std::vector<Point> closure;
+      /** Per vertex: the unclosed rest moving with the side (wall) and with the junction. */
+      std::vector<Point> wall_sweep, junction_sweep, junction_velocity;
       std::vector<double> film_conductance, pocket_supply;
       std::vector<char> pore_assigned;
     } work;

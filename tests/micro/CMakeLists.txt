@@ -10,6 +10,7 @@ hottear_add_gtest(micro_tests micro
   sparse_solver_test.cc
   channel_element_test.cc
   mechanics_test.cc
+  frame_test.cc
   coalescence_test.cc
   rve_solidification_test.cc
   corner_rounding_test.cc)

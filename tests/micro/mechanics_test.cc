@@ -169,11 +169,15 @@ TEST(Mechanics, ResponseIsLinearInStrainRate)
   }
 }
 
+// In the reference frame the channels hold all the liquid; in the junction
+// frame the regions along the sides (gaps, mouths) hold a share whose rate
+// the solution reports (tested in the pore test below and in frame_test.cc).
 TEST(Mechanics, NoFeedingConservesTheLiquidArea)
 {
   const Topology topology = random_rve(200);
   const SolidState solid  = uniform_solid_state(topology, 0.92);
   MechanicsParameters mechanics;
+  mechanics.flux_frame = FluxFrame::reference;
   StepParameters steps;
   TensionParameters t = tension(false, -50e3);
   t.final_strain      = 0.01;
@@ -403,11 +407,11 @@ TEST(Mechanics, SealedPocketsArePinnedNotSingular)
   NetworkSystem system(topology, solid, MechanicsParameters());
   const NetworkSolution s = system.solve(state, tension_conditions(topology.box, t));
   EXPECT_EQ(s.n_sealed_pockets, 1u);
-  // The smaller vertex is pinned; the other differs by the flux the film
-  // drags along with the cluster's tangential motion (2 h V^t / C1).
+  // The smaller vertex is pinned; the other sits at the same pressure (the
+  // cluster moves rigidly: no flux relative to the junctions; frame_test.cc).
   const auto &ends = topology.channels[pocket].vertices;
   EXPECT_EQ(s.vertex_pressure[std::min(ends[0], ends[1])], 1e4);
-  EXPECT_NEAR(s.vertex_pressure[std::max(ends[0], ends[1])], 1e4, 1e-6 * 1e4);
+  EXPECT_NEAR(s.vertex_pressure[std::max(ends[0], ends[1])], 1e4, 1e-12 * 1e4);
   EXPECT_LT(s.mass_imbalance, 1e-10);
   EXPECT_LT(s.force_imbalance, 1e-10);
 
@@ -608,7 +612,8 @@ TEST(Mechanics, PoreHoldsItsVerticesAtThePorePressureAndFeedsTheLiquid)
   for (const double q : s.vertex_supply)
     fed += q;
   EXPECT_EQ(fed, 0);
-  EXPECT_NEAR(rate, s.pore_supply, 1e-9 * scale);
+  // (junction frame: the regions along the sides take or give their share)
+  EXPECT_NEAR(rate + s.vertex_region_rate, s.pore_supply, 1e-9 * scale);
 
   // Without the pore the same RVE draws no liquid from anywhere.
   state.pore[pore]              = 0;
