@@ -18,19 +18,21 @@ if(HOTTEAR_WITH_DEALII AND HOTTEAR_BUILD_TESTS)
   hottear_example(rve_hexagonal
     "n_grains=137;boundary=box;euler_characteristic=2;solid_fraction=0.95=1e-12;K_xx_m2=1.387960653605635e-14=1e-8;K_yy_m2=1.387960653605635e-14=1e-8;K_xx_from_boundary_flux_m2=1.387960653605635e-14=1e-8"
     permeability.csv)
-  # The reference tension test reaches 4 % strain; stress from this code's first run (regression, 1e-6).
-  # Without feeding it locks at 3.4864 % (converged value 3.4860 %, docs/benchmarks.md).
+  # The reference tension test reaches 4 % strain; stress from this code's run (regression, 1e-6),
+  # since issue 12 with fluxes relative to the junctions and the films' pressure (was 0.5266 Pa, 92 steps).
+  # Without feeding it no longer locks before 4 % (it locked at 3.4864 % with the source's frame):
+  # the vertex regions, moving with their grains, exchange liquid with the channels (docs/theory.md).
   hottear_example(rve_tension_200
-    "n_grains=200;load_case=tension;final_strain=0.04=1e-12;ended_early=OFF;n_steps=92;final_stress_xx_Pa=0.526618975028302=1e-6"
+    "n_grains=200;load_case=tension;final_strain=0.04=1e-12;ended_early=OFF;n_steps=95;final_stress_xx_Pa=0.596999036250171=1e-6"
     history.csv closures.csv)
   hottear_example(rve_tension_no_feeding
-    "load_case=tension;ended_early=ON;final_strain=0.0348644=1e-4"
+    "load_case=tension;ended_early=OFF;final_strain=0.04=1e-12;final_stress_xx_Pa=1.09826846825672=1e-6"
     history.csv closures.csv)
-  # The cavitation scene: the first pore at 1.656 % strain (this code's first
-  # run, regression 1e-3); the RVE then tears open until grains slide past
-  # each other (the channel list no longer holds), which ends the load path.
+  # The cavitation scene: the first pore at 1.943 % strain (was 1.656 % in the
+  # source's frame; regression 1e-3); the RVE then tears open until grains
+  # slide past each other (the channel list no longer holds), which ends the load path.
   hottear_example(rve_cavitation
-    "load_case=tension;ended_early=ON;strain_first_pore=0.01655997=1e-3;pc_max_Pa=-111326=1e-2"
+    "load_case=tension;ended_early=ON;strain_first_pore=0.0194282543612134=1e-3;pc_max_Pa=-111092=1e-2"
     history.csv closures.csv pores.csv cavitation_pressure.svg)
 endif()
 
@@ -45,10 +47,12 @@ if(HOTTEAR_WITH_DEALII AND HOTTEAR_BUILD_TESTS)
               -P ${PROJECT_SOURCE_DIR}/tests/coupling/check_sweep.cmake)
     set_tests_properties(example.${name} PROPERTIES LABELS coupling)
   endfunction()
-  # gs 0.92, 0.94, 0.96 x 2 seeds to 0.3 %: the stress grows with gs.
+  # gs 0.92, 0.94, 0.96 x 2 seeds to 0.3 %: the stress grows with gs. Since issue 12 (fluxes
+  # relative to the junctions) no feeding stays within the initial ratio's threshold to 0.3 %:
+  # no onset (null).
   hottear_sweep_example(rve_tension_sweep
     "--set;Load/Final strain=0.003;--set;Sweep/Seeds=1, 2;--set;Sweep/Report strains=0.001, 0.003"
-    "n_cases=6;n_groups=3;groups/0/parameters/solid_fraction=0.92;groups/2/parameters/solid_fraction=0.96;groups/0/n_seeds=2;groups/0/quantities/stress_xx_Pa_at_0.003/n=2;groups/0/quantities/stress_xx_Pa_at_0.003/mean=0.01..10;groups/2/quantities/stress_xx_Pa_at_0.003/mean=0.01..100;groups/0/quantities/stress_xx_no_feeding_Pa_at_0.003/mean=0.01..10;groups/0/quantities/gs_1pct_isolated/n=0..2;departure_measure=initial ratio;groups/0/quantities/onset_strain/mean=0..0.003"
+    "n_cases=6;n_groups=3;groups/0/parameters/solid_fraction=0.92;groups/2/parameters/solid_fraction=0.96;groups/0/n_seeds=2;groups/0/quantities/stress_xx_Pa_at_0.003/n=2;groups/0/quantities/stress_xx_Pa_at_0.003/mean=0.01..10;groups/2/quantities/stress_xx_Pa_at_0.003/mean=0.01..100;groups/0/quantities/stress_xx_no_feeding_Pa_at_0.003/mean=0.01..10;groups/0/quantities/gs_1pct_isolated/n=0..2;departure_measure=initial ratio;groups/0/quantities/onset_strain/mean=null"
     sweep_stress_xx_Pa_at_0.003.svg case_005/history_no_feeding.csv)
   hottear_sweep_example(rve_tension_975
     "--set;Load/Final strain=0.002;--set;Sweep/Seeds=1, 2;--set;Sweep/Report strains=0.002"

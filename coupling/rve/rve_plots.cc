@@ -18,7 +18,9 @@ namespace hottear::coupling
       const std::string feeding = run.ideal_feeding ? "ideal feeding" : "no feeding";
       const std::string colour  = run.ideal_feeding ? "#1f4e9e" : "#c0392b";
       micro::PlotCurve s, pc, lowest;
-      s.label      = "stress_xx, " + feeding;
+      // The effective stress: with P_0 = -120 kPa the total one is 1.2e5 Pa
+      // of hydrostatic suction above a signal of a few hundred Pa.
+      s.label      = "effective stress_xx, " + feeding;
       pc.label     = "I/h of the widest film (-p_c,max), " + feeding;
       lowest.label = "largest suction -p_min, " + feeding;
       s.colour = pc.colour = lowest.colour = colour;
@@ -26,7 +28,7 @@ namespace hottear::coupling
       for (const micro::TensionRecord &r : run.history)
       {
         s.x.push_back(100 * r.strain);
-        s.y.push_back(r.stress_xx);
+        s.y.push_back(r.effective_stress_xx);
         pc.x.push_back(100 * r.strain);
         pc.y.push_back(-r.widest_cavitation_pressure / 1e3);
         lowest.x.push_back(100 * r.strain);
@@ -41,8 +43,8 @@ namespace hottear::coupling
     const std::string svg = output.file("stress_strain.svg");
     micro::write_curve_svg(stress,
                            "strain (%)",
-                           "stress_xx (Pa)",
-                           "Tension test: reaction on the pulled side",
+                           "effective stress_xx = stress_xx + P_0 (Pa)",
+                           "Tension test: force through the pulled side per length, + P_0",
                            svg,
                            options);
     try_png(svg, output.file("stress_strain.png"));

@@ -975,7 +975,7 @@ namespace hottear::micro
     for (unsigned u = 0; u < n_extended; ++u)
     {
       const int R = row_of[u];
-      if (R < 0 || values[diagonal_slot[R]] != 0)
+      if (R < 0 || values[diagonal_slot[R]] != 0 || (penalty && is_imposed[u]))
         continue;
       std::ostringstream m;
       if (u < n_vertices)
@@ -990,8 +990,11 @@ namespace hottear::micro
       for (unsigned u = 0; u < n_extended; ++u)
         if (row_of[u] >= 0 && is_imposed[u])
         {
+          // An imposed unknown nothing resists (an empty diagonal) is held by
+          // the penalty alone: relative to 1, the unit of the scaled system.
           const int R        = row_of[u];
-          const double large = parameters.penalty_factor * values[diagonal_slot[R]];
+          const double base  = values[diagonal_slot[R]] != 0 ? values[diagonal_slot[R]] : 1.;
+          const double large = parameters.penalty_factor * base;
           values[diagonal_slot[R]] += large;
           rhs[R] += large * known[u];
         }

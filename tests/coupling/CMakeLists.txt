@@ -153,8 +153,8 @@ hottear_expect_summary(small_tension "summary.json;history.csv;closures.csv;stre
 add_test(NAME coupling.run.small_tension_steps
   COMMAND ${CMAKE_COMMAND} -DHOTTEAR=$<TARGET_FILE:hottear>
           "-DARGS=rve;${SCENES}/small.prm;--set;Load/Case=tension;--set;Load/Final strain=0.01;--set;Output/Save every=5"
-          "-DEXPECT=n_steps=14;n_saved_steps=4"
-          "-DFILES=steps.pvd;steps/step_000000.svg;steps/step_000005.svg;steps/step_000010.svg;steps/step_000014.svg;steps/grains_000014.vtu;steps/channels_000014.vtu"
+          "-DEXPECT=n_steps=12;n_saved_steps=4"
+          "-DFILES=steps.pvd;steps/step_000000.svg;steps/step_000005.svg;steps/step_000010.svg;steps/step_000012.svg;steps/grains_000012.vtu;steps/channels_000012.vtu"
           -DPVD=steps.pvd -DPARTS=2 -DOUTDIR=${RUNS}/small_tension_steps -P ${CMAKE_CURRENT_SOURCE_DIR}/check_summary.cmake)
 set_tests_properties(coupling.run.small_tension_steps PROPERTIES LABELS coupling)
 # Ideal and no feeding on one RVE: both histories, the second run's steps (VTU only).
@@ -242,8 +242,8 @@ endif()
 add_test(NAME coupling.run.cavitation_steps
   COMMAND ${CMAKE_COMMAND} -DHOTTEAR=$<TARGET_FILE:hottear>
           "-DARGS=rve;${PROJECT_SOURCE_DIR}/examples/rve_cavitation.prm;--set;Output/Save every=30;--set;Output/Step pictures=svg"
-          "-DEXPECT=12 pores \\(first at strain 0.0165.*saved 4 steps"
-          "-DFILES=pores.csv;history.csv;steps/step_000065.svg;summary.json"
+          "-DEXPECT=29 pores \\(first at strain 0.0194.*saved 6 steps"
+          "-DFILES=pores.csv;history.csv;steps/step_000141.svg;summary.json"
           "-DHEADER=channel,grain_a,grain_b,strain,pore_pressure_Pa"
           -DOUTDIR=${RUNS}/cavitation_steps -P ${CMAKE_CURRENT_SOURCE_DIR}/check_cast.cmake)
 set_tests_properties(coupling.run.cavitation_steps PROPERTIES LABELS coupling)

@@ -4,6 +4,8 @@
 // as the work-conjugate of the pull.
 
 #include <micro/mechanics/load_cases.h>
+#include <micro/microstructure/nuclei.h>
+#include <micro/tessellation/tessellation.h>
 
 #include <gtest/gtest.h>
 
@@ -299,4 +301,34 @@ TEST(Frame, StressTimesRateIsTheDissipation)
                     1e-10 * x.dissipation + 1e-14 * std::abs(P_0) * x.right_length * t.strain_rate * topology.box.width)
             << "strain " << x.strain << ", P_0 " << P_0;
     }
+}
+
+// Item 10: with penalty constraints an imposed velocity that no film resists
+// is held by the penalty (it was reported as "free in X: ... nothing is
+// imposed on it"); an unimposed one is still reported as free.
+TEST(Frame, PenaltyHoldsAnImposedButUnresistedGrain)
+{
+  Nuclei one;
+  one.box = Box{ 100e-6, 100e-6 };
+  one.positions.emplace_back(50e-6, 50e-6);
+  one.orientations        = { 0.1 };
+  const Topology topology = tessellate(one, BoundaryKind::box);
+  const SolidState solid  = uniform_solid_state(topology, 0.9);
+  MechanicsParameters mechanics;
+  mechanics.constraints = ConstraintMethod::penalty;
+  NetworkSystem system(topology, solid, mechanics);
+  BoundaryConditions c;
+  c[Side::left].fix_velocity   = true;
+  c[Side::left].velocity       = 2e-6;
+  c[Side::bottom].fix_velocity = true;
+  NetworkSolution s;
+  ASSERT_NO_THROW(s = system.solve(reference_state(topology), c));
+  EXPECT_NEAR(s.grain_velocity[0].x(), 2e-6, 1e-12 * 2e-6);
+  EXPECT_NEAR(s.grain_velocity[0].y(), 0, 1e-18);
+  BoundaryConditions x_only;
+  x_only[Side::left].fix_velocity = true;
+  NetworkSystem other(topology, solid, mechanics);
+  EXPECT_EQ(hottear::micro::testing::message_of<MechanicsError>(
+                [&] { other.solve(reference_state(topology), x_only); }),
+            "grain 0 is free in Y: no liquid film resists its motion and nothing is imposed on it");
 }
