@@ -53,7 +53,7 @@ namespace hottear::coupling
   {
     if (step.step == 0 || step.step % scene.save_every == 0)
     {
-      save(step.step, step.strain, step.record.stress_xx, step.state, step.solution, step.solid);
+      save(step.step, step.strain, step.record.effective_stress_xx, step.state, step.solution, step.solid);
       pending.reset();
       return;
     }
@@ -61,7 +61,7 @@ namespace hottear::coupling
     Kept &kept    = pending.emplace();
     kept.step     = step.step;
     kept.strain   = step.strain;
-    kept.stress   = step.record.stress_xx;
+    kept.stress   = step.record.effective_stress_xx;
     kept.state    = step.state;
     kept.solution = step.solution;
     kept.solid    = step.solid;
@@ -102,7 +102,7 @@ namespace hottear::coupling
       micro::StepPictureOptions options;
       std::ostringstream caption;
       caption.precision(4);
-      caption << "Step " << step << ", strain " << 100 * strain << " %, stress_xx " << stress
+      caption << "Step " << step << ", strain " << 100 * strain << " %, effective stress_xx " << stress
               << " Pa, " << (ideal_feeding ? "ideal feeding" : "no feeding");
       options.caption             = caption.str();
       options.draw_initial_grains = scene.initial_grains;
