@@ -18,25 +18,22 @@ if(HOTTEAR_WITH_DEALII AND HOTTEAR_BUILD_TESTS)
   hottear_example(rve_hexagonal
     "n_grains=137;boundary=box;euler_characteristic=2;solid_fraction=0.95=1e-12;K_xx_m2=1.387960653605635e-14=1e-8;K_yy_m2=1.387960653605635e-14=1e-8;K_xx_from_boundary_flux_m2=1.387960653605635e-14=1e-8"
     permeability.csv)
-  # The reference tension test reaches 4 % strain; stress regression (1e-6).
-  # Issue 12: 0.526619 -> 0.541449 Pa, all of it from the lever lengths now
-  # clamped on the 20 faces that slid past their own length (without the
-  # clamp: 0.5266); 92 -> 99 steps (the closure bound on the corrected rates).
+  # The reference tension test reaches 4 % strain; stress from this code's run (regression, 1e-6),
+  # since issue 12 with fluxes relative to the junctions and the films' pressure (was 0.5266 Pa, 92 steps),
+  # and the closure bound on the corrected rates (96 steps).
+  # Without feeding it no longer locks before 4 % (it locked at 3.4864 % with the source's frame):
+  # the vertex regions, moving with their grains, exchange liquid with the channels (docs/theory.md).
   hottear_example(rve_tension_200
-    "n_grains=200;load_case=tension;final_strain=0.04=1e-12;ended_early=OFF;end_status=completed;n_steps=99;final_stress_xx_Pa=0.54144862493304=1e-6"
+    "n_grains=200;load_case=tension;final_strain=0.04=1e-12;ended_early=OFF;end_status=completed;n_steps=96;final_stress_xx_Pa=0.597003729674762=1e-6"
     history.csv closures.csv)
-  # Without feeding it stops at 3.48573 %, just before locking (old: locked
-  # at 3.4864 %), where a nearly sealed pocket's volume rate breaks the mass
-  # balance (docs/theory.md section 7).
   hottear_example(rve_tension_no_feeding
-    "load_case=tension;ended_early=ON;end_status=unbalanced;final_strain=0.0348573=1e-4"
+    "load_case=tension;ended_early=OFF;end_status=completed;final_strain=0.04=1e-12;final_stress_xx_Pa=1.09830450933516=1e-6"
     history.csv closures.csv)
-  # The cavitation scene: the first pore, located, at 1.6423 % strain
-  # (converged to 4e-6, docs/theory.md; before 1.656 %, an overshoot), p_c
-  # of the widest film reaching P_0 there; the pores then follow gradually
-  # until grains slide past each other at 3.69 %.
+  # The cavitation scene: the first pore, located, at 1.9288 % strain (1.656 %
+  # in the source's frame; 1.943 % unlocated, an overshoot), p_c of the widest
+  # film reaching P_0 there; 15 pores follow gradually to 4 % (no runaway).
   hottear_example(rve_cavitation
-    "load_case=tension;ended_early=ON;end_status=neighbours changed;strain_first_pore=0.0164229=1e-3;pc_max_Pa=-120000=1e-3"
+    "load_case=tension;ended_early=OFF;end_status=completed;strain_first_pore=0.0192877=1e-3;pc_max_Pa=-120000=1e-3"
     history.csv closures.csv pores.csv cavitation_pressure.svg)
 endif()
 
@@ -51,10 +48,12 @@ if(HOTTEAR_WITH_DEALII AND HOTTEAR_BUILD_TESTS)
               -P ${PROJECT_SOURCE_DIR}/tests/coupling/check_sweep.cmake)
     set_tests_properties(example.${name} PROPERTIES LABELS coupling)
   endfunction()
-  # gs 0.92, 0.94, 0.96 x 2 seeds to 0.3 %: the stress grows with gs.
+  # gs 0.92, 0.94, 0.96 x 2 seeds to 0.3 %: the stress grows with gs. Since issue 12 (fluxes
+  # relative to the junctions) no feeding stays within the initial ratio's threshold to 0.3 %:
+  # no onset (null).
   hottear_sweep_example(rve_tension_sweep
     "--set;Load/Final strain=0.003;--set;Sweep/Seeds=1, 2;--set;Sweep/Report strains=0.001, 0.003"
-    "n_cases=6;n_groups=3;groups/0/parameters/solid_fraction=0.92;groups/2/parameters/solid_fraction=0.96;groups/0/n_seeds=2;groups/0/quantities/stress_xx_Pa_at_0.003/n=2;groups/0/quantities/stress_xx_Pa_at_0.003/mean=0.01..10;groups/2/quantities/stress_xx_Pa_at_0.003/mean=0.01..100;groups/0/quantities/stress_xx_no_feeding_Pa_at_0.003/mean=0.01..10;groups/0/quantities/gs_1pct_isolated/n=0..2;departure_measure=initial ratio;groups/0/quantities/onset_strain/mean=0..0.003"
+    "n_cases=6;n_groups=3;groups/0/parameters/solid_fraction=0.92;groups/2/parameters/solid_fraction=0.96;groups/0/n_seeds=2;groups/0/quantities/stress_xx_Pa_at_0.003/n=2;groups/0/quantities/stress_xx_Pa_at_0.003/mean=0.01..10;groups/2/quantities/stress_xx_Pa_at_0.003/mean=0.01..100;groups/0/quantities/stress_xx_no_feeding_Pa_at_0.003/mean=0.01..10;groups/0/quantities/gs_1pct_isolated/n=0..2;departure_measure=initial ratio;groups/0/quantities/onset_strain/mean=null"
     sweep_stress_xx_Pa_at_0.003.svg case_005/history_no_feeding.csv)
   hottear_sweep_example(rve_tension_975
     "--set;Load/Final strain=0.002;--set;Sweep/Seeds=1, 2;--set;Sweep/Report strains=0.002"

@@ -21,12 +21,14 @@ add_library(hottear_micro
   output/step_pictures.cc
   output/step_vtu.cc
   channel/channel_element.cc
+  channel/boundary_film.cc
   solver/sparse_solver.cc
   solver/mumps_factorization.cc
   solver/klu_factorization.cc
   solver/umfpack_factorization.cc
   solver/mpi_session.cc
   mechanics/network_system.cc
+  mechanics/network_junctions.cc
   mechanics/load_cases.cc
   mechanics/tension_stepping.cc
   mechanics/tension_run.cc

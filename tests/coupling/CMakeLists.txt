@@ -146,15 +146,15 @@ set_tests_properties(coupling.run.print_parameters PROPERTIES LABELS coupling
 
 # Mechanics through the driver: a small tension run and its bad inputs.
 hottear_expect_summary(small_tension "summary.json;history.csv;closures.csv;stress_strain.svg;cavitation_pressure.svg;parameters_used.prm"
-  "load_case=tension;final_strain=0.01=1e-12;ended_early=OFF;end_status=completed;n_rejected_steps=2;n_saved_steps=0"
+  "load_case=tension;final_strain=0.01=1e-12;ended_early=OFF;end_status=completed;n_rejected_steps=0;n_saved_steps=0"
   rve ${SCENES}/small.prm --set "Load/Case=tension" --set "Load/Final strain=0.01")
 # Step pictures: the first, every 5th and the last step of 14 (0, 5, 10, 14),
 # each an SVG, a PNG (when rsvg-convert is there) and two VTU files in steps.pvd.
 add_test(NAME coupling.run.small_tension_steps
   COMMAND ${CMAKE_COMMAND} -DHOTTEAR=$<TARGET_FILE:hottear>
           "-DARGS=rve;${SCENES}/small.prm;--set;Load/Case=tension;--set;Load/Final strain=0.01;--set;Output/Save every=5"
-          "-DEXPECT=n_steps=14;n_saved_steps=4"
-          "-DFILES=steps.pvd;steps/step_000000.svg;steps/step_000005.svg;steps/step_000010.svg;steps/step_000014.svg;steps/grains_000014.vtu;steps/channels_000014.vtu"
+          "-DEXPECT=n_steps=12;n_saved_steps=4"
+          "-DFILES=steps.pvd;steps/step_000000.svg;steps/step_000005.svg;steps/step_000010.svg;steps/step_000012.svg;steps/grains_000012.vtu;steps/channels_000012.vtu"
           -DPVD=steps.pvd -DPARTS=2 -DOUTDIR=${RUNS}/small_tension_steps -P ${CMAKE_CURRENT_SOURCE_DIR}/check_summary.cmake)
 set_tests_properties(coupling.run.small_tension_steps PROPERTIES LABELS coupling)
 # Ideal and no feeding on one RVE: both histories, the second run's steps (VTU only).
@@ -239,13 +239,14 @@ endif()
 
 # The cavitation scene with saved steps: the screen line counts the pores,
 # pores.csv lists them, the last saved step is drawn. (Before the nucleation
-# was located: 12 pores within 1e-5 strain of the first at 0.0165, a runaway
-# of the step's overshoot, then a neighbour change at step 65.)
+# was located and the fluxes taken relative to the junctions: 12 pores within
+# 1e-5 strain of the first at 0.0165, a runaway of the step's overshoot, then
+# a neighbour change at step 65.)
 add_test(NAME coupling.run.cavitation_steps
   COMMAND ${CMAKE_COMMAND} -DHOTTEAR=$<TARGET_FILE:hottear>
           "-DARGS=rve;${PROJECT_SOURCE_DIR}/examples/rve_cavitation.prm;--set;Output/Save every=30;--set;Output/Step pictures=svg"
-          "-DEXPECT=26 pores \\(first at strain 0.01642.*saved 8 steps"
-          "-DFILES=pores.csv;history.csv;steps/step_000204.svg;summary.json"
+          "-DEXPECT=15 pores \\(first at strain 0.01928.*saved 6 steps"
+          "-DFILES=pores.csv;history.csv;steps/step_000121.svg;summary.json"
           "-DHEADER=channel,grain_a,grain_b,strain,pore_pressure_Pa"
           -DOUTDIR=${RUNS}/cavitation_steps -P ${CMAKE_CURRENT_SOURCE_DIR}/check_cast.cmake)
 set_tests_properties(coupling.run.cavitation_steps PROPERTIES LABELS coupling)

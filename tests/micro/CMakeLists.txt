@@ -11,6 +11,7 @@ hottear_add_gtest(micro_tests micro
   channel_element_test.cc
   mechanics_test.cc
   tension_stepping_test.cc
+  frame_test.cc
   coalescence_test.cc
   rve_solidification_test.cc
   corner_rounding_test.cc)

@@ -232,10 +232,12 @@ TEST(TensionStepping, BalancesHoldNearLockingOrTheRunStops)
       << status_name(r.status) << ": " << r.end_reason;
 }
 
-// Item 8: lever lengths stay on their faces beyond any slip, and a face is
-// flagged as slid past (the neighbour-revision trigger) exactly when the
-// slip reaches the faces' own length (their overlap vanishing).
-TEST(TensionStepping, LeverLengthsAreClampedAndFacesSlidPastTheirOwnLengthAreFlagged)
+// Item 8: a face is flagged as slid past (the neighbour-revision trigger)
+// exactly when the slip reaches the faces' own length (their overlap
+// vanishing); the lever lengths keep L_ia + L_ja = L_a and L_ja - L_jb =
+// -Delta_t there, the relation that closes the contours (so they are not
+// clamped, docs/theory.md).
+TEST(TensionStepping, FacesSlidPastTheirOwnLengthAreFlagged)
 {
   const Topology topology = tessellate(hexagonal_lattice(6, 6, 100e-6, false), BoundaryKind::box);
   const SolidState solid  = uniform_solid_state(topology, 0.9);
@@ -257,18 +259,9 @@ TEST(TensionStepping, LeverLengthsAreClampedAndFacesSlidPastTheirOwnLengthAreFla
   {
     state.displacement[ch.grains[1]] = slip * L * ch.tangent;
     const ChannelOverlap o           = channel_geometry(topology, solid, faces, state, c).overlap;
-    for (const double lever : { o.L_ia, o.L_ja })
-    {
-      EXPECT_GE(lever, 0) << "slip " << slip;
-      EXPECT_LE(lever, o.L_a) << "slip " << slip;
-    }
-    for (const double lever : { o.L_ib, o.L_jb })
-    {
-      EXPECT_GE(lever, 0) << "slip " << slip;
-      EXPECT_LE(lever, o.L_b) << "slip " << slip;
-    }
     EXPECT_NEAR(o.L_ia + o.L_ja, o.L_a, 1e-15);
     EXPECT_NEAR(o.L_ib + o.L_jb, o.L_b, 1e-15);
+    EXPECT_NEAR(o.L_ja - o.L_jb, -slip * L, 1e-15);
     // This channel and the parallel one on the far side of grain b slide
     // past (the other four faces of the hexagon slide by half as much).
     const std::vector<char> slid = faces_slid_past(topology, solid, faces, state);
