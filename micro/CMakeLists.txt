@@ -28,6 +28,7 @@ add_library(hottear_micro
   solver/umfpack_factorization.cc
   solver/mpi_session.cc
   mechanics/network_system.cc
+  mechanics/network_refinement.cc
   mechanics/network_junctions.cc
   mechanics/load_cases.cc
   mechanics/tension_stepping.cc
