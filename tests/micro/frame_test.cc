@@ -290,10 +290,12 @@ TEST(Frame, StressTimesRateIsTheDissipation)
     {
       MechanicsParameters mechanics;
       TensionParameters t  = tension(feeding, P_0);
-      t.final_strain       = 0.01;
+      t.final_strain       = P_0 == 0 ? 0.04 : 0.01; // to 4 %: with bridges (4 form)
       const TensionResult r =
           run_tension_test(topology, solid, mechanics, t, StepParameters(), reference_state(topology));
       ASSERT_GT(r.history.size(), 5u);
+      if (P_0 == 0)
+        EXPECT_GT(r.history.back().n_bridges, 0u);
       for (const TensionRecord &x : r.history)
         EXPECT_NEAR(x.effective_stress_xx * x.right_length * t.strain_rate * topology.box.width,
                     x.dissipation,
@@ -331,4 +333,40 @@ TEST(Frame, PenaltyHoldsAnImposedButUnresistedGrain)
   EXPECT_EQ(hottear::micro::testing::message_of<MechanicsError>(
                 [&] { other.solve(reference_state(topology), x_only); }),
             "grain 0 is free in Y: no liquid film resists its motion and nothing is imposed on it");
+}
+
+// The boundary film as a half channel: its grain part is antisymmetric, a
+// grain sliding along the side drags h_b V^t from vertex 0 to 1, the film
+// keeps its width when the side moves with the grain, and its liquid pushes
+// face and side apart with (L_b/2)(P_0 + P_1).
+TEST(Frame, BoundaryFilmIsAHalfChannel)
+{
+  const double h = 2e-6, L = 50e-6, mu = 1.5e-3;
+  const Point n(0, -1), t(1, 0); // the bottom side, vertex 0 on the left
+  const BoundaryFilm film = boundary_film(h, L, mu, n, t);
+  EXPECT_DOUBLE_EQ(film.conductance, h * h * h / (3 * mu * L));
+  const Eigen::Matrix4d K = film_matrix(film);
+  for (unsigned r = 0; r < 2; ++r)
+    for (unsigned q = 2; q < 4; ++q)
+      EXPECT_EQ(K(r, q), -K(q, r));
+  EXPECT_TRUE(K.block(2, 2, 2, 2).isZero(0)) << "no velocity-velocity terms";
+  // Sliding at V along the side: U_0 = h V drawn from vertex 0, delivered to 1.
+  const double V = 3e-6;
+  const Eigen::Vector4d slide(0, 0, V, 0);
+  EXPECT_DOUBLE_EQ((K * slide)[0], h * V);
+  EXPECT_DOUBLE_EQ((K * slide)[1], -h * V);
+  // Moving towards the side with the side (V_w = V^n): no flux once the side's
+  // own (L_b/2) V_w is added.
+  const Eigen::Vector4d down(0, 0, 0, -V);
+  EXPECT_NEAR((K * down)[0] + 0.5 * L * V, 0, 1e-30);
+  EXPECT_NEAR((K * down)[1] + 0.5 * L * V, 0, 1e-30);
+  // Pressures: the grain pushes the liquid towards the side with (L/2)(P_0 + P_1),
+  // and the pressure-driven flow shears the face by h (P_0 - P_1) along t.
+  const Eigen::Vector4d p(300, 100, 0, 0);
+  const Eigen::Vector4d w = K * p;
+  EXPECT_DOUBLE_EQ(w[3], 0.5 * L * 400 * n.y());
+  EXPECT_DOUBLE_EQ(w[2], -h * 200);
+  EXPECT_DOUBLE_EQ(w[0], film.conductance * 200);
+  EXPECT_EQ(film_sweep(film, 0), h * t);
+  EXPECT_EQ(film_sweep(film, 1), -h * t);
 }
