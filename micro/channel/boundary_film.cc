@@ -23,10 +23,10 @@ namespace hottear::micro
   {
     const double C = film.conductance, half = 0.5 * film.length, h = film.h;
     Eigen::Matrix4d K = Eigen::Matrix4d::Zero();
-    K(0, 0) = C;
-    K(0, 1) = -C;
-    K(1, 0) = -C;
-    K(1, 1) = C;
+    K(0, 0)           = C;
+    K(0, 1)           = -C;
+    K(1, 0)           = -C;
+    K(1, 1)           = C;
     for (unsigned d = 0; d < 2; ++d)
     {
       const double n = film.normal[d], t = film.tangent[d];

@@ -47,7 +47,8 @@ namespace hottear::micro
 
   /** The film of half-width @p h on a face of length @p length (C = 0 if either is 0). */
   BoundaryFilm
-  boundary_film(double h, double length, double viscosity, const Point &normal, const Point &tangent);
+  boundary_film(
+      double h, double length, double viscosity, const Point &normal, const Point &tangent);
 
   /** The 4x4 matrix of (U_0, U_1, F_X, F_Y) over (P_0, P_1, V_X, V_Y), global frame. */
   Eigen::Matrix4d

@@ -13,8 +13,8 @@ namespace hottear::micro
   NetworkSystem::film_of(const unsigned f) const
   {
     const BoundaryFace &face = topo.boundary_faces[f];
-    const Point along        = topo.vertices[face.vertices[1]].position -
-                        topo.vertices[face.vertices[0]].position;
+    const Point along =
+        topo.vertices[face.vertices[1]].position - topo.vertices[face.vertices[0]].position;
     return boundary_film(half_width(face.height, solid.face_solid_fraction[f]),
                          solid_faces_.boundary_length[f],
                          parameters.material.viscosity,

@@ -74,8 +74,8 @@ namespace
     NetworkState state = reference_state(topology);
     for (unsigned g = 0; g < topology.n_grains(); ++g)
     {
-      const Point x          = topology.grains[g].nucleus;
-      state.displacement[g]  = Point(2e-3 * x.x() + 1e-8 * std::sin(1e5 * x.y()),
+      const Point x         = topology.grains[g].nucleus;
+      state.displacement[g] = Point(2e-3 * x.x() + 1e-8 * std::sin(1e5 * x.y()),
                                     -5e-4 * x.y() + 1e-8 * std::cos(1e5 * x.x()));
     }
     // The constrained sides' grains keep their common normal displacement
@@ -106,9 +106,9 @@ TEST(Frame, UniformVelocityChangesNothingInTheJunctionFrame)
       {
         const NetworkState state = strained ? strained_state(topology) : reference_state(topology);
         // P_0 = 0: absolute pressures of the size of the viscous ones (no rounding of a large P_0).
-        const TensionParameters t = tension(feeding, 0);
+        const TensionParameters t     = tension(feeding, 0);
         const BoundaryConditions base = tension_conditions(topology.box, t);
-        const double V0 = t.strain_rate * topology.box.width; // the pull velocity itself
+        const double V0          = t.strain_rate * topology.box.width; // the pull velocity itself
         BoundaryConditions moved = base;
         if (d == 0)
         {
@@ -131,7 +131,8 @@ TEST(Frame, UniformVelocityChangesNothingInTheJunctionFrame)
           double dv = 0, vmax = 0;
           for (unsigned g = 0; g < topology.n_grains(); ++g)
           {
-            dv   = std::max(dv, (b.grain_velocity[g] - a.grain_velocity[g] - V0 * Point::Unit(d)).norm());
+            dv   = std::max(dv,
+                          (b.grain_velocity[g] - a.grain_velocity[g] - V0 * Point::Unit(d)).norm());
             vmax = std::max(vmax, a.grain_velocity[g].norm());
           }
           SCOPED_TRACE(std::string(frame == FluxFrame::junctions ? "junctions" : "reference") +
@@ -171,8 +172,9 @@ TEST(Frame, ExternalForcesOnTheRveSumToZero)
     {
       NetworkSystem system(topology, solid, MechanicsParameters());
       const NetworkState state = strained ? strained_state(topology) : reference_state(topology);
-      const NetworkSolution s  = system.solve(state, tension_conditions(topology.box, tension(feeding)));
-      const double right       = through(s, Side::right);
+      const NetworkSolution s =
+          system.solve(state, tension_conditions(topology.box, tension(feeding)));
+      const double right = through(s, Side::right);
       ASSERT_GT(right, 0);
       EXPECT_NEAR(through(s, Side::left), -right, 1e-12 * right);
       EXPECT_NEAR(through(s, Side::bottom), 0, 1e-12 * right);
@@ -239,10 +241,10 @@ TEST(Frame, TerzaghiTotalAndEffectiveStress)
     StepParameters steps;
     TensionParameters a = tension(feeding, 0), b = tension(feeding, -120e3);
     a.final_strain = b.final_strain = 2e-3;
-    const TensionResult ra =
-        run_tension_test(topology, solid, MechanicsParameters(), a, steps, reference_state(topology));
-    const TensionResult rb =
-        run_tension_test(topology, solid, MechanicsParameters(), b, steps, reference_state(topology));
+    const TensionResult ra          = run_tension_test(
+        topology, solid, MechanicsParameters(), a, steps, reference_state(topology));
+    const TensionResult rb = run_tension_test(
+        topology, solid, MechanicsParameters(), b, steps, reference_state(topology));
     ASSERT_EQ(ra.history.size(), rb.history.size());
     for (std::size_t k = 0; k < ra.history.size(); ++k)
     {
@@ -289,10 +291,10 @@ TEST(Frame, StressTimesRateIsTheDissipation)
     for (const bool feeding : { true, false })
     {
       MechanicsParameters mechanics;
-      TensionParameters t  = tension(feeding, P_0);
-      t.final_strain       = P_0 == 0 ? 0.04 : 0.01; // to 4 %: with bridges (4 form)
-      const TensionResult r =
-          run_tension_test(topology, solid, mechanics, t, StepParameters(), reference_state(topology));
+      TensionParameters t   = tension(feeding, P_0);
+      t.final_strain        = P_0 == 0 ? 0.04 : 0.01; // to 4 %: with bridges (4 form)
+      const TensionResult r = run_tension_test(
+          topology, solid, mechanics, t, StepParameters(), reference_state(topology));
       ASSERT_GT(r.history.size(), 5u);
       if (P_0 == 0)
         EXPECT_GT(r.history.back().n_bridges, 0u);
@@ -300,7 +302,8 @@ TEST(Frame, StressTimesRateIsTheDissipation)
         EXPECT_NEAR(x.effective_stress_xx * x.right_length * t.strain_rate * topology.box.width,
                     x.dissipation,
                     // P_0 = -20 kPa: the round-off of P_0 l (25 N/m) against the viscous 0.03 N/m
-                    1e-10 * x.dissipation + 1e-14 * std::abs(P_0) * x.right_length * t.strain_rate * topology.box.width)
+                    1e-10 * x.dissipation +
+                        1e-14 * std::abs(P_0) * x.right_length * t.strain_rate * topology.box.width)
             << "strain " << x.strain << ", P_0 " << P_0;
     }
 }
