@@ -53,7 +53,12 @@ namespace hottear::coupling
   {
     if (step.step == 0 || step.step % scene.save_every == 0)
     {
-      save(step.step, step.strain, step.record.effective_stress_xx, step.state, step.solution, step.solid);
+      save(step.step,
+           step.strain,
+           step.record.effective_stress_xx,
+           step.state,
+           step.solution,
+           step.solid);
       pending.reset();
       return;
     }
@@ -102,8 +107,8 @@ namespace hottear::coupling
       micro::StepPictureOptions options;
       std::ostringstream caption;
       caption.precision(4);
-      caption << "Step " << step << ", strain " << 100 * strain << " %, effective stress_xx " << stress
-              << " Pa, " << (ideal_feeding ? "ideal feeding" : "no feeding");
+      caption << "Step " << step << ", strain " << 100 * strain << " %, effective stress_xx "
+              << stress << " Pa, " << (ideal_feeding ? "ideal feeding" : "no feeding");
       options.caption             = caption.str();
       options.draw_initial_grains = scene.initial_grains;
       // The SVG is the PNG's source: without svg it is written aside and removed.

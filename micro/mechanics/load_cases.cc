@@ -82,17 +82,17 @@ namespace hottear::micro
         const unsigned k = static_cast<unsigned>(s);
         return solution.side_reaction[k] + solution.side_liquid_force[k];
       };
-      r.right_length   = solution.side_length[static_cast<unsigned>(Side::right)];
-      r.bottom_length  = solution.side_length[static_cast<unsigned>(Side::bottom)];
-      r.stress_xx      = through(Side::right) / r.right_length;
-      r.stress_yy      = -through(Side::bottom) / r.bottom_length;
-      r.stress_xy      = 0;
-      const double P_0 = conditions[Side::top].grain_pressure;
-      r.effective_stress_xx = r.stress_xx + P_0;
-      r.effective_stress_yy = r.stress_yy + P_0;
-      r.effective_stress_xy = r.stress_xy;
+      r.right_length          = solution.side_length[static_cast<unsigned>(Side::right)];
+      r.bottom_length         = solution.side_length[static_cast<unsigned>(Side::bottom)];
+      r.stress_xx             = through(Side::right) / r.right_length;
+      r.stress_yy             = -through(Side::bottom) / r.bottom_length;
+      r.stress_xy             = 0;
+      const double P_0        = conditions[Side::top].grain_pressure;
+      r.effective_stress_xx   = r.stress_xx + P_0;
+      r.effective_stress_yy   = r.stress_yy + P_0;
+      r.effective_stress_xy   = r.stress_xy;
       r.n_steps        = n_steps;
-      r.solid_fraction = micro::solid_fraction(topology, solid);
+      r.solid_fraction        = micro::solid_fraction(topology, solid);
       const Clusters clusters = find_clusters(topology, state);
 
       r.n_clusters   = clusters.n_clusters();

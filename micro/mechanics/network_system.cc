@@ -20,7 +20,6 @@ namespace hottear::micro
       return std::chrono::duration<double>(Clock::now() - start).count();
     }
 
-
     /**
      * Rotation of a channel's local unknowns (P_i, P_j, V_a^n, V_b^n, V_a^t,
      * V_b^t) from the global ones (P_i, P_j, V_aX, V_aY, V_bX, V_bY).
@@ -229,7 +228,8 @@ namespace hottear::micro
     // In the junction frame a bridge's end sections are solid sides of the
     // vertex regions: their motion changes the regions' area and the
     // regions' pressure pushes them (docs/theory.md section 6).
-    const bool junctions = parameters.flux_frame == FluxFrame::junctions && !conditions.fix_all_grains;
+    const bool junctions =
+        parameters.flux_frame == FluxFrame::junctions && !conditions.fix_all_grains;
     element_channels = liquid_channels;
     if (junctions)
       for (unsigned c = 0; c < topo.n_channels(); ++c)
@@ -398,8 +398,9 @@ namespace hottear::micro
     {
       const BoundaryFace &face = topo.boundary_faces[boundary_films[e]];
       const unsigned k         = clusters.cluster_of[face.grain];
-      film_unknowns[e]         = { face.vertices[0], face.vertices[1], n_vertices + 2 * k,
-                                   n_vertices + 2 * k + 1 };
+      film_unknowns[e]         = {
+                face.vertices[0], face.vertices[1], n_vertices + 2 * k, n_vertices + 2 * k + 1
+      };
     }
     // Cliques: element e (channel) or n_elements + f (boundary film), as lists of rows.
     const std::size_t n_elements = element_channels.size();
@@ -778,7 +779,8 @@ namespace hottear::micro
     if (junctions)
       closure.assign(n_vertices, Point::Zero());
     double *values = matrix.valuePtr();
-    // Adds K(r, q) of unknowns (row u, column w) at a known slot, or moves a known column to the rhs.
+    // Adds K(r, q) of unknowns (row u, column w) at a known slot, or moves a known column to the
+    // rhs.
     const auto scatter = [&](const unsigned u, const unsigned w, const int slot, const double k)
     {
       const int R = row_of[u];
@@ -814,13 +816,14 @@ namespace hottear::micro
     // Boundary films: half channels between a face and its side (boundary_film.h).
     for (std::size_t e = 0; e < boundary_films.size(); ++e)
     {
-      const unsigned f             = boundary_films[e];
-      const BoundaryFace &face     = topo.boundary_faces[f];
-      const BoundaryFilm film      = film_of(f);
-      const Eigen::Matrix4d F      = film_matrix(film);
-      const auto &unknowns         = film_unknowns[e];
-      const unsigned n_film        = conditions.fix_all_grains ? 2 : 4;
-      const double wall_velocity   = conditions.fix_all_grains ? 0. : side_normal_velocity(conditions, face.side);
+      const unsigned f         = boundary_films[e];
+      const BoundaryFace &face = topo.boundary_faces[f];
+      const BoundaryFilm film  = film_of(f);
+      const Eigen::Matrix4d F  = film_matrix(film);
+      const auto &unknowns     = film_unknowns[e];
+      const unsigned n_film    = conditions.fix_all_grains ? 2 : 4;
+      const double wall_velocity =
+          conditions.fix_all_grains ? 0. : side_normal_velocity(conditions, face.side);
       for (unsigned r = 0; r < n_film; ++r)
         for (unsigned q = 0; q < n_film; ++q)
           scatter(unknowns[r], unknowns[q], film_slots[e][4 * r + q], F(r, q));
