@@ -74,8 +74,8 @@ namespace
     NetworkState state = reference_state(topology);
     for (unsigned g = 0; g < topology.n_grains(); ++g)
     {
-      const Point x          = topology.grains[g].nucleus;
-      state.displacement[g]  = Point(2e-3 * x.x() + 1e-8 * std::sin(1e5 * x.y()),
+      const Point x         = topology.grains[g].nucleus;
+      state.displacement[g] = Point(2e-3 * x.x() + 1e-8 * std::sin(1e5 * x.y()),
                                     -5e-4 * x.y() + 1e-8 * std::cos(1e5 * x.x()));
     }
     // The constrained sides' grains keep their common normal displacement
@@ -106,9 +106,9 @@ TEST(Frame, UniformVelocityChangesNothingInTheJunctionFrame)
       {
         const NetworkState state = strained ? strained_state(topology) : reference_state(topology);
         // P_0 = 0: absolute pressures of the size of the viscous ones (no rounding of a large P_0).
-        const TensionParameters t = tension(feeding, 0);
+        const TensionParameters t     = tension(feeding, 0);
         const BoundaryConditions base = tension_conditions(topology.box, t);
-        const double V0 = t.strain_rate * topology.box.width; // the pull velocity itself
+        const double V0          = t.strain_rate * topology.box.width; // the pull velocity itself
         BoundaryConditions moved = base;
         if (d == 0)
         {
@@ -131,7 +131,8 @@ TEST(Frame, UniformVelocityChangesNothingInTheJunctionFrame)
           double dv = 0, vmax = 0;
           for (unsigned g = 0; g < topology.n_grains(); ++g)
           {
-            dv   = std::max(dv, (b.grain_velocity[g] - a.grain_velocity[g] - V0 * Point::Unit(d)).norm());
+            dv   = std::max(dv,
+                          (b.grain_velocity[g] - a.grain_velocity[g] - V0 * Point::Unit(d)).norm());
             vmax = std::max(vmax, a.grain_velocity[g].norm());
           }
           SCOPED_TRACE(std::string(frame == FluxFrame::junctions ? "junctions" : "reference") +
@@ -171,8 +172,9 @@ TEST(Frame, ExternalForcesOnTheRveSumToZero)
     {
       NetworkSystem system(topology, solid, MechanicsParameters());
       const NetworkState state = strained ? strained_state(topology) : reference_state(topology);
-      const NetworkSolution s  = system.solve(state, tension_conditions(topology.box, tension(feeding)));
-      const double right       = through(s, Side::right);
+      const NetworkSolution s =
+          system.solve(state, tension_conditions(topology.box, tension(feeding)));
+      const double right = through(s, Side::right);
       ASSERT_GT(right, 0);
       EXPECT_NEAR(through(s, Side::left), -right, 1e-12 * right);
       EXPECT_NEAR(through(s, Side::bottom), 0, 1e-12 * right);
@@ -239,10 +241,10 @@ TEST(Frame, TerzaghiTotalAndEffectiveStress)
     StepParameters steps;
     TensionParameters a = tension(feeding, 0), b = tension(feeding, -120e3);
     a.final_strain = b.final_strain = 2e-3;
-    const TensionResult ra =
-        run_tension_test(topology, solid, MechanicsParameters(), a, steps, reference_state(topology));
-    const TensionResult rb =
-        run_tension_test(topology, solid, MechanicsParameters(), b, steps, reference_state(topology));
+    const TensionResult ra          = run_tension_test(
+        topology, solid, MechanicsParameters(), a, steps, reference_state(topology));
+    const TensionResult rb = run_tension_test(
+        topology, solid, MechanicsParameters(), b, steps, reference_state(topology));
     ASSERT_EQ(ra.history.size(), rb.history.size());
     for (std::size_t k = 0; k < ra.history.size(); ++k)
     {
@@ -289,16 +291,19 @@ TEST(Frame, StressTimesRateIsTheDissipation)
     for (const bool feeding : { true, false })
     {
       MechanicsParameters mechanics;
-      TensionParameters t  = tension(feeding, P_0);
-      t.final_strain       = 0.01;
-      const TensionResult r =
-          run_tension_test(topology, solid, mechanics, t, StepParameters(), reference_state(topology));
+      TensionParameters t   = tension(feeding, P_0);
+      t.final_strain        = P_0 == 0 ? 0.04 : 0.01; // to 4 %: with bridges (4 form)
+      const TensionResult r = run_tension_test(
+          topology, solid, mechanics, t, StepParameters(), reference_state(topology));
       ASSERT_GT(r.history.size(), 5u);
+      if (P_0 == 0)
+        EXPECT_GT(r.history.back().n_bridges, 0u);
       for (const TensionRecord &x : r.history)
         EXPECT_NEAR(x.effective_stress_xx * x.right_length * t.strain_rate * topology.box.width,
                     x.dissipation,
                     // P_0 = -20 kPa: the round-off of P_0 l (25 N/m) against the viscous 0.03 N/m
-                    1e-10 * x.dissipation + 1e-14 * std::abs(P_0) * x.right_length * t.strain_rate * topology.box.width)
+                    1e-10 * x.dissipation +
+                        1e-14 * std::abs(P_0) * x.right_length * t.strain_rate * topology.box.width)
             << "strain " << x.strain << ", P_0 " << P_0;
     }
 }
@@ -331,4 +336,40 @@ TEST(Frame, PenaltyHoldsAnImposedButUnresistedGrain)
   EXPECT_EQ(hottear::micro::testing::message_of<MechanicsError>(
                 [&] { other.solve(reference_state(topology), x_only); }),
             "grain 0 is free in Y: no liquid film resists its motion and nothing is imposed on it");
+}
+
+// The boundary film as a half channel: its grain part is antisymmetric, a
+// grain sliding along the side drags h_b V^t from vertex 0 to 1, the film
+// keeps its width when the side moves with the grain, and its liquid pushes
+// face and side apart with (L_b/2)(P_0 + P_1).
+TEST(Frame, BoundaryFilmIsAHalfChannel)
+{
+  const double h = 2e-6, L = 50e-6, mu = 1.5e-3;
+  const Point n(0, -1), t(1, 0); // the bottom side, vertex 0 on the left
+  const BoundaryFilm film = boundary_film(h, L, mu, n, t);
+  EXPECT_DOUBLE_EQ(film.conductance, h * h * h / (3 * mu * L));
+  const Eigen::Matrix4d K = film_matrix(film);
+  for (unsigned r = 0; r < 2; ++r)
+    for (unsigned q = 2; q < 4; ++q)
+      EXPECT_EQ(K(r, q), -K(q, r));
+  EXPECT_TRUE(K.block(2, 2, 2, 2).isZero(0)) << "no velocity-velocity terms";
+  // Sliding at V along the side: U_0 = h V drawn from vertex 0, delivered to 1.
+  const double V = 3e-6;
+  const Eigen::Vector4d slide(0, 0, V, 0);
+  EXPECT_DOUBLE_EQ((K * slide)[0], h * V);
+  EXPECT_DOUBLE_EQ((K * slide)[1], -h * V);
+  // Moving towards the side with the side (V_w = V^n): no flux once the side's
+  // own (L_b/2) V_w is added.
+  const Eigen::Vector4d down(0, 0, 0, -V);
+  EXPECT_NEAR((K * down)[0] + 0.5 * L * V, 0, 1e-30);
+  EXPECT_NEAR((K * down)[1] + 0.5 * L * V, 0, 1e-30);
+  // Pressures: the grain pushes the liquid towards the side with (L/2)(P_0 + P_1),
+  // and the pressure-driven flow shears the face by h (P_0 - P_1) along t.
+  const Eigen::Vector4d p(300, 100, 0, 0);
+  const Eigen::Vector4d w = K * p;
+  EXPECT_DOUBLE_EQ(w[3], 0.5 * L * 400 * n.y());
+  EXPECT_DOUBLE_EQ(w[2], -h * 200);
+  EXPECT_DOUBLE_EQ(w[0], film.conductance * 200);
+  EXPECT_EQ(film_sweep(film, 0), h * t);
+  EXPECT_EQ(film_sweep(film, 1), -h * t);
 }
