@@ -13,9 +13,9 @@ namespace hottear::micro
                                         const Eigen::VectorXd &x,
                                         Eigen::VectorXd &residual)
   {
-    residual                    = rhs;
-    Eigen::VectorXd &magnitude  = work.refinement_magnitude;
-    magnitude                   = rhs.cwiseAbs();
+    residual                   = rhs;
+    Eigen::VectorXd &magnitude = work.refinement_magnitude;
+    magnitude                  = rhs.cwiseAbs();
     for (int q = 0; q < matrix.outerSize(); ++q)
       for (Eigen::SparseMatrix<double>::InnerIterator entry(matrix, q); entry; ++entry)
       {
@@ -39,10 +39,11 @@ namespace hottear::micro
     // with the kept factorization drives the componentwise (Oettli-Prager)
     // backward error, which the balances measure row by row, to round-off.
     Eigen::VectorXd &residual = work.residual, &correction = work.correction;
-    double omega               = componentwise_residual(rhs, x, residual);
-    solution.refinement_steps  = 0;
+    double omega                                  = componentwise_residual(rhs, x, residual);
+    solution.refinement_steps                     = 0;
     solution.initial_componentwise_backward_error = omega;
-    for (unsigned k = 0; k < parameters.max_refinement_steps && omega > parameters.refinement_target;
+    for (unsigned k = 0;
+         k < parameters.max_refinement_steps && omega > parameters.refinement_target;
          ++k)
     {
       solver.solve(residual, correction);

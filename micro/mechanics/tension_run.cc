@@ -51,18 +51,18 @@ namespace hottear::micro
   {
     switch (status)
     {
-      case TensionStatus::completed:
-        return "completed";
-      case TensionStatus::locked:
-        return "locked";
-      case TensionStatus::torn:
-        return "torn";
-      case TensionStatus::neighbours_changed:
-        return "neighbours changed";
-      case TensionStatus::unbalanced:
-        return "unbalanced";
-      case TensionStatus::step_limit:
-        return "step limit";
+    case TensionStatus::completed:
+      return "completed";
+    case TensionStatus::locked:
+      return "locked";
+    case TensionStatus::torn:
+      return "torn";
+    case TensionStatus::neighbours_changed:
+      return "neighbours changed";
+    case TensionStatus::unbalanced:
+      return "unbalanced";
+    case TensionStatus::step_limit:
+      return "step limit";
     }
     return "unknown";
   }
@@ -239,10 +239,9 @@ namespace hottear::micro
       const std::vector<double> rate2 = closure_rates(topology, second);
       for (unsigned c = 0; c < topology.n_channels(); ++c)
         if (is_open(c))
-          trial.error =
-              std::max(trial.error,
-                       0.5 * dt * std::abs(rate2[c] - rate1[c]) /
-                           (steps.tolerance * solution.channel_half_width[c]));
+          trial.error = std::max(trial.error,
+                                 0.5 * dt * std::abs(rate2[c] - rate1[c]) /
+                                     (steps.tolerance * solution.channel_half_width[c]));
     }
     trial.h = half_widths(topology, system.solid_state(), system.faces(), trial.next);
   }
@@ -292,9 +291,9 @@ namespace hottear::micro
     // sign between the bracket's ends, and the Illinois variant of regula
     // falsi finds its root (superlinearly, where plain regula falsi stalls
     // on one side of a curved h(dt)).
-    const double F = closure_margin(trial.h);
+    const double F   = closure_margin(trial.h);
     const double tol = steps.closure_tolerance, target = closed * (1 + 0.5 * tol);
-    arrival          = closed * (1 + tol);
+    arrival            = closed * (1 + tol);
     const bool crossed = F < closed * (1 - tol) - target;
     const bool landed  = !crossed && F <= closed * (1 + tol) - target;
     if (!crossed && (landed || !std::isfinite(bracket.hi)))
@@ -413,10 +412,11 @@ namespace hottear::micro
                          mechanical_openings(topology, state),
                          steps.closure_tolerance);
     system.set_solid_state(solidifying->solid_state());
-    shrinkage                = solidifying->shrinkage_velocities();
-    const double strain      = tension.strain_rate * t;
-    const double upper       = closed * (1 + steps.closure_tolerance);
-    const std::vector<double> h = half_widths(topology, system.solid_state(), system.faces(), state);
+    shrinkage           = solidifying->shrinkage_velocities();
+    const double strain = tension.strain_rate * t;
+    const double upper  = closed * (1 + steps.closure_tolerance);
+    const std::vector<double> h =
+        half_widths(topology, system.solid_state(), system.faces(), state);
     for (unsigned c = 0; c < topology.n_channels(); ++c)
     {
       if (held[c] && solidifying->bridged()[c])
@@ -568,11 +568,11 @@ namespace hottear::micro
   void
   TensionRun::restore(const Snapshot &s)
   {
-    state                    = s.state;
-    solution                 = s.solution;
-    t                        = s.t;
-    dt_next                  = s.dt_next;
-    result.n_steps           = s.n_steps;
+    state          = s.state;
+    solution       = s.solution;
+    t              = s.t;
+    dt_next        = s.dt_next;
+    result.n_steps = s.n_steps;
     result.closures.resize(s.n_closures);
     result.held.resize(s.n_held);
     result.slid_faces.resize(s.n_slid);
@@ -650,8 +650,8 @@ namespace hottear::micro
         // start from an overshoot that jumps the grains' velocities).
         const bool locate_pores = tension.cavitation && !solidifying;
         const Snapshot before   = locate_pores ? snapshot() : Snapshot();
-        double dt = step_bound(std::min(dt_next, t_final - t), closing_rates());
-        const double G_start = locate_pores ? worst_deficit(solution) : 0.;
+        double dt               = step_bound(std::min(dt_next, t_final - t), closing_rates());
+        const double G_start    = locate_pores ? worst_deficit(solution) : 0.;
         for (unsigned located = 0;; ++located)
         {
           const double taken = take_step(dt);

@@ -125,7 +125,7 @@ namespace hottear::micro
       NetworkState state;
       NetworkSolution solution;
       double t = 0, dt_next = 0;
-      unsigned n_steps = 0;
+      unsigned n_steps       = 0;
       std::size_t n_closures = 0, n_held = 0, n_slid = 0;
       double max_film_loss = 0, max_closure_error = 0;
       std::vector<char> held, slid;
@@ -162,7 +162,7 @@ namespace hottear::micro
     /** Step control's next trial length, and the length of the last step taken, s. */
     double dt_next = 0, last_step = 0;
     /** Films at most this wide at the accepted trial's end arrive at d/2 (judge()), m. */
-    double arrival = 0;
+    double arrival       = 0;
     double pore_supplied = 0, last_pore_supply = 0;
   };
 } // namespace hottear::micro

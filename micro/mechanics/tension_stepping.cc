@@ -13,9 +13,10 @@ namespace hottear::micro
     for (unsigned c = 0; c < topology.n_channels(); ++c)
     {
       const Channel &ch = topology.channels[c];
-      undercooling[c]   = bridging_undercooling(misorientation(topology.grains[ch.grains[0]].orientation,
-                                                             topology.grains[ch.grains[1]].orientation),
-                                              parameters);
+      undercooling[c] =
+          bridging_undercooling(misorientation(topology.grains[ch.grains[0]].orientation,
+                                               topology.grains[ch.grains[1]].orientation),
+                                parameters);
     }
     return undercooling;
   }
@@ -38,7 +39,7 @@ namespace hottear::micro
     std::vector<double> opening(topology.n_channels());
     for (unsigned c = 0; c < topology.n_channels(); ++c)
     {
-      const Channel &ch     = topology.channels[c];
+      const Channel &ch    = topology.channels[c];
       const Point relative = state.displacement[ch.grains[1]] - state.displacement[ch.grains[0]] +
                              state.displacement_gradient * ch.offset;
       opening[c] = 0.5 * relative.dot(ch.normal);
@@ -61,12 +62,10 @@ namespace hottear::micro
         m << ", the pinned root of a sealed liquid pocket: the pocket's volume changes although "
              "its pressure moves no grain";
     }
-    m
-      << ", force imbalance " << solution.force_imbalance << " against " << tolerance
+    m << ", force imbalance " << solution.force_imbalance << " against " << tolerance
       << "; componentwise backward error " << solution.initial_componentwise_backward_error
       << " before and " << solution.componentwise_backward_error << " after "
-      << solution.refinement_steps
-      << " refinement steps): the run stops before writing this step";
+      << solution.refinement_steps << " refinement steps): the run stops before writing this step";
     return m.str();
   }
 

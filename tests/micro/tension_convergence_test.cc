@@ -31,8 +31,8 @@ TEST(TensionConvergence, StressWithoutFeedingConvergesAsTheClosureBoundTightens)
   {
     StepParameters steps;
     steps.closure_fraction = f;
-    const TensionResult r =
-        run_tension_test(topology, solid, MechanicsParameters(), t, steps, reference_state(topology));
+    const TensionResult r  = run_tension_test(
+        topology, solid, MechanicsParameters(), t, steps, reference_state(topology));
     ASSERT_EQ(r.status, TensionStatus::completed) << r.end_reason;
     stress.push_back(r.history.back().stress_xx);
     events.push_back(r.closures.size() + r.held.size());

@@ -4,8 +4,8 @@
 
 #include <micro/mechanics/load_cases.h>
 #include <micro/mechanics/tension_stepping.h>
-#include <micro/solidification/rve_solidification.h>
 #include <micro/microstructure/nuclei.h>
+#include <micro/solidification/rve_solidification.h>
 #include <micro/tessellation/tessellation.h>
 
 #include <gtest/gtest.h>
@@ -39,7 +39,8 @@ namespace
     }
   };
 
-  /** Largest loss (h_k - h_k+1) / h_k of a film open at step k, and largest |h - d/2| / (d/2) of a new bridge. */
+  /** Largest loss (h_k - h_k+1) / h_k of a film open at step k, and largest |h - d/2| / (d/2) of a
+   * new bridge. */
   std::pair<double, double>
   losses_and_closure_errors(const StepLog &log, const double closed)
   {
@@ -65,7 +66,8 @@ namespace
     return t;
   }
 
-  /** Orientations of a square lattice: all equal (attractive boundaries) or alternating by 30 degrees (repulsive). */
+  /** Orientations of a square lattice: all equal (attractive boundaries) or alternating by 30
+   * degrees (repulsive). */
   Topology
   closing_lattice(const bool repulsive)
   {
@@ -139,7 +141,8 @@ TEST(TensionStepping, RepulsiveFilmPressedToHalfTheDistanceStaysAFilm)
       for (const auto &closure : r.closures)
         EXPECT_NE(closure.first, c) << "a held film is no bridge";
       EXPECT_GT(bridging_undercoolings(topology, t.coalescence)[c], 0);
-      const double h = channel_geometry(topology, solid, solid_faces(topology, solid), r.final_state, c).h;
+      const double h =
+          channel_geometry(topology, solid, solid_faces(topology, solid), r.final_state, c).h;
       EXPECT_NEAR(h, closed, 1e-6 * closed) << "held at d/2 (a rigid contact)";
     }
     // The last record counts the films held by its strain.
@@ -152,7 +155,8 @@ TEST(TensionStepping, RepulsiveFilmPressedToHalfTheDistanceStaysAFilm)
       bridged_by_then += entry.second <= r.history.back().strain;
     EXPECT_EQ(r.history.back().n_bridges, bridged_by_then);
     for (const auto &[c, strain] : r.closures)
-      EXPECT_EQ(bridging_undercoolings(topology, t.coalescence)[c], 0) << "only attractive films bridge";
+      EXPECT_EQ(bridging_undercoolings(topology, t.coalescence)[c], 0)
+          << "only attractive films bridge";
   }
 }
 
@@ -168,13 +172,20 @@ TEST(TensionStepping, UnderCoolingRepulsiveFilmsBridgeOnlyAfterTheirUndercooling
   CoolingParameters cooling;
   cooling.target_solid_fraction = 0.92;
   cool_to_solid_fraction(rve, cooling);
-  NetworkState initial = reference_state(topology);
-  initial.bridged      = rve.bridged();
-  const double T0      = rve.temperature();
-  TensionParameters t  = no_feeding(0.03);
-  const double rate    = -1.0;
-  const TensionResult r = run_tension_test(
-      topology, rve.solid_state(), MechanicsParameters(), t, StepParameters(), initial, {}, &rve, rate);
+  NetworkState initial  = reference_state(topology);
+  initial.bridged       = rve.bridged();
+  const double T0       = rve.temperature();
+  TensionParameters t   = no_feeding(0.03);
+  const double rate     = -1.0;
+  const TensionResult r = run_tension_test(topology,
+                                           rve.solid_state(),
+                                           MechanicsParameters(),
+                                           t,
+                                           StepParameters(),
+                                           initial,
+                                           {},
+                                           &rve,
+                                           rate);
   const std::vector<double> undercooling =
       bridging_undercoolings(topology, rve.parameters().coalescence);
   unsigned repulsive_bridges = 0;
@@ -187,10 +198,12 @@ TEST(TensionStepping, UnderCoolingRepulsiveFilmsBridgeOnlyAfterTheirUndercooling
   }
   unsigned waiting = 0;
   for (const auto &[c, strain] : r.held)
-    if (std::none_of(r.closures.begin(), r.closures.end(), [c = c](const auto &e) { return e.first == c; }))
+    if (std::none_of(
+            r.closures.begin(), r.closures.end(), [c = c](const auto &e) { return e.first == c; }))
     {
       ++waiting;
-      EXPECT_GT(rve.temperature(), rve.closure_temperature()[c] - undercooling[c]) << "channel " << c;
+      EXPECT_GT(rve.temperature(), rve.closure_temperature()[c] - undercooling[c])
+          << "channel " << c;
     }
   EXPECT_GT(r.closures.size(), 0u);
   EXPECT_GT(r.held.size(), 0u);
