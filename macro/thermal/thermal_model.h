@@ -11,10 +11,12 @@
 #include <deal.II/lac/trilinos_sparse_matrix.h>
 #include <deal.II/lac/trilinos_vector.h>
 
+#include <macro/geometry/casting_domain.h>
 #include <macro/material/enthalpy_relation.h>
 #include <macro/material/solidification_path.h>
 #include <macro/thermal/solver_statistics.h>
 #include <macro/thermal/thermal_parameters.h>
+#include <macro/thermal/thermal_state.h>
 
 #include <functional>
 #include <map>
@@ -24,20 +26,6 @@
 
 namespace hottear::macro
 {
-  /**
-   * Transient heat conduction with latent heat in a casting and its mould
-   * (docs/macro.md, eq. 1): rho c dT/dt + rho L d(g_s)/dt = div(k grad T),
-   * written in the enthalpy form M de/dt = -A T(e) + b with continuous Q1
-   * elements, lumped (nodal) mass and lumped Robin terms, and advanced by
-   * SUNDIALS ARKode (DIRK, adaptive steps) through deal.II's wrapper. The
-   * unknown is the nodal enthalpy divided by the alloy's rho c (an "enthalpy
-   * temperature", K), plus one scalar: the heat that entered the domain
-   * since t = 0 (the energy-balance check).
-   *
-   * Distributed over the ranks of the communicator (p4est). Usage: construct,
-   * setup(), add observers, run(). Observers see the state at t = 0 and at
-   * each output time.
-   */
   /** What the model reports at one probe point. */
   struct ProbeValue
   {
@@ -52,13 +40,42 @@ namespace hottear::macro
     double isotherm_velocity = 0.;
   };
 
+  /**
+   * Transient heat conduction with latent heat in a casting and its mould
+   * (docs/macro.md, eq. 1): rho c dT/dt + rho L d(g_s)/dt = div(k grad T),
+   * written in the enthalpy form M de/dt = -A T(e) + b with continuous Q1
+   * elements, lumped (nodal) mass and lumped Robin terms, and advanced by
+   * SUNDIALS ARKode (DIRK, adaptive steps) through deal.II's wrapper. The
+   * unknown is the nodal enthalpy divided by the alloy's rho c (an "enthalpy
+   * temperature", K), plus one scalar: the heat that entered the domain
+   * since t = 0 (the energy-balance check).
+   *
+   * Distributed over the ranks of the domain's communicator (p4est).
+   *
+   * Step by step (how the coupling and the mechanics drive it):
+   * construct on a shared CastingDomain, setup() (the state is then the
+   * initial state at t = 0), then advance_to(t) per macro step. Every
+   * advance_to() starts a fresh ARKode integration at the current time
+   * (the step size of the state as first step) and returns exactly at t:
+   * the result depends only on the macro-step boundaries, never on how
+   * often or whether anyone looks. save_state()/restore_state() keep and
+   * reinstate the whole future-determining state in memory (a rejected
+   * macro step is redone bit for bit); ThermalState::write/read do the same
+   * through a checkpoint file. run() is the loop over advance_to() with
+   * boundaries every Time/Macro step, calling the observers at t = 0 and at
+   * every output time (a multiple of the macro step) after that step is
+   * accepted.
+   */
   template <int dim> class ThermalModel
   {
   public:
     /** Called on every rank at t = 0 and at each output step. */
     using Observer = std::function<void(const ThermalModel<dim> &model)>;
 
-    /** The model with the path named by Material/Solidification path (not micro). */
+    /**
+     * The model with the path named by Material/Solidification path (not
+     * micro), on its own mesh built from Geometry by setup().
+     */
     ThermalModel(const ThermalParameters &parameters, const MPI_Comm communicator);
 
     /**
@@ -69,6 +86,16 @@ namespace hottear::macro
     ThermalModel(const ThermalParameters &parameters,
                  const MPI_Comm communicator,
                  std::unique_ptr<SolidificationPath> path);
+
+    /**
+     * The model on a mesh shared with other models (the mechanics): same
+     * cells, same partition. @p path may be null (then the path named by
+     * Material/Solidification path). The Geometry entries of @p parameters
+     * are ignored in favour of @p domain's.
+     */
+    ThermalModel(const ThermalParameters &parameters,
+                 std::shared_ptr<const CastingDomain<dim>> domain,
+                 std::unique_ptr<SolidificationPath> path = nullptr);
 
     /**
      * Optional volumetric heat source (W/m^3, evaluated with set_time()),
@@ -84,18 +111,53 @@ namespace hottear::macro
     void
     set_initial_temperature(std::shared_ptr<dealii::Function<dim>> temperature);
 
-    /** Mesh, unknowns, matrices, boundary and probe checks (InputError). */
+    /**
+     * Mesh (unless shared), unknowns, matrices, boundary and probe checks
+     * (InputError); sets the initial state at t = 0.
+     */
     void
     setup();
 
     void
     add_observer(const Observer &observer);
 
-    /** Integrates to Time/End time. Throws SolverError if ARKode gives up. */
+    /**
+     * Integrates from time() to exactly @p end_time with a fresh ARKode
+     * start, updating the solidification history after every accepted
+     * ARKode step. Collective. Throws SolverError (time, step, counters) if
+     * ARKode gives up; the model is then left at the last macro-step
+     * boundary (restore a saved state to go on). @p end_time must exceed
+     * time().
+     */
+    void
+    advance_to(const double end_time);
+
+    /**
+     * From the current state to Time/End time: advance_to() every Time/Macro
+     * step, observers at the start and at every output time. Starts from the
+     * initial state at t = 0 each time it is called (a second run() repeats
+     * the first bit for bit).
+     */
     void
     run();
 
-    /** @name State at the current output step (valid inside observers and after run()) */
+    /** Everything the future depends on, at time() (collective-free copy). */
+    ThermalState
+    save_state() const;
+
+    /** Reinstates @p state (from save_state() or ThermalState::read) and the observables at its time. */
+    void
+    restore_state(const ThermalState &state);
+
+    /** Back to the initial state at t = 0 (history and counters cleared). */
+    void
+    reset_to_initial_state();
+
+    /**
+     * @name Read-only state at time() (after setup(), advance_to(),
+     * restore_state(); inside observers). Vectors are on the DoFHandler's
+     * partition with ghost entries.
+     */
     ///@{
     double
     time() const
@@ -110,7 +172,31 @@ namespace hottear::macro
     const dealii::parallel::distributed::Triangulation<dim> &
     get_triangulation() const
     {
-      return triangulation;
+      return domain->get_triangulation();
+    }
+    /** The shared mesh (null before setup() when the model builds its own). */
+    std::shared_ptr<const CastingDomain<dim>>
+    get_domain() const
+    {
+      return domain;
+    }
+    /** Q1 (the temperature's element). */
+    const dealii::FE_Q<dim> &
+    get_fe() const
+    {
+      return fe;
+    }
+    /** Time at the start of the last advance_to() (the previous macro-step boundary), s. */
+    double
+    previous_time() const
+    {
+      return previous_boundary_time;
+    }
+    /** Nodal temperature (K, ghosted) at previous_time(). */
+    const dealii::TrilinosWrappers::MPI::Vector &
+    previous_temperature() const
+    {
+      return previous_temperature_ghosted;
     }
     const ThermalParameters &
     get_parameters() const
@@ -123,7 +209,7 @@ namespace hottear::macro
     {
       return temperature_ghosted;
     }
-    /** Nodal solid fraction, with ghost entries (0 in the mould). */
+    /** Nodal solid fraction g_s(T), with ghost entries (0 in the mould). */
     const dealii::TrilinosWrappers::MPI::Vector &
     solid_fraction() const
     {
@@ -136,8 +222,10 @@ namespace hottear::macro
       return temperature_rate_ghosted;
     }
     /**
-     * Nodal time (s) at which g_s first exceeded 0 (@p liquidus) or reached 1,
-     * interpolated between output steps; -1 where it has not happened.
+     * Nodal time (s) at which T first fell to the path's liquidus
+     * (@p liquidus) or to its solidus (g_s = 1), interpolated linearly in T
+     * within the accepted ARKode step that crossed it; -1 where it has not
+     * happened.
      */
     const dealii::TrilinosWrappers::MPI::Vector &
     solidification_time(const bool liquidus) const
