@@ -9,8 +9,12 @@ add_library(hottear_macro
   thermal/solver_statistics.cc
   thermal/thermal_parameters.cc
   geometry/casting_geometry.cc
+  geometry/casting_domain.cc
+  thermal/thermal_state.cc
+  thermal/arkode_stepper.cc
   thermal/thermal_model.cc
   output/thermal_output.cc
+  output/checkpoint.cc
 )
 target_include_directories(hottear_macro PUBLIC ${PROJECT_SOURCE_DIR})
 # DEAL_II_SETUP_TARGET adds deal.II's headers privately; users of the library need them too.

@@ -3,7 +3,9 @@
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/parameter_handler.h>
 
+#include <macro/base/exceptions.h>
 #include <macro/material/tabulated_path.h>
+#include <macro/output/checkpoint.h>
 #include <macro/output/thermal_output.h>
 #include <macro/thermal/thermal_model.h>
 #include <macro/thermal/thermal_parameters.h>
@@ -35,6 +37,44 @@ namespace hottear::coupling
                         "Directory for every file of the run (created if missing).");
       macro::ThermalParameters::declare_parameters(prm);
       MicroPathParameters::declare_parameters(prm);
+      prm.enter_subsection("Checkpoint");
+      prm.declare_entry("Interval",
+                        "0",
+                        dealii::Patterns::Double(0.),
+                        "Simulated time (s) between checkpoints, written to OUTPUT/checkpoint "
+                        "(a multiple of Time/Macro step); 0 = none");
+      prm.declare_entry("Resume",
+                        "false",
+                        dealii::Patterns::Bool(),
+                        "Continue the run in Output directory from its checkpoint: the "
+                        "result is the uninterrupted run's, bit for bit (same number of ranks)");
+      prm.leave_subsection();
+    }
+
+    struct CheckpointSettings
+    {
+      double interval = 0.;
+      bool resume     = false;
+    };
+
+    CheckpointSettings
+    parse_checkpoint(dealii::ParameterHandler &prm, const double macro_step)
+    {
+      CheckpointSettings c;
+      prm.enter_subsection("Checkpoint");
+      c.interval = prm.get_double("Interval");
+      c.resume   = prm.get_bool("Resume");
+      prm.leave_subsection();
+      if (c.interval > 0.)
+      {
+        const double ratio = c.interval / macro_step;
+        if (ratio < 1. - 1e-9 || std::abs(ratio - std::round(ratio)) > 1e-9 * ratio)
+          throw macro::InputError("Checkpoint/Interval = " + std::to_string(c.interval) +
+                                  " s is not a multiple of the macro step " +
+                                  std::to_string(macro_step) +
+                                  " s (Time/Macro step, or Time/Output interval if 0)");
+      }
+      return c;
     }
 
     /** The micro path of the scene (Material/Solidification path = micro), as a model takes it. */
@@ -162,17 +202,31 @@ namespace hottear::coupling
                     << ").\n";
         return 0;
       }
+      const CheckpointSettings checkpoint = parse_checkpoint(prm, model.macro_step());
       OutputDirectory output(prm.get("Output directory"));
       if (root)
         describe(model);
 
-      macro::ThermalOutput<dim> writer(model,
-                                       [&](const std::string &name) { return output.file(name); });
-      unsigned int step = 0;
-      model.add_observer(
-          [&](const macro::ThermalModel<dim> &m)
+      macro::ThermalOutput<dim> writer(
+          model, [&](const std::string &name) { return output.file(name); }, checkpoint.resume);
+      // The checkpoint's components; the mechanics and the RVEs will add theirs.
+      const std::vector<macro::CheckpointComponent> components = {
+        { "thermal",
+          [&](std::ostream &out) { model.save_state().write(out); },
+          [&](std::istream &in)
           {
-            writer.write_step(m);
+            macro::ThermalState state = model.save_state();
+            state.read(in);
+            model.restore_state(state);
+          } },
+        { "output",
+          [&](std::ostream &out) { writer.save(out); },
+          [&](std::istream &in) { writer.load(in); } }
+      };
+      const std::string checkpoint_directory = output.path() + "/checkpoint";
+      unsigned int step = 0;
+      const auto report = [&](const macro::ThermalModel<dim> &m)
+          {
             const double solid = m.solid_volume();
             const double front =
                 m.get_parameters().geometry.type == "slab" ? m.front_position() : -1.;
@@ -189,8 +243,40 @@ namespace hottear::coupling
                 std::cout << "    ARKode: " << m.statistics().summary() << "\n";
             }
             ++step;
+          };
+      model.add_observer(
+          [&](const macro::ThermalModel<dim> &m)
+          {
+            writer.write_step(m);
+            report(m);
           });
-      model.run();
+      if (checkpoint.resume)
+      {
+        const double t = macro::read_checkpoint(checkpoint_directory, components, MPI_COMM_WORLD);
+        if (root)
+          std::cout << "*** Resumed from " << checkpoint_directory << " at t = " << t << " s\n";
+      }
+      else
+      {
+        model.reset_to_initial_state();
+        writer.write_step(model);
+        report(model);
+      }
+      const double macro_step = model.macro_step();
+      model.run_from_current_state(
+          [&](const macro::ThermalModel<dim> &m)
+          {
+            if (checkpoint.interval <= 0.)
+              return;
+            const long k = std::lround(m.time() / macro_step);
+            const long per_checkpoint = std::lround(checkpoint.interval / macro_step);
+            if (k % per_checkpoint == 0)
+            {
+              macro::write_checkpoint(checkpoint_directory, m.time(), components, MPI_COMM_WORLD);
+              if (root)
+                std::cout << "*** Checkpoint at t = " << m.time() << " s\n";
+            }
+          });
       writer.finish(model);
       if (root)
       {

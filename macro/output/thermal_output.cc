@@ -6,7 +6,9 @@
 #include <macro/base/exceptions.h>
 #include <macro/output/thermal_output.h>
 
+#include <cstdint>
 #include <cstdio>
+#include <filesystem>
 #include <iomanip>
 #include <sstream>
 
@@ -15,9 +17,12 @@ namespace hottear::macro
   using namespace dealii;
 
   template <int dim>
-  ThermalOutput<dim>::ThermalOutput(const ThermalModel<dim> &model, const FilePath &file_path)
+  ThermalOutput<dim>::ThermalOutput(const ThermalModel<dim> &model,
+                                    const FilePath &file_path,
+                                    const bool resume)
       : file_path(file_path),
-        is_root(Utilities::MPI::this_mpi_process(model.get_triangulation().get_communicator()) == 0)
+        is_root(Utilities::MPI::this_mpi_process(model.get_triangulation().get_communicator()) == 0),
+        resume(resume)
   {
     if (!is_root)
       return;
@@ -65,12 +70,127 @@ namespace hottear::macro
   {
     auto file  = std::make_unique<CsvFile>();
     file->path = file_path(name);
+    if (resume)
+    {
+      csv_files.push_back(std::move(file));
+      return;
+    }
     file->stream.open(file->path + ".partial");
     if (!file->stream)
       throw InputError("cannot write " + file->path + ".partial (check the output directory)");
     file->stream << header << '\n';
     file->stream.precision(10);
     csv_files.push_back(std::move(file));
+  }
+
+  namespace
+  {
+    template <typename T>
+    void
+    put(std::ostream &out, const T &value)
+    {
+      out.write(reinterpret_cast<const char *>(&value), sizeof(T));
+    }
+    template <typename T>
+    T
+    get(std::istream &in)
+    {
+      T value{};
+      in.read(reinterpret_cast<char *>(&value), sizeof(T));
+      if (!in)
+        throw InputError("output writer state: the file ends early");
+      return value;
+    }
+    void
+    put_string(std::ostream &out, const std::string &text)
+    {
+      put(out, static_cast<std::uint64_t>(text.size()));
+      out.write(text.data(), text.size());
+    }
+    std::string
+    get_string(std::istream &in)
+    {
+      std::string text(get<std::uint64_t>(in), '\0');
+      in.read(text.data(), text.size());
+      if (!in)
+        throw InputError("output writer state: the file ends early");
+      return text;
+    }
+  } // namespace
+
+  template <int dim>
+  void
+  ThermalOutput<dim>::save(std::ostream &out) const
+  {
+    put(out, static_cast<std::uint64_t>(step));
+    put(out, initial_enthalpy);
+    put(out, static_cast<std::uint64_t>(pvd_records.size()));
+    for (const auto &[t, name] : pvd_records)
+    {
+      put(out, t);
+      put_string(out, name);
+    }
+    put(out, static_cast<std::uint64_t>(csv_files.size()));
+    for (const auto &file : csv_files)
+    {
+      // Rows are flushed as they are written, so the file length is the checkpoint's.
+      std::error_code ec;
+      const std::uint64_t length =
+          is_root ? static_cast<std::uint64_t>(
+                        std::filesystem::file_size(file->path + ".partial", ec))
+                  : std::uint64_t(0);
+      if (ec)
+        throw SolverError("cannot checkpoint " + file->path + ".partial: " + ec.message());
+      put_string(out, file->path);
+      put(out, length);
+    }
+  }
+
+  template <int dim>
+  void
+  ThermalOutput<dim>::load(std::istream &in)
+  {
+    namespace fs = std::filesystem;
+    step             = get<std::uint64_t>(in);
+    initial_enthalpy = get<double>(in);
+    pvd_records.resize(get<std::uint64_t>(in));
+    for (auto &[t, name] : pvd_records)
+    {
+      t    = get<double>(in);
+      name = get_string(in);
+    }
+    const auto n_files = get<std::uint64_t>(in);
+    if (n_files != csv_files.size())
+      throw InputError("output writer state: " + std::to_string(n_files) +
+                       " CSV files in the checkpoint, this scene writes " +
+                       std::to_string(csv_files.size()));
+    for (auto &file : csv_files)
+    {
+      const std::string path = get_string(in);
+      const auto length      = get<std::uint64_t>(in);
+      if (fs::path(path).filename() != fs::path(file->path).filename())
+        throw InputError("output writer state: the checkpoint has " + path + " where this scene "
+                         "writes " + file->path);
+      if (!is_root)
+        continue;
+      const std::string partial = file->path + ".partial";
+      std::error_code ec;
+      if (!fs::exists(partial) && fs::exists(file->path))
+        fs::rename(file->path, partial, ec);
+      if (!fs::exists(partial) || fs::file_size(partial) < length)
+        throw InputError("cannot resume " + file->path + ": the file is missing or shorter than "
+                         "at the checkpoint");
+      fs::resize_file(partial, length, ec);
+      if (ec)
+        throw InputError("cannot truncate " + partial + ": " + ec.message());
+      file->stream.close();
+      file->stream.clear();
+      file->stream.open(partial, std::ios::app);
+      if (!file->stream)
+        throw InputError("cannot write " + partial + " (check the output directory)");
+      file->stream.precision(10);
+    }
+    resume = false;
   }
 
   template <int dim>

@@ -32,8 +32,28 @@ namespace hottear::macro
   public:
     using FilePath = std::function<std::string(const std::string &file_name)>;
 
-    ThermalOutput(const ThermalModel<dim> &model, const FilePath &file_path);
+    /**
+     * Opens the CSV files (headers written), or with @p resume leaves them for
+     * load() to take up where a checkpoint left them.
+     */
+    ThermalOutput(const ThermalModel<dim> &model,
+                  const FilePath &file_path,
+                  const bool resume = false);
     ~ThermalOutput();
+
+    /**
+     * The writer's part of a checkpoint: step counter, initial enthalpy, the
+     * .pvd records and the length of every CSV file (all flushed).
+     */
+    void
+    save(std::ostream &out) const;
+    /**
+     * Takes up a checkpoint: every CSV file (NAME.partial, or NAME of a run
+     * that finished) is truncated back to its length at the checkpoint and
+     * continued, so that rows after the checkpoint time are written once.
+     */
+    void
+    load(std::istream &in);
 
     void
     write_step(const ThermalModel<dim> &model);
@@ -51,11 +71,13 @@ namespace hottear::macro
       std::string path;
       std::ofstream stream;
     };
+    /** Registers the file; opens it (header written) unless resuming. */
     void
     open_csv(const std::string &name, const std::string &header);
 
     FilePath file_path;
     bool is_root;
+    bool resume;
     bool finished           = false;
     unsigned int step       = 0;
     double initial_enthalpy = 0.;

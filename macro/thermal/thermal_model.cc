@@ -9,12 +9,9 @@
 #include <deal.II/lac/solver_cg.h>
 #include <deal.II/lac/solver_control.h>
 #include <deal.II/lac/sparsity_tools.h>
-#include <deal.II/sundials/arkode.h>
-
-#include <arkode/arkode_arkstep.h>
-
 #include <macro/base/exceptions.h>
 #include <macro/geometry/casting_geometry.h>
+#include <macro/thermal/arkode_stepper.h>
 #include <macro/thermal/thermal_model.h>
 
 #include <chrono>
@@ -32,15 +29,6 @@ namespace hottear::macro
     {
       return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
           .count();
-    }
-
-    template <int dim>
-    void
-    arkode_error_handler(
-        int error_code, const char *, const char *function, char *message, void *data)
-    {
-      if (error_code < 0)
-        static_cast<ThermalModel<dim> *>(data)->record_arkode_error(error_code, function, message);
     }
 
     std::string
@@ -77,13 +65,23 @@ namespace hottear::macro
   ThermalModel<dim>::ThermalModel(const ThermalParameters &parameters,
                                   const MPI_Comm communicator,
                                   std::unique_ptr<SolidificationPath> path)
-      : parameters(parameters), communicator(communicator), triangulation(communicator), fe(1),
-        dof_handler(triangulation), path(std::move(path))
+      : parameters(parameters), communicator(communicator), fe(1), path(std::move(path))
   {
     parameters.check();
     if (this->path == nullptr)
       throw InputError("ThermalModel: no solidification path given");
     reference_capacity = parameters.material.density * parameters.material.specific_heat;
+  }
+
+  template <int dim>
+  ThermalModel<dim>::ThermalModel(const ThermalParameters &parameters,
+                                  std::shared_ptr<const CastingDomain<dim>> shared_domain,
+                                  std::unique_ptr<SolidificationPath> given_path)
+      : ThermalModel(parameters,
+                     shared_domain->get_communicator(),
+                     given_path ? std::move(given_path) : make_named_path(parameters))
+  {
+    domain = shared_domain;
   }
 
   template <int dim>
@@ -111,7 +109,9 @@ namespace hottear::macro
   void
   ThermalModel<dim>::setup()
   {
-    make_casting_mesh<dim>(parameters.geometry, triangulation);
+    if (!domain)
+      domain = std::make_shared<const CastingDomain<dim>>(parameters.geometry, communicator);
+    dof_handler.reinit(domain->get_triangulation());
     dof_handler.distribute_dofs(fe);
     owned_dofs = dof_handler.locally_owned_dofs();
     DoFTools::extract_locally_relevant_dofs(dof_handler, relevant_dofs);
@@ -136,20 +136,25 @@ namespace hottear::macro
     assemble_operators();
     locate_probes();
 
-    for (Vector *v : { &work_temperature, &work_product, &work_rhs, &work_solution })
+    for (Vector *v : { &rhs_temperature,
+                       &rhs_product,
+                       &newton_temperature,
+                       &newton_product,
+                       &newton_rhs,
+                       &newton_solution,
+                       &history_temperature,
+                       &step_liquidus_time,
+                       &step_solidus_time })
       v->reinit(owned_dofs, communicator);
     for (Vector *v : { &temperature_ghosted,
                        &solid_fraction_ghosted,
                        &temperature_rate_ghosted,
                        &liquidus_time_ghosted,
-                       &solidus_time_ghosted })
+                       &solidus_time_ghosted,
+                       &previous_temperature_ghosted })
       v->reinit(owned_dofs, relevant_dofs, communicator);
-    liquidus_time.reinit(owned_dofs, communicator);
-    solidus_time.reinit(owned_dofs, communicator);
-    liquidus_time = -1.;
-    solidus_time  = -1.;
-    previous_solid_fraction.reinit(owned_dofs, communicator);
-    temperature_slope.assign(lumped_volume.size(), 1.);
+    newton_slope.assign(lumped_volume.size(), 1.);
+    reset_to_initial_state();
   }
 
   template <int dim>
@@ -169,16 +174,8 @@ namespace hottear::macro
     for (const unsigned int id : bc.fixed_temperature_ids)
       fixed_temperatures[id] = bc.fixed_temperature;
 
-    // The coarse mesh is complete on every rank, so this is the same everywhere.
-    std::set<types::boundary_id> mesh_ids;
-    for (const auto &cell : triangulation.cell_iterators_on_level(0))
-      for (const unsigned int f : cell->face_indices())
-        if (cell->face(f)->at_boundary())
-          mesh_ids.insert(cell->face(f)->boundary_id());
-    const std::string mesh_name =
-        parameters.geometry.type == "gmsh"
-            ? "the mesh in Geometry/Mesh file = " + parameters.geometry.mesh_file
-            : "the " + parameters.geometry.type + " mesh";
+    const std::set<types::boundary_id> &mesh_ids = domain->boundary_ids();
+    const std::string &mesh_name                 = domain->description();
     const auto check = [&](const std::string &entry, const unsigned int id)
     {
       if (mesh_ids.count(id) == 0)
@@ -442,22 +439,22 @@ namespace hottear::macro
   {
     try
     {
-      compute_temperature(state, work_temperature);
+      compute_temperature(state, rhs_temperature);
       const unsigned int n = lumped_volume.size();
       bool finite          = true;
       for (unsigned int k = 0; k < n; ++k)
-        finite = finite && std::isfinite(work_temperature.begin()[k]);
+        finite = finite && std::isfinite(rhs_temperature.begin()[k]);
       if (Utilities::MPI::min(finite ? 1 : 0, communicator) == 0)
       {
         ++solver_statistics.n_recoverable_failures;
         return 1;
       }
-      conduction.vmult(work_product, work_temperature);
+      conduction.vmult(rhs_product, rhs_temperature);
       if (heat_source)
         assemble_source(t);
 
-      const double *temperature = work_temperature.begin();
-      const double *product     = work_product.begin();
+      const double *temperature = rhs_temperature.begin();
+      const double *product     = rhs_product.begin();
       const double *robin       = robin_load.begin();
       const double *source      = source_load.begin();
       double *f                 = rate.begin();
@@ -490,23 +487,25 @@ namespace hottear::macro
 
   template <int dim>
   int
-  ThermalModel<dim>::setup_newton_matrix(const Vector &state, const double gamma)
+  ThermalModel<dim>::setup_newton_matrix(const Vector &state,
+                                         const double gamma,
+                                         const bool /*jacobian_ok*/)
   {
     try
     {
-      compute_temperature(state, work_temperature);
+      compute_temperature(state, newton_temperature);
       const unsigned int n = lumped_volume.size();
       newton_gamma         = gamma;
       newton_matrix.copy_from(conduction_free);
       for (unsigned int k = 0; k < n; ++k)
       {
-        const double t       = work_temperature.begin()[k];
-        temperature_slope[k] = reference_capacity / enthalpy_relation[k].apparent_capacity(t);
+        const double t  = newton_temperature.begin()[k];
+        newton_slope[k] = reference_capacity / enthalpy_relation[k].apparent_capacity(t);
         if (!is_fixed[k])
         {
           const auto i = owned_dofs.nth_index_in_set(k);
           newton_matrix.add(
-              i, i, reference_capacity * lumped_volume[k] / (gamma * temperature_slope[k]));
+              i, i, reference_capacity * lumped_volume[k] / (gamma * newton_slope[k]));
         }
       }
       newton_matrix.compress(VectorOperation::add);
@@ -539,7 +538,7 @@ namespace hottear::macro
 
   template <int dim>
   int
-  ThermalModel<dim>::solve_newton_system(const Vector &rhs, Vector &solution)
+  ThermalModel<dim>::solve_newton_system(const double /*gamma*/, const Vector &rhs, Vector &solution)
   {
     // (I - gamma J) x = rhs with J = -(C M)^{-1} A D; with z = D x this is
     // the SPD system (A + C M / (gamma D)) z = C M rhs / gamma (eq. 14).
@@ -549,25 +548,25 @@ namespace hottear::macro
       const double *r      = rhs.begin();
       double *x            = solution.begin();
       const double gamma   = newton_gamma;
-      double *z_fixed      = work_solution.begin();
+      double *z_fixed      = newton_solution.begin();
       for (unsigned int k = 0; k < n; ++k)
-        z_fixed[k] = is_fixed[k] ? temperature_slope[k] * r[k] : 0.;
-      conduction.vmult(work_product, work_solution);
-      double *b = work_rhs.begin();
+        z_fixed[k] = is_fixed[k] ? newton_slope[k] * r[k] : 0.;
+      conduction.vmult(newton_product, newton_solution);
+      double *b = newton_rhs.begin();
       for (unsigned int k = 0; k < n; ++k)
         b[k] = is_fixed[k]
                    ? 0.
-                   : reference_capacity * lumped_volume[k] * r[k] / gamma - work_product.begin()[k];
-      work_solution = 0.;
+                   : reference_capacity * lumped_volume[k] * r[k] / gamma - newton_product.begin()[k];
+      newton_solution = 0.;
       if (linear_solver_type == "direct")
-        direct_solver->solve(work_solution, work_rhs);
+        direct_solver->solve(newton_solution, newton_rhs);
       else
       {
-        SolverControl control(1000, parameters.linear_solver.reduction * work_rhs.l2_norm());
+        SolverControl control(1000, parameters.linear_solver.reduction * newton_rhs.l2_norm());
         SolverCG<Vector> cg(control);
         try
         {
-          cg.solve(newton_matrix, work_solution, work_rhs, *amg);
+          cg.solve(newton_matrix, newton_solution, newton_rhs, *amg);
         }
         catch (const SolverControl::NoConvergence &)
         {
@@ -579,16 +578,16 @@ namespace hottear::macro
       }
       ++solver_statistics.n_linear_solves;
 
-      double *z = work_solution.begin();
+      double *z = newton_solution.begin();
       for (unsigned int k = 0; k < n; ++k)
         if (is_fixed[k])
         {
           x[k] = r[k];
-          z[k] = temperature_slope[k] * r[k];
+          z[k] = newton_slope[k] * r[k];
         }
         else
-          x[k] = z[k] / temperature_slope[k];
-      const double heat_flow_change = heat_flow_derivative * work_solution;
+          x[k] = z[k] / newton_slope[k];
+      const double heat_flow_change = heat_flow_derivative * newton_solution;
       if (owns_heat_entry)
         x[n] = r[n] + gamma * heat_flow_change / heat_capacity_scale;
       return 0;
@@ -603,7 +602,7 @@ namespace hottear::macro
 
   template <int dim>
   void
-  ThermalModel<dim>::set_initial_state(Vector &state) const
+  ThermalModel<dim>::set_initial_enthalpy(Vector &state) const
   {
     const auto &initial  = parameters.initial;
     const unsigned int n = lumped_volume.size();
@@ -640,220 +639,297 @@ namespace hottear::macro
                  reference_capacity;
         }
     }
+  }
+
+  template <int dim>
+  void
+  ThermalModel<dim>::reset_to_initial_state()
+  {
+    state      = ThermalState();
+    state.time = 0.;
+    state.next_step = parameters.time.initial_step;
+    state.enthalpy.reinit(owned_dofs, communicator);
+    set_initial_enthalpy(state.enthalpy);
+    state.heat_received = 0.;
+    state.liquidus_time.reinit(owned_dofs, communicator);
+    state.solidus_time.reinit(owned_dofs, communicator);
+    state.liquidus_time = -1.;
+    state.solidus_time  = -1.;
+    // Metal that starts at or below a threshold crossed it at t = 0.
+    compute_temperature(state.enthalpy, history_temperature);
+    const unsigned int n = lumped_volume.size();
+    for (unsigned int k = 0; k < n; ++k)
+      if (metal_volume[k] > 0.)
+      {
+        if (history_temperature.begin()[k] <= path->liquidus())
+          state.liquidus_time.begin()[k] = 0.;
+        if (history_temperature.begin()[k] <= path->solidus())
+          state.solidus_time.begin()[k] = 0.;
+      }
+    update_observables();
+    previous_boundary_time       = 0.;
+    previous_temperature_ghosted = temperature_ghosted;
+  }
+
+  template <int dim>
+  ThermalState
+  ThermalModel<dim>::save_state() const
+  {
+    return state;
+  }
+
+  template <int dim>
+  void
+  ThermalModel<dim>::restore_state(const ThermalState &saved)
+  {
+    if (saved.enthalpy.locally_owned_elements() != owned_dofs)
+      throw SolverError("restore_state: the state belongs to another mesh or partition (" +
+                        std::to_string(saved.enthalpy.size()) + " unknowns, the model has " +
+                        std::to_string(owned_dofs.size()) + ")");
+    state = saved;
+    update_observables();
+    previous_boundary_time       = state.time;
+    previous_temperature_ghosted = temperature_ghosted;
+  }
+
+  template <int dim>
+  void
+  ThermalModel<dim>::pack_state(Vector &y) const
+  {
+    y.reinit(owned_state, communicator);
+    const unsigned int n = lumped_volume.size();
+    std::copy(state.enthalpy.begin(), state.enthalpy.begin() + n, y.begin());
     if (owns_heat_entry)
-      y[n] = 0.;
+      y.begin()[n] = state.heat_received / heat_capacity_scale;
   }
 
   template <int dim>
   void
-  ThermalModel<dim>::record_arkode_error(const int code, const char *function, const char *message)
+  ThermalModel<dim>::update_history(const double t, const Vector &temperature_now)
   {
-    if (failure_message.empty())
-      failure_message =
-          std::string("ARKode error ") + std::to_string(code) + " in " + function + ": " + message;
+    // The liquidus and solidus of the path (the solidus is where its g_s
+    // reaches 1), crossed within the accepted step (history_time, t]:
+    // linear interpolation in T between the two ends of the step.
+    const unsigned int n = lumped_volume.size();
+    const double t_old   = history_time;
+    for (unsigned int k = 0; k < n; ++k)
+    {
+      if (metal_volume[k] <= 0.)
+        continue;
+      const double before = history_temperature.begin()[k];
+      const double after  = temperature_now.begin()[k];
+      for (const bool liquidus : { true, false })
+      {
+        double &value          = (liquidus ? step_liquidus_time : step_solidus_time).begin()[k];
+        const double threshold = liquidus ? path->liquidus() : path->solidus();
+        if (value < 0. && after <= threshold)
+          value = before <= threshold
+                      ? t_old
+                      : t_old + (before - threshold) / (before - after) * (t - t_old);
+      }
+    }
+    history_temperature = temperature_now;
+    history_time        = t;
   }
 
   template <int dim>
   void
-  ThermalModel<dim>::update_statistics(void *mem)
+  ThermalModel<dim>::update_observables()
   {
-    long int value = 0;
-    auto &s        = solver_statistics;
-    ARKStepGetNumSteps(mem, &value);
-    s.n_steps = value;
-    ARKStepGetNumStepAttempts(mem, &value);
-    s.n_step_attempts = value;
-    ARKStepGetNumErrTestFails(mem, &value);
-    s.n_error_test_failures = value;
-    ARKStepGetNumNonlinSolvIters(mem, &value);
-    s.n_nonlinear_iterations = value;
-    ARKStepGetNumNonlinSolvConvFails(mem, &value);
-    s.n_nonlinear_convergence_failures = value;
-    long int explicit_evaluations      = 0;
-    ARKStepGetNumRhsEvals(mem, &explicit_evaluations, &value);
-    s.n_rhs_evaluations = value;
-    double step         = 0.;
-    ARKStepGetLastStep(mem, &step);
-    s.last_step = step;
-    s.wall_time = wall_clock() - wall_start;
+    // Own vectors: the observables never touch the Newton solver's data.
+    Vector temperature(owned_dofs, communicator), solid(owned_dofs, communicator),
+        dtdt(owned_dofs, communicator), y;
+    pack_state(y);
+    Vector rate(owned_state, communicator);
+    compute_temperature(y, temperature);
+    const unsigned int n = lumped_volume.size();
+    bool finite          = true;
+    for (unsigned int k = 0; k < n; ++k)
+      finite = finite && std::isfinite(temperature.begin()[k]);
+    if (Utilities::MPI::min(finite ? 1 : 0, communicator) == 0)
+      throw SolverError(failure_report("the temperature is not finite (NaN or infinity)",
+                                       previous_boundary_time,
+                                       state.time));
+    implicit_function(state.time, y, rate);
+    for (unsigned int k = 0; k < n; ++k)
+    {
+      const double t   = temperature.begin()[k];
+      solid.begin()[k] = enthalpy_relation[k].solid_fraction(t);
+      dtdt.begin()[k] =
+          reference_capacity / enthalpy_relation[k].apparent_capacity(t) * rate.begin()[k];
+    }
+    temperature_ghosted      = temperature;
+    solid_fraction_ghosted   = solid;
+    temperature_rate_ghosted = dtdt;
+    liquidus_time_ghosted    = state.liquidus_time;
+    solidus_time_ghosted     = state.solidus_time;
   }
 
   template <int dim>
   std::string
-  ThermalModel<dim>::failure_report(const std::string &reason) const
+  ThermalModel<dim>::failure_report(const std::string &reason,
+                                    const double t_start,
+                                    const double t_end) const
   {
     std::ostringstream out;
-    out << "time integration stopped at t = " << current_time
-        << " s (Time/End time = " << parameters.time.end_time << " s): " << reason
-        << "\n  last step dt = " << solver_statistics.last_step
-        << " s; SUNDIALS counters: " << solver_statistics.summary()
-        << "\n  hint: loosen Time/Relative tolerance or Time/Absolute tolerance, raise "
-           "Time/Maximum steps, or refine the mesh";
+    out << "time integration of the macro step [" << t_start << ", " << t_end
+        << "] s stopped (Time/End time = " << parameters.time.end_time << " s): " << reason
+        << "\n  SUNDIALS counters of the step: " << solver_statistics.summary();
     return out.str();
   }
 
   template <int dim>
   void
-  ThermalModel<dim>::record_output_step(const double t, const Vector &state)
+  ThermalModel<dim>::advance_to(const double end_time)
   {
-    const double expected =
-        std::min(previous_time + parameters.time.output_interval, parameters.time.end_time);
-    current_time     = t;
-    state_now        = state;
-    const bool first = (t == 0. && solver_statistics.n_steps == 0 && previous_time == 0.);
+    const double t_start = state.time;
+    if (!(end_time > t_start))
+      throw SolverError("advance_to(" + std::to_string(end_time) +
+                        " s): the model is already at t = " + std::to_string(t_start) + " s");
+    const auto &time = parameters.time;
+    ArkodeStepper::Settings settings;
+    settings.relative_tolerance        = time.relative_tolerance;
+    settings.absolute_tolerance        = time.absolute_tolerance;
+    settings.method_order              = time.method_order;
+    settings.maximum_steps             = time.maximum_steps;
+    settings.maximum_newton_iterations = time.maximum_nonlinear_iterations;
+    settings.fixed_step                = time.fixed_step;
+    settings.minimum_step              = time.minimum_step > 0. ? time.minimum_step
+                                                                : 1e-14 * time.end_time;
+    // Stage predictor (docs/macro.md, section 3).
+    const std::map<std::string, int> predictors = {
+      { "trivial", 0 }, { "maximum order", 1 }, { "variable order", 2 }, { "cutoff order", 3 }
+    };
+    settings.predictor = predictors.at(time.predictor);
 
-    compute_temperature(state, work_temperature);
-    const unsigned int n = lumped_volume.size();
-    Vector rate(owned_state, communicator);
-    implicit_function(t, state, rate);
-    Vector solid(owned_dofs, communicator), dtdt(owned_dofs, communicator);
-    bool finite = true;
-    for (unsigned int k = 0; k < n; ++k)
+    ArkodeStepper::Callbacks callbacks;
+    callbacks.rhs = [this](const double t, const Vector &y, Vector &f)
+    { return implicit_function(t, y, f); };
+    callbacks.setup =
+        [this](const double, const Vector &y, const double gamma, const bool ok, bool &updated)
     {
-      const double temperature = work_temperature.begin()[k];
-      finite                   = finite && std::isfinite(temperature);
-      const double gs          = enthalpy_relation[k].solid_fraction(temperature);
-      solid.begin()[k]         = gs;
-      temperature_slope[k] =
-          reference_capacity / enthalpy_relation[k].apparent_capacity(temperature);
-      dtdt.begin()[k] = temperature_slope[k] * rate.begin()[k];
-      // Crossing times of liquidus and solidus, interpolated in T between steps.
-      const double previous_t = temperature_ghosted.size() > 0 && !first
-                                    ? temperature_ghosted(owned_dofs.nth_index_in_set(k))
-                                    : temperature;
-      if (metal_volume[k] > 0.)
-        for (const bool liquidus : { true, false })
-        {
-          Vector &crossing       = liquidus ? liquidus_time : solidus_time;
-          const double threshold = liquidus ? path->liquidus() : path->solidus();
-          double &value          = crossing.begin()[k];
-          if (value < 0. && temperature <= threshold)
-            value = (first || previous_t <= threshold)
-                        ? t
-                        : previous_time + (previous_t - threshold) / (previous_t - temperature) *
-                                              (t - previous_time);
-        }
+      updated = true;
+      return setup_newton_matrix(y, gamma, ok);
+    };
+    callbacks.solve = [this](const double gamma, const Vector &r, Vector &x)
+    { return solve_newton_system(gamma, r, x); };
+    Vector step_temperature(owned_dofs, communicator);
+    callbacks.accepted_step = [&](const double t, const double, const Vector &y)
+    {
+      compute_temperature(y, step_temperature);
+      update_history(t, step_temperature);
+    };
+
+    // The history of this macro step starts from the state's; it is only
+    // committed with the step.
+    compute_temperature(state.enthalpy, history_temperature);
+    history_time       = t_start;
+    step_liquidus_time = state.liquidus_time;
+    step_solidus_time  = state.solidus_time;
+    solver_statistics  = SolverStatistics();
+    failure_message.clear();
+
+    Vector y;
+    pack_state(y);
+    ArkodeStepper stepper(settings, callbacks, communicator);
+    const double wall_start = wall_clock();
+    double next_step        = 0.;
+    std::string failure;
+    try
+    {
+      next_step = stepper.advance(t_start, end_time, state.next_step, y);
     }
-    temperature_ghosted      = work_temperature;
-    solid_fraction_ghosted   = solid;
-    temperature_rate_ghosted = dtdt;
-    liquidus_time_ghosted    = liquidus_time;
-    solidus_time_ghosted     = solidus_time;
-    previous_time            = t;
+    catch (const SolverError &error)
+    {
+      failure = failure_message.empty() ? error.what() : failure_message;
+    }
+    const auto &c                               = stepper.counters();
+    solver_statistics.n_steps                   = c.steps;
+    solver_statistics.n_step_attempts           = c.attempts;
+    solver_statistics.n_error_test_failures     = c.error_test_failures;
+    solver_statistics.n_nonlinear_iterations    = c.newton_iterations;
+    solver_statistics.n_nonlinear_convergence_failures = c.newton_failures;
+    solver_statistics.n_rhs_evaluations         = c.rhs_evaluations;
+    solver_statistics.last_step                 = c.last_step;
+    if (failure.empty() && !failure_message.empty())
+      failure = failure_message;
+    if (!failure.empty())
+      throw SolverError(failure_report(failure, t_start, end_time));
 
-    if (arkode_memory != nullptr)
-      update_statistics(arkode_memory);
-    solver_statistics.time = t;
+    // Commit the macro step.
+    previous_boundary_time       = t_start;
+    previous_temperature_ghosted = temperature_ghosted;
+    const unsigned int n         = lumped_volume.size();
+    std::copy(y.begin(), y.begin() + n, state.enthalpy.begin());
+    state.heat_received =
+        Utilities::MPI::sum(owns_heat_entry ? y.begin()[n] : 0., communicator) *
+        heat_capacity_scale;
+    state.time          = end_time;
+    state.next_step     = next_step;
+    state.liquidus_time = step_liquidus_time;
+    state.solidus_time  = step_solidus_time;
+    auto &s             = state.statistics;
+    s.time              = end_time;
+    s.last_step         = c.last_step;
+    s.n_steps += c.steps;
+    s.n_step_attempts += c.attempts;
+    s.n_error_test_failures += c.error_test_failures;
+    s.n_nonlinear_iterations += c.newton_iterations;
+    s.n_nonlinear_convergence_failures += c.newton_failures;
+    s.n_rhs_evaluations += c.rhs_evaluations;
+    s.n_jacobian_setups += solver_statistics.n_jacobian_setups;
+    s.n_linear_solves += solver_statistics.n_linear_solves;
+    s.n_linear_iterations += solver_statistics.n_linear_iterations;
+    s.n_recoverable_failures += solver_statistics.n_recoverable_failures;
+    s.wall_time += wall_clock() - wall_start;
+    update_observables();
+  }
 
-    if (Utilities::MPI::min(finite ? 1 : 0, communicator) == 0)
-      throw SolverError(failure_report("the temperature is not finite (NaN or infinity)"));
-    if (!failure_message.empty())
-      throw SolverError(failure_report(failure_message));
-    if (!first && t < expected - 1e-9 * parameters.time.end_time)
-      throw SolverError(failure_report("ARKode returned before the output time " +
-                                       std::to_string(expected) + " s"));
-
+  template <int dim>
+  void
+  ThermalModel<dim>::notify_observers() const
+  {
     for (const auto &observer : observers)
       observer(*this);
+  }
+
+  template <int dim>
+  double
+  ThermalModel<dim>::macro_step() const
+  {
+    const auto &time = parameters.time;
+    return time.macro_step > 0. ? time.macro_step : time.output_interval;
   }
 
   template <int dim>
   void
   ThermalModel<dim>::run()
   {
-    const auto &time = parameters.time;
-    using ARKode     = SUNDIALS::ARKode<Vector>;
-    const typename ARKode::AdditionalData data(0.,
-                                               time.end_time,
-                                               time.initial_step,
-                                               time.output_interval,
-                                               1e-14 * time.end_time,
-                                               time.method_order,
-                                               time.maximum_nonlinear_iterations,
-                                               false,
-                                               false,
-                                               false,
-                                               3,
-                                               time.absolute_tolerance,
-                                               time.relative_tolerance);
-    ARKode ode(data, communicator);
-    ode.reinit_vector     = [&](Vector &v) { v.reinit(owned_state, communicator); };
-    ode.implicit_function = [&](const double t, const Vector &y, Vector &f)
-    { return implicit_function(t, y, f); };
-    ode.jacobian_times_vector =
-        [&](const Vector &v, Vector &jv, const double, const Vector &y, const Vector &) -> int
-    {
-      compute_temperature(y, work_temperature);
-      const unsigned int n = lumped_volume.size();
-      for (unsigned int k = 0; k < n; ++k)
-        work_solution.begin()[k] =
-            reference_capacity /
-            enthalpy_relation[k].apparent_capacity(work_temperature.begin()[k]) * v.begin()[k];
-      conduction.vmult(work_product, work_solution);
-      for (unsigned int k = 0; k < n; ++k)
-        jv.begin()[k] =
-            is_fixed[k] ? 0. : -work_product.begin()[k] / (reference_capacity * lumped_volume[k]);
-      const double change = heat_flow_derivative * work_solution;
-      if (owns_heat_entry)
-        jv.begin()[n] = change / heat_capacity_scale;
-      return 0;
-    };
-    ode.jacobian_preconditioner_setup =
-        [&](const double, const Vector &y, const Vector &, const int, int &jcur, const double gamma)
-    {
-      jcur = 1;
-      return setup_newton_matrix(y, gamma);
-    };
-    ode.jacobian_preconditioner_solve = [&](const double,
-                                            const Vector &,
-                                            const Vector &,
-                                            const Vector &r,
-                                            Vector &z,
-                                            const double,
-                                            const double,
-                                            const int) { return solve_newton_system(r, z); };
-    ode.solve_linearized_system       = [&](SUNDIALS::SundialsOperator<Vector> &,
-                                      SUNDIALS::SundialsPreconditioner<Vector> &,
-                                      Vector &x,
-                                      const Vector &b,
-                                      const double) { return solve_newton_system(b, x); };
-    ode.output_step                   = [&](const double t, const Vector &y, const unsigned int)
-    { record_output_step(t, y); };
-    ode.custom_setup = [&](void *mem)
-    {
-      arkode_memory = mem;
-      ARKStepSetMaxNumSteps(mem, time.maximum_steps);
-      ARKStepSetErrHandlerFn(mem, &arkode_error_handler<dim>, this);
-      if (time.fixed_step > 0.)
-        ARKStepSetFixedStep(mem, time.fixed_step);
-      // Stage predictor (docs/macro.md, section 3): 0 trivial, 1 maximum
-      // order, 2 variable order, 3 cutoff order.
-      const std::map<std::string, int> predictors = {
-        { "trivial", 0 }, { "maximum order", 1 }, { "variable order", 2 }, { "cutoff order", 3 }
-      };
-      ARKStepSetPredictorMethod(mem, predictors.at(time.predictor));
-    };
+    reset_to_initial_state();
+    notify_observers();
+    run_from_current_state();
+  }
 
-    Vector state(owned_state, communicator);
-    set_initial_state(state);
-    wall_start    = wall_clock();
-    previous_time = 0.;
-    failure_message.clear();
-    try
+  template <int dim>
+  void
+  ThermalModel<dim>::run_from_current_state(const Observer &after_step)
+  {
+    const auto &time = parameters.time;
+    // Boundaries k * macro step (never accumulated sums), so that pieces
+    // agree bit for bit with any other loop over the same boundaries.
+    const double step              = macro_step();
+    const unsigned long per_output =
+        std::max(1l, std::lround(time.output_interval / step));
+    for (unsigned long k = std::lround(state.time / step) + 1; state.time < time.end_time; ++k)
     {
-      ode.solve_ode(state);
+      const bool last     = k * step >= time.end_time * (1. - 1e-12);
+      const double t_next = last ? time.end_time : k * step;
+      advance_to(t_next);
+      if (last || k % per_output == 0)
+        notify_observers();
+      if (after_step)
+        after_step(*this);
     }
-    catch (const SolverError &)
-    {
-      arkode_memory = nullptr;
-      throw;
-    }
-    catch (const ExceptionBase &error)
-    {
-      arkode_memory = nullptr;
-      throw SolverError(failure_report(failure_message.empty() ? error.what() : failure_message));
-    }
-    arkode_memory = nullptr;
   }
 
   template <int dim>
@@ -863,7 +939,7 @@ namespace hottear::macro
     double sum           = 0.;
     const unsigned int n = lumped_volume.size();
     for (unsigned int k = 0; k < n; ++k)
-      sum += reference_capacity * lumped_volume[k] * state_now.begin()[k];
+      sum += reference_capacity * lumped_volume[k] * state.enthalpy.begin()[k];
     return Utilities::MPI::sum(sum, communicator);
   }
 
@@ -871,8 +947,7 @@ namespace hottear::macro
   double
   ThermalModel<dim>::heat_received() const
   {
-    const double local = owns_heat_entry ? state_now.begin()[lumped_volume.size()] : 0.;
-    return Utilities::MPI::sum(local, communicator) * heat_capacity_scale;
+    return state.heat_received;
   }
 
   template <int dim>

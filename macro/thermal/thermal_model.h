@@ -141,6 +141,20 @@ namespace hottear::macro
     void
     run();
 
+    /**
+     * From time() (a macro-step boundary, e.g. after restore_state() from a
+     * checkpoint) to Time/End time: advance_to() every macro step, the
+     * observers at every output time after it, then @p after_step (optional:
+     * checkpoints) after every macro step. run() is reset_to_initial_state(),
+     * the observers at t = 0, and this.
+     */
+    void
+    run_from_current_state(const Observer &after_step = Observer());
+
+    /** Time/Macro step, or Time/Output interval if that is 0 (s). */
+    double
+    macro_step() const;
+
     /** Everything the future depends on, at time() (collective-free copy). */
     ThermalState
     save_state() const;
@@ -162,7 +176,7 @@ namespace hottear::macro
     double
     time() const
     {
-      return current_time;
+      return state.time;
     }
     const dealii::DoFHandler<dim> &
     get_dof_handler() const
@@ -256,10 +270,11 @@ namespace hottear::macro
     /** The values at each Output/Probe points entry (same on all ranks; collective). */
     std::vector<ProbeValue>
     probe_values() const;
+    /** Counters summed over every advance_to() since t = 0. */
     const SolverStatistics &
     statistics() const
     {
-      return solver_statistics;
+      return state.statistics;
     }
     /** "direct" or "cg-amg": the linear solver in use. */
     const std::string &
@@ -278,8 +293,9 @@ namespace hottear::macro
     assemble_operators();
     void
     locate_probes();
+    /** The initial enthalpy (owned entries of @p enthalpy). */
     void
-    set_initial_state(Vector &state) const;
+    set_initial_enthalpy(Vector &enthalpy) const;
 
     /** Nodal T from the state (owned entries of @p state -> @p temperature_out). */
     void
@@ -291,21 +307,28 @@ namespace hottear::macro
     int
     implicit_function(const double t, const Vector &state, Vector &rate);
     int
-    setup_newton_matrix(const Vector &state, const double gamma);
+    setup_newton_matrix(const Vector &state, const double gamma, const bool jacobian_ok);
     int
-    solve_newton_system(const Vector &rhs, Vector &solution);
+    solve_newton_system(const double gamma, const Vector &rhs, Vector &solution);
 
+    /** Crossing times within the accepted step (t_old, t] from the nodal T at both ends. */
     void
-    record_output_step(const double t, const Vector &state);
+    update_history(const double t, const Vector &temperature_now);
+    /** T, g_s, dT/dt and their ghosted copies from the current state; throws on NaN. */
     void
-    update_statistics(void *arkode_memory);
+    update_observables();
+    /** The full ARKode vector (dofs + heat entry) of the current state. */
+    void
+    pack_state(Vector &y) const;
+    void
+    notify_observers() const;
     std::string
-    failure_report(const std::string &reason) const;
+    failure_report(const std::string &reason, const double t_start, const double t_end) const;
 
     ThermalParameters parameters;
     MPI_Comm communicator;
 
-    dealii::parallel::distributed::Triangulation<dim> triangulation;
+    std::shared_ptr<const CastingDomain<dim>> domain;
     dealii::FE_Q<dim> fe;
     dealii::DoFHandler<dim> dof_handler;
     dealii::IndexSet owned_dofs;
@@ -340,26 +363,30 @@ namespace hottear::macro
     std::map<dealii::types::boundary_id, double> fixed_temperatures;
     std::vector<dealii::types::boundary_id> heat_transfer_ids;
 
-    /** Newton data: gamma and dT/dy at the last set-up. */
+    /** Newton data: gamma and dT/dy at the last set-up (only the Newton solver touches them). */
     double newton_gamma = 0.;
-    std::vector<double> temperature_slope;
+    std::vector<double> newton_slope;
     std::string linear_solver_type;
     dealii::SolverControl direct_control{ 1, 0. };
     std::unique_ptr<dealii::TrilinosWrappers::SolverDirect> direct_solver;
     std::unique_ptr<dealii::TrilinosWrappers::PreconditionAMG> amg;
 
-    /** Work vectors on the dof map. */
-    mutable Vector work_temperature, work_product, work_rhs, work_solution;
+    /** Work vectors of the right-hand side and of the Newton solver (separate: no sharing). */
+    Vector rhs_temperature, rhs_product;
+    Vector newton_temperature, newton_product, newton_rhs, newton_solution;
 
-    /** Current output state. */
-    double current_time = 0.;
-    Vector state_now;
+    /** The state at time(). */
+    ThermalState state;
+    /** Observables at time() and at the previous macro-step boundary. */
     Vector temperature_ghosted, solid_fraction_ghosted, temperature_rate_ghosted;
-    Vector liquidus_time, solidus_time, liquidus_time_ghosted, solidus_time_ghosted;
-    Vector previous_solid_fraction;
-    double previous_time = 0.;
+    Vector liquidus_time_ghosted, solidus_time_ghosted, previous_temperature_ghosted;
+    double previous_boundary_time = 0.;
+    /** History update: T and time at the end of the last accepted ARKode step. */
+    Vector history_temperature;
+    double history_time = 0.;
+    /** The macro-step's liquidus/solidus times (copied into the state when the step succeeds). */
+    Vector step_liquidus_time, step_solidus_time;
     SolverStatistics solver_statistics;
-    double wall_start = 0.;
 
     /** Probes: per point, the owning rank's cell and reference point. */
     struct Probe
@@ -372,14 +399,7 @@ namespace hottear::macro
 
     std::vector<Observer> observers;
 
-    void *arkode_memory = nullptr;
-
-    /** First failure seen inside a callback or reported by ARKode. */
+    /** First failure seen inside a callback. */
     std::string failure_message;
-
-  public:
-    /** Internal: ARKode's error handler forwards here. */
-    void
-    record_arkode_error(const int code, const char *function, const char *message);
   };
 } // namespace hottear::macro

@@ -251,7 +251,19 @@ namespace hottear::macro
       prm.declare_entry("Output interval",
                         str(d.time.output_interval),
                         Double(),
-                        "Time between output steps (s)");
+                        "Time between output steps (s); a multiple of Macro step. Output only "
+                        "observes: it never changes the solution");
+      prm.declare_entry("Macro step",
+                        "0",
+                        Double(),
+                        "Interval (s) of the macro steps of a run: ARKode restarts afresh at every "
+                        "multiple of it (the solution depends on it, bit for bit, and on nothing "
+                        "else of the output schedule); 0 = Output interval");
+      prm.declare_entry("Minimum step",
+                        "0",
+                        Double(),
+                        "Smallest step ARKode may take (s); a step that would need less ends the "
+                        "run with an error; 0 = 1e-14 x End time");
       prm.declare_entry("Relative tolerance",
                         str(d.time.relative_tolerance),
                         Double(),
@@ -273,7 +285,7 @@ namespace hottear::macro
       prm.declare_entry("Maximum steps",
                         std::to_string(d.time.maximum_steps),
                         Integer(1),
-                        "Maximum number of time steps per output interval");
+                        "Maximum number of time steps per macro step");
       prm.declare_entry("Maximum nonlinear iterations",
                         std::to_string(d.time.maximum_nonlinear_iterations),
                         Integer(1, 100),
@@ -376,6 +388,8 @@ namespace hottear::macro
     prm.enter_subsection("Time");
     time.end_time                     = prm.get_double("End time");
     time.output_interval              = prm.get_double("Output interval");
+    time.macro_step                   = prm.get_double("Macro step");
+    time.minimum_step                 = prm.get_double("Minimum step");
     time.relative_tolerance           = prm.get_double("Relative tolerance");
     time.absolute_tolerance           = prm.get_double("Absolute tolerance");
     time.method_order                 = prm.get_integer("Method order");
@@ -454,6 +468,16 @@ namespace hottear::macro
 
     require_positive("Time/End time", time.end_time, "s");
     require_positive("Time/Output interval", time.output_interval, "s");
+    require_non_negative("Time/Macro step", time.macro_step, "s");
+    require_non_negative("Time/Minimum step", time.minimum_step, "s");
+    if (time.macro_step > 0.)
+    {
+      const double ratio = time.output_interval / time.macro_step;
+      if (ratio < 1. - 1e-9 || std::abs(ratio - std::round(ratio)) > 1e-9 * ratio)
+        throw InputError("Time/Output interval = " + str(time.output_interval) +
+                         " s is not a multiple of Time/Macro step = " + str(time.macro_step) +
+                         " s: outputs are taken at macro-step boundaries");
+    }
     if (!(time.relative_tolerance > 0. && time.relative_tolerance < 1.))
       throw InputError("Time/Relative tolerance = " + str(time.relative_tolerance) +
                        ": it must lie in (0, 1), e.g. 1e-5");

@@ -80,6 +80,10 @@ namespace hottear::macro
     {
       double end_time                           = 10.;
       double output_interval                    = 1.;
+      /** s; 0 = output_interval. ARKode restarts at every multiple (ThermalModel::run()). */
+      double macro_step = 0.;
+      /** s; 0 = 1e-14 * end_time. */
+      double minimum_step = 0.;
       double relative_tolerance                 = 1e-5;
       double absolute_tolerance                 = 1e-3;
       unsigned int method_order                 = 3;
