@@ -72,7 +72,7 @@ namespace hottear::coupling
           throw macro::InputError("Checkpoint/Interval = " + std::to_string(c.interval) +
                                   " s is not a multiple of the macro step " +
                                   std::to_string(macro_step) +
-                                  " s (Time/Macro step, or Time/Output interval if 0)");
+                                  " s (set Time/Macro step: checkpoints are taken at macro-step boundaries; 0 means one piece to End time)");
       }
       return c;
     }

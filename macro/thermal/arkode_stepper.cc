@@ -7,6 +7,7 @@
 #include <macro/thermal/arkode_stepper.h>
 
 #include <algorithm>
+#include <vector>
 #include <string>
 
 namespace hottear::macro
@@ -175,12 +176,19 @@ namespace hottear::macro
           std::string("ARKode error ") + std::to_string(code) + " in " + function + ": " + message;
   }
 
+  ArkodeStepper::Counters
+  ArkodeStepper::running_counters() const
+  {
+    Counters c = last_counters;
+    read_counters(c);
+    return c;
+  }
+
   void
-  ArkodeStepper::read_counters()
+  ArkodeStepper::read_counters(Counters &c) const
   {
     if (arkode_memory == nullptr)
       return;
-    auto &c    = last_counters;
     long value = 0, explicit_evaluations = 0;
     ARKStepGetNumSteps(arkode_memory, &value);
     c.steps = value;
@@ -200,7 +208,11 @@ namespace hottear::macro
   }
 
   double
-  ArkodeStepper::advance(const double t0, const double t1, const double h0, Vector &y)
+  ArkodeStepper::advance(const double t0,
+                         const double t1,
+                         const double h0,
+                         Vector &y,
+                         const std::vector<double> &output_times)
   {
     SUNContext ctx = static_cast<SUNContext>(context);
     if (arkode_memory != nullptr)
@@ -238,6 +250,14 @@ namespace hottear::macro
     double t = t0, last_h = 0., before_last_h = 0.;
     long n_accepted = 0;
     int flag        = 0;
+    auto next_output = std::upper_bound(output_times.begin(), output_times.end(), t0);
+    Vector dense;
+    decltype(make_nvector_view(dense, ctx)) dense_view;
+    if (next_output != output_times.end() && *next_output < t1)
+    {
+      dense.reinit(y);
+      dense_view = make_nvector_view(dense, ctx);
+    }
     while (t < t1)
     {
       flag = ARKStepEvolve(mem, t1, y_view, &t, ARK_ONE_STEP);
@@ -250,10 +270,25 @@ namespace hottear::macro
       ++n_accepted;
       if (callbacks.accepted_step)
         callbacks.accepted_step(t, h, y);
-      if (flag == ARK_TSTOP_RETURN)
+      for (; next_output != output_times.end() && *next_output <= t && *next_output < t1;
+           ++next_output)
+        if (callbacks.output)
+        {
+          const int dky = ARKStepGetDky(mem, *next_output, 0, dense_view);
+          if (dky < 0)
+          {
+            flag = dky;
+            record_error(dky, "ARKStepGetDky", "dense output failed");
+            break;
+          }
+          callbacks.output(*next_output, dense);
+        }
+      if (flag < 0 || flag == ARK_TSTOP_RETURN)
         break;
     }
-    read_counters();
+    read_counters(last_counters);
+    last_counters.time_reached = t;
+    last_counters.flag         = flag;
     ARKStepFree(&arkode_memory);
     arkode_memory = nullptr;
     SUNLinSolFree(solver);

@@ -5,6 +5,7 @@
 
 #include <functional>
 #include <string>
+#include <vector>
 
 namespace hottear::macro
 {
@@ -62,6 +63,12 @@ namespace hottear::macro
       std::function<int(const double gamma, const Vector &r, Vector &x)> solve;
       /** After every accepted step ending at @p t (step @p h); @p y is the solution there. */
       std::function<void(const double t, const double h, const Vector &y)> accepted_step;
+      /**
+       * At each requested output time inside (t0, t1), after the accepted
+       * step that passed it: ARKode's dense output @p y there (it does not
+       * change the integration).
+       */
+      std::function<void(const double t, const Vector &y)> output;
     };
 
     /** SUNDIALS counters of one advance(). */
@@ -70,6 +77,10 @@ namespace hottear::macro
       long steps = 0, attempts = 0, error_test_failures = 0, newton_iterations = 0,
            newton_failures = 0, rhs_evaluations = 0, linear_setups = 0;
       double last_step = 0.;
+      /** Where the integration stood (s): t1 on success. */
+      double time_reached = 0.;
+      /** ARKStepEvolve's last return flag (< 0: the failure). */
+      int flag = 0;
     };
 
     ArkodeStepper(const Settings &settings, const Callbacks &callbacks, const MPI_Comm communicator);
@@ -85,7 +96,15 @@ namespace hottear::macro
      * ARKode's message; @p y is then unspecified.
      */
     double
-    advance(const double t0, const double t1, const double h0, Vector &y);
+    advance(const double t0,
+            const double t1,
+            const double h0,
+            Vector &y,
+            const std::vector<double> &output_times = {});
+
+    /** The counters of the running integration (inside callbacks). */
+    Counters
+    running_counters() const;
 
     /** Counters of the last advance() (also after a failure). */
     const Counters &
@@ -111,7 +130,7 @@ namespace hottear::macro
 
   private:
     void
-    read_counters();
+    read_counters(Counters &c) const;
 
     Settings settings;
     Callbacks callbacks;

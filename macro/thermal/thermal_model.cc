@@ -749,7 +749,9 @@ namespace hottear::macro
     if (Utilities::MPI::min(finite ? 1 : 0, communicator) == 0)
       throw SolverError(failure_report("the temperature is not finite (NaN or infinity)",
                                        previous_boundary_time,
-                                       state.time));
+                                       state.time,
+                                       state.time,
+                                       ""));
     implicit_function(state.time, y, rate);
     for (unsigned int k = 0; k < n; ++k)
     {
@@ -769,18 +771,51 @@ namespace hottear::macro
   std::string
   ThermalModel<dim>::failure_report(const std::string &reason,
                                     const double t_start,
-                                    const double t_end) const
+                                    const double t_end,
+                                    const double t_reached,
+                                    const std::string &hint) const
   {
     std::ostringstream out;
-    out << "time integration of the macro step [" << t_start << ", " << t_end
-        << "] s stopped (Time/End time = " << parameters.time.end_time << " s): " << reason
-        << "\n  SUNDIALS counters of the step: " << solver_statistics.summary();
+    out << "time integration stopped at t = " << t_reached << " s (macro step [" << t_start
+        << ", " << t_end << "] s, Time/End time = " << parameters.time.end_time
+        << " s): " << reason << "\n  last step dt = " << solver_statistics.last_step
+        << " s; SUNDIALS counters of the macro step: " << solver_statistics.summary();
+    if (!hint.empty())
+      out << "\n  hint: " << hint;
     return out.str();
   }
 
   template <int dim>
   void
   ThermalModel<dim>::advance_to(const double end_time)
+  {
+    advance(end_time, {});
+  }
+
+  template <int dim>
+  void
+  ThermalModel<dim>::observe_interpolated(const double t,
+                                          const Vector &y,
+                                          const SolverStatistics &live)
+  {
+    const ThermalState boundary = state;
+    const unsigned int n        = lumped_volume.size();
+    std::copy(y.begin(), y.begin() + n, state.enthalpy.begin());
+    state.heat_received =
+        Utilities::MPI::sum(owns_heat_entry ? y.begin()[n] : 0., communicator) *
+        heat_capacity_scale;
+    state.time          = t;
+    state.liquidus_time = step_liquidus_time;
+    state.solidus_time  = step_solidus_time;
+    state.statistics    = live;
+    update_observables();
+    notify_observers();
+    state = boundary;
+  }
+
+  template <int dim>
+  void
+  ThermalModel<dim>::advance(const double end_time, const std::vector<double> &output_times)
   {
     const double t_start = state.time;
     if (!(end_time > t_start))
@@ -794,14 +829,15 @@ namespace hottear::macro
     settings.maximum_steps             = time.maximum_steps;
     settings.maximum_newton_iterations = time.maximum_nonlinear_iterations;
     settings.fixed_step                = time.fixed_step;
-    settings.minimum_step              = time.minimum_step > 0. ? time.minimum_step
-                                                                : 1e-14 * time.end_time;
+    settings.minimum_step =
+        time.minimum_step > 0. ? time.minimum_step : 1e-14 * time.end_time;
     // Stage predictor (docs/macro.md, section 3).
     const std::map<std::string, int> predictors = {
       { "trivial", 0 }, { "maximum order", 1 }, { "variable order", 2 }, { "cutoff order", 3 }
     };
     settings.predictor = predictors.at(time.predictor);
 
+    std::unique_ptr<ArkodeStepper> stepper;
     ArkodeStepper::Callbacks callbacks;
     callbacks.rhs = [this](const double t, const Vector &y, Vector &f)
     { return implicit_function(t, y, f); };
@@ -819,46 +855,78 @@ namespace hottear::macro
       compute_temperature(y, step_temperature);
       update_history(t, step_temperature);
     };
+    const double wall_start = wall_clock();
+    callbacks.output        = [&](const double t, const Vector &y)
+    {
+      SolverStatistics live = state.statistics;
+      const auto c          = stepper->running_counters();
+      live.time             = t;
+      live.last_step        = c.last_step;
+      live.n_steps += c.steps;
+      live.n_step_attempts += c.attempts;
+      live.n_error_test_failures += c.error_test_failures;
+      live.n_nonlinear_iterations += c.newton_iterations;
+      live.n_nonlinear_convergence_failures += c.newton_failures;
+      live.n_rhs_evaluations += c.rhs_evaluations;
+      live.n_jacobian_setups += solver_statistics.n_jacobian_setups;
+      live.n_linear_solves += solver_statistics.n_linear_solves;
+      live.n_linear_iterations += solver_statistics.n_linear_iterations;
+      live.n_recoverable_failures += solver_statistics.n_recoverable_failures;
+      live.wall_time += wall_clock() - wall_start;
+      observe_interpolated(t, y, live);
+    };
 
     // The history of this macro step starts from the state's; it is only
     // committed with the step.
     compute_temperature(state.enthalpy, history_temperature);
-    history_time       = t_start;
-    step_liquidus_time = state.liquidus_time;
-    step_solidus_time  = state.solidus_time;
-    solver_statistics  = SolverStatistics();
+    history_time                      = t_start;
+    step_liquidus_time                = state.liquidus_time;
+    step_solidus_time                 = state.solidus_time;
+    solver_statistics                 = SolverStatistics();
+    const Vector temperature_at_start = temperature_ghosted;
     failure_message.clear();
 
     Vector y;
     pack_state(y);
-    ArkodeStepper stepper(settings, callbacks, communicator);
-    const double wall_start = wall_clock();
-    double next_step        = 0.;
+    stepper = std::make_unique<ArkodeStepper>(settings, callbacks, communicator);
+    double next_step = 0.;
     std::string failure;
     try
     {
-      next_step = stepper.advance(t_start, end_time, state.next_step, y);
+      next_step = stepper->advance(t_start, end_time, state.next_step, y, output_times);
     }
     catch (const SolverError &error)
     {
       failure = failure_message.empty() ? error.what() : failure_message;
     }
-    const auto &c                               = stepper.counters();
-    solver_statistics.n_steps                   = c.steps;
-    solver_statistics.n_step_attempts           = c.attempts;
-    solver_statistics.n_error_test_failures     = c.error_test_failures;
-    solver_statistics.n_nonlinear_iterations    = c.newton_iterations;
+    const auto &c                                      = stepper->counters();
+    solver_statistics.n_steps                          = c.steps;
+    solver_statistics.n_step_attempts                  = c.attempts;
+    solver_statistics.n_error_test_failures            = c.error_test_failures;
+    solver_statistics.n_nonlinear_iterations           = c.newton_iterations;
     solver_statistics.n_nonlinear_convergence_failures = c.newton_failures;
-    solver_statistics.n_rhs_evaluations         = c.rhs_evaluations;
-    solver_statistics.last_step                 = c.last_step;
+    solver_statistics.n_rhs_evaluations                = c.rhs_evaluations;
+    solver_statistics.last_step                        = c.last_step;
     if (failure.empty() && !failure_message.empty())
       failure = failure_message;
     if (!failure.empty())
-      throw SolverError(failure_report(failure, t_start, end_time));
+    {
+      // The hint only where it can help: too many steps, or steps that fail
+      // the error test or Newton down to the minimum step.
+      std::string hint;
+      if (c.flag == -1)
+        hint = "raise Time/Maximum steps (per macro step), or loosen Time/Relative tolerance "
+               "or Time/Absolute tolerance";
+      else if (c.flag == -3 || c.flag == -4)
+        hint = "loosen Time/Relative tolerance or Time/Absolute tolerance, lower Time/Minimum "
+               "step, or refine the mesh";
+      update_observables();
+      throw SolverError(failure_report(failure, t_start, end_time, c.time_reached, hint));
+    }
 
     // Commit the macro step.
     previous_boundary_time       = t_start;
-    previous_temperature_ghosted = temperature_ghosted;
+    previous_temperature_ghosted = temperature_at_start;
     const unsigned int n         = lumped_volume.size();
     std::copy(y.begin(), y.begin() + n, state.enthalpy.begin());
     state.heat_received =
@@ -898,7 +966,7 @@ namespace hottear::macro
   ThermalModel<dim>::macro_step() const
   {
     const auto &time = parameters.time;
-    return time.macro_step > 0. ? time.macro_step : time.output_interval;
+    return time.macro_step > 0. ? time.macro_step : time.end_time;
   }
 
   template <int dim>
@@ -915,17 +983,27 @@ namespace hottear::macro
   ThermalModel<dim>::run_from_current_state(const Observer &after_step)
   {
     const auto &time = parameters.time;
-    // Boundaries k * macro step (never accumulated sums), so that pieces
-    // agree bit for bit with any other loop over the same boundaries.
-    const double step              = macro_step();
-    const unsigned long per_output =
-        std::max(1l, std::lround(time.output_interval / step));
+    // Boundaries and output times are k * interval (never accumulated sums),
+    // so that any loop over the same boundaries agrees bit for bit.
+    const double step    = macro_step();
+    const double eps     = 1e-12 * time.end_time;
+    const auto at_output = [&](const double t)
+    {
+      const double k = std::round(t / time.output_interval);
+      return std::abs(t - k * time.output_interval) <= eps;
+    };
     for (unsigned long k = std::lround(state.time / step) + 1; state.time < time.end_time; ++k)
     {
-      const bool last     = k * step >= time.end_time * (1. - 1e-12);
+      const bool last     = k * step >= time.end_time - eps;
       const double t_next = last ? time.end_time : k * step;
-      advance_to(t_next);
-      if (last || k % per_output == 0)
+      std::vector<double> inside;
+      for (unsigned long j = std::lround(std::floor(state.time / time.output_interval)) + 1;
+           j * time.output_interval < t_next - eps;
+           ++j)
+        if (j * time.output_interval > state.time + eps)
+          inside.push_back(j * time.output_interval);
+      advance(t_next, inside);
+      if (last || at_output(t_next))
         notify_observers();
       if (after_step)
         after_step(*this);

@@ -133,10 +133,11 @@ namespace hottear::macro
     advance_to(const double end_time);
 
     /**
-     * From the current state to Time/End time: advance_to() every Time/Macro
-     * step, observers at the start and at every output time. Starts from the
-     * initial state at t = 0 each time it is called (a second run() repeats
-     * the first bit for bit).
+     * From t = 0 to Time/End time: advance_to() every Time/Macro step (one
+     * piece if 0), observers at t = 0 and at every output time (inside a macro
+     * step from ARKode's dense output, which does not change the
+     * integration). Starts from the initial state each time it is called (a
+     * second run() repeats the first bit for bit).
      */
     void
     run();
@@ -144,14 +145,14 @@ namespace hottear::macro
     /**
      * From time() (a macro-step boundary, e.g. after restore_state() from a
      * checkpoint) to Time/End time: advance_to() every macro step, the
-     * observers at every output time after it, then @p after_step (optional:
+     * observers at every output time in it, then @p after_step (optional:
      * checkpoints) after every macro step. run() is reset_to_initial_state(),
      * the observers at t = 0, and this.
      */
     void
     run_from_current_state(const Observer &after_step = Observer());
 
-    /** Time/Macro step, or Time/Output interval if that is 0 (s). */
+    /** Time/Macro step, or Time/End time if that is 0 (s). */
     double
     macro_step() const;
 
@@ -323,7 +324,20 @@ namespace hottear::macro
     void
     notify_observers() const;
     std::string
-    failure_report(const std::string &reason, const double t_start, const double t_end) const;
+    failure_report(const std::string &reason,
+                   const double t_start,
+                   const double t_end,
+                   const double t_reached,
+                   const std::string &hint) const;
+    /**
+     * advance_to() with observers at @p output_times inside the macro step
+     * (ARKode's dense output; they do not change the integration).
+     */
+    void
+    advance(const double end_time, const std::vector<double> &output_times);
+    /** Observers at @p t with the interpolated ARKode vector @p y (inside a macro step). */
+    void
+    observe_interpolated(const double t, const Vector &y, const SolverStatistics &live);
 
     ThermalParameters parameters;
     MPI_Comm communicator;

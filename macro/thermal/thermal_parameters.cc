@@ -251,14 +251,14 @@ namespace hottear::macro
       prm.declare_entry("Output interval",
                         str(d.time.output_interval),
                         Double(),
-                        "Time between output steps (s); a multiple of Macro step. Output only "
-                        "observes: it never changes the solution");
+                        "Time between output steps (s). Output only observes: it never changes "
+                        "the solution (inside a macro step ARKode's dense output is written)");
       prm.declare_entry("Macro step",
                         "0",
                         Double(),
                         "Interval (s) of the macro steps of a run: ARKode restarts afresh at every "
                         "multiple of it (the solution depends on it, bit for bit, and on nothing "
-                        "else of the output schedule); 0 = Output interval");
+                        "of the output schedule); 0 = one piece from 0 to End time");
       prm.declare_entry("Minimum step",
                         "0",
                         Double(),
@@ -470,14 +470,6 @@ namespace hottear::macro
     require_positive("Time/Output interval", time.output_interval, "s");
     require_non_negative("Time/Macro step", time.macro_step, "s");
     require_non_negative("Time/Minimum step", time.minimum_step, "s");
-    if (time.macro_step > 0.)
-    {
-      const double ratio = time.output_interval / time.macro_step;
-      if (ratio < 1. - 1e-9 || std::abs(ratio - std::round(ratio)) > 1e-9 * ratio)
-        throw InputError("Time/Output interval = " + str(time.output_interval) +
-                         " s is not a multiple of Time/Macro step = " + str(time.macro_step) +
-                         " s: outputs are taken at macro-step boundaries");
-    }
     if (!(time.relative_tolerance > 0. && time.relative_tolerance < 1.))
       throw InputError("Time/Relative tolerance = " + str(time.relative_tolerance) +
                        ": it must lie in (0, 1), e.g. 1e-5");

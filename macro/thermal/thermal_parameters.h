@@ -80,7 +80,7 @@ namespace hottear::macro
     {
       double end_time                           = 10.;
       double output_interval                    = 1.;
-      /** s; 0 = output_interval. ARKode restarts at every multiple (ThermalModel::run()). */
+      /** s; 0 = end_time (one piece). ARKode restarts at every multiple (ThermalModel::run()). */
       double macro_step = 0.;
       /** s; 0 = 1e-14 * end_time. */
       double minimum_step = 0.;

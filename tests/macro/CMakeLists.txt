@@ -24,10 +24,14 @@ add_executable(macro_mpi_test mpi_test.cc $<TARGET_OBJECTS:hottear_macro_test_ma
 target_link_libraries(macro_mpi_test PRIVATE hottear_macro GTest::gtest)
 target_compile_options(macro_mpi_test PRIVATE -Wno-deprecated-declarations)
 find_program(HOTTEAR_MPIEXEC NAMES mpirun mpiexec)
-add_test(NAME macro.Parallel.TwoRanksMatchOneRank
-  COMMAND ${HOTTEAR_MPIEXEC} --allow-run-as-root --oversubscribe -np 2 $<TARGET_FILE:macro_mpi_test>)
-set_tests_properties(macro.Parallel.TwoRanksMatchOneRank PROPERTIES LABELS "macro;mpi" TIMEOUT 300)
+foreach(case TwoRanksMatchOneRank RejectRestoreRedoEqualsNotRejectingBitwise)
+  add_test(NAME macro.Parallel.${case}
+    COMMAND ${HOTTEAR_MPIEXEC} --allow-run-as-root --oversubscribe -np 2
+      $<TARGET_FILE:macro_mpi_test> --gtest_filter=Parallel.${case})
+  set_tests_properties(macro.Parallel.${case} PROPERTIES LABELS "macro;mpi" TIMEOUT 300)
+endforeach()
 hottear_add_macro_gtest(macro_robustness_test robustness_test.cc)
+hottear_add_macro_gtest(macro_step_test step_test.cc)
 
 # `hottear cast` end to end (the driver is built by coupling/).
 if(TARGET hottear)

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "step_compare.h"
 #include "test_scenes.h"
 
 namespace
@@ -70,5 +71,28 @@ namespace
     EXPECT_LT(worst_solid, 1e-9);
     // The run must actually solidify something for the comparison to mean anything.
     EXPECT_GT(serial.solid.back(), 0.);
+  }
+
+  // Reject + restore + redo = not rejecting, bit for bit, on the
+  // distributed mesh (each macro step first tried with twice the step).
+  TEST(Parallel, RejectRestoreRedoEqualsNotRejectingBitwise)
+  {
+    const ThermalParameters p = test_scenes::scheil_casting(2, 100.);
+    ThermalModel<2> straight(p, MPI_COMM_WORLD);
+    straight.setup();
+    ThermalModel<2> rejecting(p, MPI_COMM_WORLD);
+    rejecting.setup();
+    for (unsigned int k = 1; k <= 10; ++k)
+    {
+      straight.advance_to(10. * k);
+      const ThermalState saved = rejecting.save_state();
+      rejecting.advance_to(10. * k + 10.);
+      rejecting.restore_state(saved);
+      rejecting.advance_to(10. * k);
+      ASSERT_EQ(test_scenes::n_bitwise_differences(straight.save_state(), rejecting.save_state()),
+                0u)
+          << "after the redo of step " << k;
+    }
+    EXPECT_GT(straight.save_state().liquidus_time.max(), 0.);
   }
 } // namespace

@@ -62,3 +62,24 @@ namespace hottear::macro::test_scenes
     return p;
   }
 } // namespace hottear::macro::test_scenes
+
+namespace hottear::macro::test_scenes
+{
+  /**
+   * tests/macro/scenes/casting.prm: the bar with its feeder in the mould,
+   * Scheil path (T_l 918 K, eutectic 850 K, T_m 933 K, k 0.13), 600 s.
+   */
+  inline ThermalParameters
+  scheil_casting(const unsigned int cells_across = 4, const double end_time = 600.)
+  {
+    ThermalParameters p              = casting(cells_across, end_time);
+    p.material.solidification_path   = "scheil";
+    p.material.liquidus_temperature  = 918.;
+    p.material.solidus_temperature   = 850.;
+    p.material.melting_temperature   = 933.;
+    p.material.partition_coefficient = 0.13;
+    p.time.output_interval           = 60.;
+    p.output.probe_points            = { { 0.05, 0.005 }, { 0.005, 0.005 }, { 0.05, 0.025 } };
+    return p;
+  }
+} // namespace hottear::macro::test_scenes
