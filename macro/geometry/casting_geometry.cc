@@ -124,6 +124,18 @@ namespace hottear::macro
                          error.what() + ")");
       }
       // Gmsh physical tags are positive: tag 1 (or none, 0) = metal, 2 = mould.
+      // A mesh with both 0 and 1 was tagged "0 = metal, 1 = mould" (the old
+      // help text): refuse it instead of turning the mould into metal.
+      bool has_0 = false, has_1 = false;
+      for (const auto &cell : tria.active_cell_iterators())
+      {
+        has_0 = has_0 || cell->material_id() == 0;
+        has_1 = has_1 || cell->material_id() == 1;
+      }
+      if (has_0 && has_1)
+        throw InputError("Geometry/Mesh file = " + geometry.mesh_file +
+                         ": cells have physical tags 0 and 1, which is ambiguous (untagged "
+                         "cells count as metal); tag the metal 1 and the mould 2");
       for (const auto &cell : tria.active_cell_iterators())
       {
         const auto id = cell->material_id();

@@ -65,14 +65,45 @@ namespace hottear::macro
     }
   }
 
+  namespace
+  {
+    /**
+     * The path's solidus: where its g_s reaches 1. Scheil keeps liquid down
+     * to the eutectic; the lever rule is solid at
+     * T_1 = (T_l - (1 - k) T_m) / k (eq. 4 with g_s = 1) when that lies above
+     * the eutectic interval.
+     */
+    double
+    end_of_solidification(const BinaryAlloyPath::Rule rule,
+                          const double liquidus,
+                          const double eutectic,
+                          const double melting_temperature,
+                          const double k,
+                          const double eutectic_interval)
+    {
+      if (rule != BinaryAlloyPath::Rule::lever || !(k > 0. && k < 1.))
+        return eutectic;
+      const double solid_at = (liquidus - (1. - k) * melting_temperature) / k;
+      return solid_at > eutectic + eutectic_interval && solid_at < liquidus ? solid_at : eutectic;
+    }
+  } // namespace
+
   BinaryAlloyPath::BinaryAlloyPath(const Rule rule,
                                    const double liquidus,
                                    const double solidus,
                                    const double melting_temperature,
                                    const double partition_coefficient,
                                    const double eutectic_interval)
-      : SolidificationPath(liquidus, solidus), rule(rule), melting_temperature(melting_temperature),
-        partition_coefficient(partition_coefficient), eutectic_interval(eutectic_interval)
+      : SolidificationPath(liquidus,
+                           end_of_solidification(rule,
+                                                 liquidus,
+                                                 solidus,
+                                                 melting_temperature,
+                                                 partition_coefficient,
+                                                 eutectic_interval)),
+        rule(rule), melting_temperature(melting_temperature),
+        partition_coefficient(partition_coefficient), eutectic_interval(eutectic_interval),
+        eutectic_temperature(solidus)
   {
     check_binary_alloy(rule == Rule::scheil ? "scheil" : "lever",
                        liquidus,
@@ -80,7 +111,7 @@ namespace hottear::macro
                        melting_temperature,
                        partition_coefficient,
                        eutectic_interval);
-    fraction_at_eutectic_start = rule_fraction(solidus + eutectic_interval);
+    fraction_at_eutectic_start = rule_fraction(eutectic_temperature + eutectic_interval);
   }
 
   double
@@ -95,6 +126,9 @@ namespace hottear::macro
           (melting_temperature - temperature) / (melting_temperature - liquidus_temperature);
       return std::clamp(1. - std::pow(ratio, 1. / (k - 1.)), 0., 1.);
     }
+    // Exactly 1 at and below the path's solidus (rounding of eq. 4 there).
+    if (temperature <= solidus_temperature)
+      return 1.;
     const double fraction =
         (liquidus_temperature - temperature) / ((1. - k) * (melting_temperature - temperature));
     return std::clamp(fraction, 0., 1.);
@@ -119,10 +153,10 @@ namespace hottear::macro
   double
   BinaryAlloyPath::solid_fraction(const double temperature) const
   {
-    const double eutectic_start = solidus_temperature + eutectic_interval;
+    const double eutectic_start = eutectic_temperature + eutectic_interval;
     if (temperature >= eutectic_start)
       return rule_fraction(temperature);
-    if (temperature <= solidus_temperature)
+    if (temperature <= eutectic_temperature)
       return 1.;
     return fraction_at_eutectic_start +
            (1. - fraction_at_eutectic_start) * (eutectic_start - temperature) / eutectic_interval;
@@ -131,10 +165,10 @@ namespace hottear::macro
   double
   BinaryAlloyPath::solid_fraction_derivative(const double temperature) const
   {
-    const double eutectic_start = solidus_temperature + eutectic_interval;
+    const double eutectic_start = eutectic_temperature + eutectic_interval;
     if (temperature >= eutectic_start)
       return rule_derivative(temperature);
-    if (temperature <= solidus_temperature)
+    if (temperature <= eutectic_temperature)
       return 0.;
     return -(1. - fraction_at_eutectic_start) / eutectic_interval;
   }

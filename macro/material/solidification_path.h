@@ -35,7 +35,11 @@ namespace hottear::macro
       return liquidus_temperature;
     }
 
-    /** Solidus temperature (K): g_s = 1 at and below. */
+    /**
+     * Solidus temperature of the path (K): where its g_s reaches 1, g_s = 1
+     * at and below (for the lever rule possibly above Material/Solidus
+     * temperature, the eutectic).
+     */
     double
     solidus() const
     {
@@ -103,6 +107,8 @@ namespace hottear::macro
     const double melting_temperature;
     const double partition_coefficient;
     const double eutectic_interval;
+    /** Material/Solidus temperature: where the eutectic interval ends (K). */
+    const double eutectic_temperature;
     /** g_s at the top of the eutectic interval. */
     double fraction_at_eutectic_start;
   };

@@ -236,7 +236,6 @@ namespace hottear::macro
     check(ARKStepSetOrder(mem, settings.method_order), "ARKStepSetOrder");
     check(ARKStepSetMaxNonlinIters(mem, settings.maximum_newton_iterations),
           "ARKStepSetMaxNonlinIters");
-    check(ARKStepSetMaxNumSteps(mem, settings.maximum_steps), "ARKStepSetMaxNumSteps");
     check(ARKStepSetPredictorMethod(mem, settings.predictor), "ARKStepSetPredictorMethod");
     if (settings.minimum_step > 0.)
       check(ARKStepSetMinStep(mem, settings.minimum_step), "ARKStepSetMinStep");
@@ -285,6 +284,18 @@ namespace hottear::macro
         }
       if (flag < 0 || flag == ARK_TSTOP_RETURN)
         break;
+      // ARKode's mxstep counts the steps of one ARKStepEvolve call, one here.
+      if (n_accepted >= settings.maximum_steps)
+      {
+        flag = ARK_TOO_MUCH_WORK;
+        record_error(flag,
+                     "ARKStepEvolve",
+                     ("At t = " + std::to_string(t) + ", mxstep = " +
+                      std::to_string(settings.maximum_steps) +
+                      " steps taken before reaching the end of the macro step")
+                         .c_str());
+        break;
+      }
     }
     read_counters(last_counters);
     last_counters.time_reached = t;

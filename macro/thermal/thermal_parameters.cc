@@ -140,8 +140,9 @@ namespace hottear::macro
       prm.declare_entry("Mesh file",
                         "",
                         Anything(),
-                        "gmsh: .msh file; physical volume (surface in 2-D) 0 = metal, 1 = "
-                        "mould, physical lines/surfaces = boundary ids");
+                        "gmsh: .msh file; physical volume (surface in 2-D) 1 (or untagged) = "
+                        "metal, 2 = mould (tags 0 and 1 together are refused as ambiguous); "
+                        "physical lines/surfaces = boundary ids");
     }
     prm.leave_subsection();
 

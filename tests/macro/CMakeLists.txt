@@ -32,6 +32,23 @@ foreach(case TwoRanksMatchOneRank RejectRestoreRedoEqualsNotRejectingBitwise)
 endforeach()
 hottear_add_macro_gtest(macro_robustness_test robustness_test.cc)
 hottear_add_macro_gtest(macro_step_test step_test.cc)
+hottear_add_macro_gtest(macro_defects_test defects_test.cc)
+
+# Checkpoint and resume in a new process: two processes in a fixed order.
+add_executable(macro_checkpoint_test checkpoint_test.cc $<TARGET_OBJECTS:hottear_macro_test_main>)
+target_link_libraries(macro_checkpoint_test PRIVATE hottear_macro GTest::gtest)
+target_compile_options(macro_checkpoint_test PRIVATE -Wno-deprecated-declarations)
+foreach(case WriteHalfwayAndUninterrupted ResumeInANewProcessEqualsUninterrupted
+    WrongComponentsOrTruncatedFilesAreRefused)
+  add_test(NAME macro.Checkpoint.${case}
+    COMMAND macro_checkpoint_test --gtest_filter=Checkpoint.${case}
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(macro.Checkpoint.${case} PROPERTIES LABELS "macro")
+endforeach()
+set_tests_properties(macro.Checkpoint.WriteHalfwayAndUninterrupted PROPERTIES
+  FIXTURES_SETUP macro_checkpoint)
+set_tests_properties(macro.Checkpoint.ResumeInANewProcessEqualsUninterrupted PROPERTIES
+  FIXTURES_REQUIRED macro_checkpoint)
 
 # `hottear cast` end to end (the driver is built by coupling/).
 if(TARGET hottear)

@@ -183,4 +183,68 @@ namespace
           }
       }
   }
+
+  std::string
+  read_file(const std::string &path)
+  {
+    std::ifstream in(path);
+    std::stringstream text;
+    text << in.rdbuf();
+    return text.str();
+  }
+
+  /** statistics.csv without its last column (wall time). */
+  std::string
+  without_wall_time(const std::string &csv)
+  {
+    std::istringstream in(csv);
+    std::string line, out;
+    while (std::getline(in, line))
+      out += line.substr(0, line.rfind(',')) + "\n";
+    return out;
+  }
+
+  // Checkpoint at 60 s of a run that ends there, resumed in a new process to
+  // 120 s: every CSV is the uninterrupted run's, byte for byte (the rows
+  // are truncated back to the checkpoint and written once).
+  TEST(CastCommand, ResumeFromACheckpointEqualsTheUninterruptedRun)
+  {
+    const std::string common = " --set 'Geometry/Cells across width=2' --set 'Time/Macro step=10'"
+                               " --set 'Time/Output interval=20' --set 'Output/Write fields=false'";
+    std::filesystem::remove_all("cast-uninterrupted");
+    std::filesystem::remove_all("cast-resumed");
+    const Result whole = hottear(scenes + "/casting.prm --output cast-uninterrupted" + common +
+                                 " --set 'Time/End time=120'");
+    ASSERT_EQ(whole.exit_code, 0) << whole.output;
+    const Result first = hottear(scenes + "/casting.prm --output cast-resumed" + common +
+                                 " --set 'Time/End time=60' --set 'Checkpoint/Interval=60'");
+    ASSERT_EQ(first.exit_code, 0) << first.output;
+    EXPECT_NE(first.output.find("*** Checkpoint at t = 60 s"), std::string::npos) << first.output;
+    const Result second = hottear(scenes + "/casting.prm --output cast-resumed" + common +
+                                  " --set 'Time/End time=120' --set 'Checkpoint/Resume=true'");
+    ASSERT_EQ(second.exit_code, 0) << second.output;
+    EXPECT_NE(second.output.find("*** Resumed from"), std::string::npos) << second.output;
+    for (const char *file : { "probes.csv", "energy.csv" })
+    {
+      const std::string a = read_file(std::string("cast-uninterrupted/") + file);
+      EXPECT_FALSE(a.empty()) << file;
+      EXPECT_EQ(a, read_file(std::string("cast-resumed/") + file)) << file;
+    }
+    EXPECT_EQ(without_wall_time(read_file("cast-uninterrupted/statistics.csv")),
+              without_wall_time(read_file("cast-resumed/statistics.csv")));
+    for (const auto &entry : std::filesystem::directory_iterator("cast-resumed"))
+      EXPECT_NE(entry.path().extension(), ".partial") << entry.path();
+  }
+
+  TEST(CastCommand, ResumeWithoutACheckpointIsRefused)
+  {
+    std::filesystem::remove_all("cast-no-checkpoint");
+    const Result r = hottear(scenes + "/casting.prm --output cast-no-checkpoint --set "
+                                      "'Checkpoint/Resume=true' --set 'Time/End time=10'");
+    EXPECT_NE(r.exit_code, 0) << r.output;
+    EXPECT_NE(r.output.find("cast-no-checkpoint/checkpoint/checkpoint.txt is missing or not a "
+                            "hottear checkpoint"),
+              std::string::npos)
+        << r.output;
+  }
 } // namespace
