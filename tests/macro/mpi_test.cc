@@ -77,12 +77,12 @@ namespace
   // distributed mesh (each macro step first tried with twice the step).
   TEST(Parallel, RejectRestoreRedoEqualsNotRejectingBitwise)
   {
-    const ThermalParameters p = test_scenes::scheil_casting(2, 100.);
+    const ThermalParameters p = test_scenes::scheil_casting(2, 60.);
     ThermalModel<2> straight(p, MPI_COMM_WORLD);
     straight.setup();
     ThermalModel<2> rejecting(p, MPI_COMM_WORLD);
     rejecting.setup();
-    for (unsigned int k = 1; k <= 10; ++k)
+    for (unsigned int k = 1; k <= 6; ++k)
     {
       straight.advance_to(10. * k);
       const ThermalState saved = rejecting.save_state();

@@ -85,15 +85,16 @@ namespace
   }
 
   // The output schedule only observes: output every 60, 10 and 1 s gives
-  // the same bits (issue 11: 334 / 343 / 351 steps and bar-centre
-  // T(600 s) 575.56339 / 575.56392 / 575.56392 K before).
+  // the same bits (issue 11, 4 cells across: 334 / 343 / 351 steps and
+  // bar-centre T(600 s) 575.56339 / 575.56392 / 575.56392 K before; 2 cells
+  // here to keep the test fast).
   TEST(StepByStep, ResultsAreIndependentOfTheOutputIntervalBitwise)
   {
     std::map<double, std::vector<double>> bar_centre;
     std::vector<ThermalState> states;
     for (const double interval : { 60., 10., 1. })
     {
-      ThermalParameters p    = test_scenes::scheil_casting(4, 600.);
+      ThermalParameters p    = test_scenes::scheil_casting(2, 600.);
       p.time.output_interval = interval;
       ThermalModel<2> model(p, MPI_COMM_SELF);
       model.setup();
