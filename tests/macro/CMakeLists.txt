@@ -24,10 +24,31 @@ add_executable(macro_mpi_test mpi_test.cc $<TARGET_OBJECTS:hottear_macro_test_ma
 target_link_libraries(macro_mpi_test PRIVATE hottear_macro GTest::gtest)
 target_compile_options(macro_mpi_test PRIVATE -Wno-deprecated-declarations)
 find_program(HOTTEAR_MPIEXEC NAMES mpirun mpiexec)
-add_test(NAME macro.Parallel.TwoRanksMatchOneRank
-  COMMAND ${HOTTEAR_MPIEXEC} --allow-run-as-root --oversubscribe -np 2 $<TARGET_FILE:macro_mpi_test>)
-set_tests_properties(macro.Parallel.TwoRanksMatchOneRank PROPERTIES LABELS "macro;mpi" TIMEOUT 300)
+foreach(case TwoRanksMatchOneRank RejectRestoreRedoEqualsNotRejectingBitwise)
+  add_test(NAME macro.Parallel.${case}
+    COMMAND ${HOTTEAR_MPIEXEC} --allow-run-as-root --oversubscribe -np 2
+      $<TARGET_FILE:macro_mpi_test> --gtest_filter=Parallel.${case})
+  set_tests_properties(macro.Parallel.${case} PROPERTIES LABELS "macro;mpi" TIMEOUT 300)
+endforeach()
 hottear_add_macro_gtest(macro_robustness_test robustness_test.cc)
+hottear_add_macro_gtest(macro_step_test step_test.cc)
+hottear_add_macro_gtest(macro_defects_test defects_test.cc)
+
+# Checkpoint and resume in a new process: two processes in a fixed order.
+add_executable(macro_checkpoint_test checkpoint_test.cc $<TARGET_OBJECTS:hottear_macro_test_main>)
+target_link_libraries(macro_checkpoint_test PRIVATE hottear_macro GTest::gtest)
+target_compile_options(macro_checkpoint_test PRIVATE -Wno-deprecated-declarations)
+foreach(case WriteHalfwayAndUninterrupted ResumeInANewProcessEqualsUninterrupted
+    WrongComponentsOrTruncatedFilesAreRefused)
+  add_test(NAME macro.Checkpoint.${case}
+    COMMAND macro_checkpoint_test --gtest_filter=Checkpoint.${case}
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(macro.Checkpoint.${case} PROPERTIES LABELS "macro")
+endforeach()
+set_tests_properties(macro.Checkpoint.WriteHalfwayAndUninterrupted PROPERTIES
+  FIXTURES_SETUP macro_checkpoint)
+set_tests_properties(macro.Checkpoint.ResumeInANewProcessEqualsUninterrupted PROPERTIES
+  FIXTURES_REQUIRED macro_checkpoint)
 
 # `hottear cast` end to end (the driver is built by coupling/).
 if(TARGET hottear)
