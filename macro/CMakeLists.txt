@@ -1,4 +1,5 @@
-# hottear_macro: the deal.II casting model (thermal part, issue 6).
+# hottear_macro: the deal.II casting model (thermal part, issue 6; mechanics,
+# feeding and the classical criteria, issue 13).
 # deal.II translation units are few on purpose (each takes about a minute):
 # explicit instantiation for dim = 2 and 3 lives in the .cc of each class.
 
@@ -11,6 +12,15 @@ add_library(hottear_macro
   geometry/casting_geometry.cc
   thermal/thermal_model.cc
   output/thermal_output.cc
+  mechanics/elasto_viscoplastic_law.cc
+  mechanics/linear_viscous_law.cc
+  mechanics/viscosity_tensor_law.cc
+  mechanics/mechanics_parameters.cc
+  mechanics/mechanics_constraints.cc
+  mechanics/mechanics_model.cc
+  feeding/feeding_parameters.cc
+  feeding/darcy_feeding.cc
+  criteria/csc_tracker.cc
 )
 target_include_directories(hottear_macro PUBLIC ${PROJECT_SOURCE_DIR})
 # DEAL_II_SETUP_TARGET adds deal.II's headers privately; users of the library need them too.

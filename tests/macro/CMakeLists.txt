@@ -28,6 +28,9 @@ add_test(NAME macro.Parallel.TwoRanksMatchOneRank
   COMMAND ${HOTTEAR_MPIEXEC} --allow-run-as-root --oversubscribe -np 2 $<TARGET_FILE:macro_mpi_test>)
 set_tests_properties(macro.Parallel.TwoRanksMatchOneRank PROPERTIES LABELS "macro;mpi" TIMEOUT 300)
 hottear_add_macro_gtest(macro_robustness_test robustness_test.cc)
+# Mechanics, feeding and the classical criteria (issue 13).
+hottear_add_macro_gtest(macro_mechanics_test mechanics_test.cc)
+hottear_add_macro_gtest(macro_feeding_test feeding_test.cc)
 
 # `hottear cast` end to end (the driver is built by coupling/).
 if(TARGET hottear)

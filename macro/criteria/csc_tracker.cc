@@ -1,0 +1,75 @@
+#include <deal.II/dofs/dof_tools.h>
+
+#include <macro/criteria/csc_tracker.h>
+
+namespace hottear::macro
+{
+  using namespace dealii;
+
+  template <int dim>
+  CscTracker<dim>::CscTracker(const DoFHandler<dim> &scalar_dof_handler)
+      : dof_handler(scalar_dof_handler)
+  {
+  }
+
+  template <int dim>
+  void
+  CscTracker<dim>::initialize(const double t, const Vector &solid_fraction)
+  {
+    owned_dofs = dof_handler.locally_owned_dofs();
+    IndexSet relevant;
+    DoFTools::extract_locally_relevant_dofs(dof_handler, relevant);
+    const MPI_Comm comm = dof_handler.get_triangulation().get_communicator();
+    previous_fraction.reinit(owned_dofs, comm);
+    for (const auto i : owned_dofs)
+      previous_fraction(i) = solid_fraction(i);
+    previous_fraction.compress(VectorOperation::insert);
+    for (unsigned int k = 0; k < 3; ++k)
+    {
+      times[k].reinit(owned_dofs, comm);
+      times[k] = -1.;
+      times_ghosted[k].reinit(owned_dofs, relevant, comm);
+      times_ghosted[k] = times[k];
+    }
+    csc_ghosted.reinit(owned_dofs, relevant, comm);
+    csc_ghosted   = -1.;
+    previous_time = t;
+    update(t, solid_fraction);
+  }
+
+  template <int dim>
+  void
+  CscTracker<dim>::update(const double t, const Vector &solid_fraction)
+  {
+    const MPI_Comm comm = dof_handler.get_triangulation().get_communicator();
+    Vector csc(owned_dofs, comm);
+    for (const auto i : owned_dofs)
+    {
+      const double before = previous_fraction(i), after = solid_fraction(i);
+      for (unsigned int k = 0; k < 3; ++k)
+        if (times[k](i) < 0. && after >= fractions[k])
+        {
+          // At t = initial time a node may already be past the fraction.
+          const double s = (after > before && before < fractions[k])
+                               ? (fractions[k] - before) / (after - before)
+                               : 1.;
+          times[k](i) = previous_time + s * (t - previous_time);
+        }
+      previous_fraction(i) = after;
+      const double t40 = times[0](i), t90 = times[1](i), t99 = times[2](i);
+      csc(i)           = (t40 >= 0. && t99 >= 0. && t90 > t40) ? (t99 - t90) / (t90 - t40) : -1.;
+    }
+    for (unsigned int k = 0; k < 3; ++k)
+    {
+      times[k].compress(VectorOperation::insert);
+      times_ghosted[k] = times[k];
+    }
+    previous_fraction.compress(VectorOperation::insert);
+    csc.compress(VectorOperation::insert);
+    csc_ghosted   = csc;
+    previous_time = t;
+  }
+
+  template class CscTracker<2>;
+  template class CscTracker<3>;
+} // namespace hottear::macro
