@@ -10,6 +10,9 @@ add_library(hottear_macro
   thermal/solver_statistics.cc
   thermal/thermal_parameters.cc
   geometry/casting_geometry.cc
+  geometry/casting_domain.cc
+  thermal/thermal_state.cc
+  thermal/arkode_stepper.cc
   thermal/thermal_model.cc
   output/thermal_output.cc
   mechanics/elasto_viscoplastic_law.cc
@@ -21,6 +24,7 @@ add_library(hottear_macro
   feeding/feeding_parameters.cc
   feeding/darcy_feeding.cc
   criteria/csc_tracker.cc
+  output/checkpoint.cc
 )
 target_include_directories(hottear_macro PUBLIC ${PROJECT_SOURCE_DIR})
 # DEAL_II_SETUP_TARGET adds deal.II's headers privately; users of the library need them too.
