@@ -24,6 +24,8 @@ add_library(hottear_macro
   feeding/feeding_parameters.cc
   feeding/darcy_feeding.cc
   criteria/csc_tracker.cc
+  mechanics/staggered_casting.cc
+  output/mechanics_output.cc
   output/checkpoint.cc
 )
 target_include_directories(hottear_macro PUBLIC ${PROJECT_SOURCE_DIR})

@@ -1,11 +1,17 @@
-// `hottear cast SCENE.prm`: the casting model (thermal history, issue 6).
+// `hottear cast SCENE.prm`: the casting model (thermal history, issue 6;
+// with Mechanics/Enabled, the staggered mechanics, feeding and criteria,
+// issue 13).
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/parameter_handler.h>
 
 #include <macro/base/exceptions.h>
 #include <macro/material/tabulated_path.h>
+#include <macro/feeding/feeding_parameters.h>
+#include <macro/mechanics/mechanics_parameters.h>
+#include <macro/mechanics/staggered_casting.h>
 #include <macro/output/checkpoint.h>
+#include <macro/output/mechanics_output.h>
 #include <macro/output/thermal_output.h>
 #include <macro/thermal/thermal_model.h>
 #include <macro/thermal/thermal_parameters.h>
@@ -36,6 +42,8 @@ namespace hottear::coupling
                         dealii::Patterns::Anything(),
                         "Directory for every file of the run (created if missing).");
       macro::ThermalParameters::declare_parameters(prm);
+      macro::MechanicsParameters::declare_parameters(prm);
+      macro::FeedingParameters::declare_parameters(prm);
       MicroPathParameters::declare_parameters(prm);
       prm.enter_subsection("Checkpoint");
       prm.declare_entry("Interval",
@@ -168,6 +176,48 @@ namespace hottear::coupling
                 << p.time.end_time << " s, linear solver " << model.linear_solver_name() << "\n";
     }
 
+    /**
+     * The macro-step loop of run_from_current_state() with the mechanics,
+     * feeding and criteria staggered on every step (StaggeredCasting), the
+     * writer and @p report at every output time.
+     */
+    template <int dim, typename Report>
+    void
+    run_staggered(macro::StaggeredCasting<dim> &casting,
+                  macro::ThermalModel<dim> &model,
+                  macro::ThermalOutput<dim> &writer,
+                  const Report &report,
+                  const bool root)
+    {
+      const auto &time               = model.get_parameters().time;
+      const double step              = model.macro_step();
+      const unsigned long per_output = std::max(1l, std::lround(time.output_interval / step));
+      for (unsigned long k = std::lround(model.time() / step) + 1; model.time() < time.end_time;
+           ++k)
+      {
+        const bool last     = k * step >= time.end_time * (1. - 1e-12);
+        const double t_next = last ? time.end_time : k * step;
+        casting.advance_to(t_next);
+        if (!(last || k % per_output == 0))
+          continue;
+        writer.write_step(model);
+        report(model);
+        const auto [brittle, where] = casting.mechanics().largest_brittle_strain();
+        const auto &statistics      = casting.mechanics().statistics();
+        if (root)
+        {
+          std::cout << "    mechanics: " << casting.n_steps() << " steps, " << casting.n_cuts()
+                    << " cut, " << statistics.n_newton_iterations
+                    << " Newton iterations; largest brittle-range strain " << brittle << " at ("
+                    << where << ")";
+          if (const auto *feeding = casting.feeding())
+            std::cout << "; feeding: " << feeding->n_cut_off_nodes()
+                      << " nodes cut off from the feeder";
+          std::cout << "\n";
+        }
+      }
+    }
+
     template <int dim>
     int
     run_model(const macro::ThermalParameters &parameters,
@@ -189,6 +239,23 @@ namespace hottear::coupling
                                          std::make_unique<macro::TabulatedPath>(*micro_path->table))
               : macro::ThermalModel<dim>(parameters, MPI_COMM_WORLD);
       model.setup();
+      // Mechanics, feeding and criteria (their checks run in --validate too).
+      macro::MechanicsParameters mechanics_parameters;
+      mechanics_parameters.parse_parameters(prm);
+      macro::FeedingParameters feeding_parameters;
+      feeding_parameters.parse_parameters(prm);
+      if (feeding_parameters.enabled && !mechanics_parameters.enabled)
+        throw macro::InputError("Feeding/Enabled = true needs Mechanics/Enabled = true (the "
+                                "feeding flow is staggered with the mechanics)");
+      std::unique_ptr<macro::StaggeredCasting<dim>> casting;
+      std::unique_ptr<macro::MechanicsOutput<dim>> mechanics_output;
+      if (mechanics_parameters.enabled)
+      {
+        casting = std::make_unique<macro::StaggeredCasting<dim>>(
+            model, mechanics_parameters, feeding_parameters);
+        casting->setup();
+        mechanics_output = std::make_unique<macro::MechanicsOutput<dim>>(*casting);
+      }
       if (command_line.validate)
       {
         if (root)
@@ -203,12 +270,19 @@ namespace hottear::coupling
         return 0;
       }
       const CheckpointSettings checkpoint = parse_checkpoint(prm, model.macro_step());
+      if (casting && (checkpoint.interval > 0. || checkpoint.resume))
+        throw macro::InputError("Checkpoint/Interval and Checkpoint/Resume: checkpoints do not "
+                                "hold the mechanics state yet; use them with Mechanics/Enabled = "
+                                "false");
       OutputDirectory output(prm.get("Output directory"));
       if (root)
         describe(model);
 
       macro::ThermalOutput<dim> writer(
-          model, [&](const std::string &name) { return output.file(name); }, checkpoint.resume);
+          model,
+          [&](const std::string &name) { return output.file(name); },
+          checkpoint.resume,
+          mechanics_output.get());
       // The checkpoint's components; the mechanics and the RVEs will add theirs.
       const std::vector<macro::CheckpointComponent> components = {
         { "thermal",
@@ -263,6 +337,9 @@ namespace hottear::coupling
         report(model);
       }
       const double macro_step = model.macro_step();
+      if (casting)
+        run_staggered(*casting, model, writer, report, root);
+      else
       model.run_from_current_state(
           [&](const macro::ThermalModel<dim> &m)
           {

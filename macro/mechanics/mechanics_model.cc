@@ -381,6 +381,7 @@ namespace hottear::macro
       trial += newton_update;
     }
     solver_statistics.wall_time += timer.wall_time();
+    solver_statistics.last_residuals = residual_history;
     if (!converged)
     {
       report << "; residuals";

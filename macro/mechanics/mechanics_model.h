@@ -29,6 +29,8 @@ namespace hottear::macro
     unsigned int n_failed_steps     = 0;
     unsigned int n_newton_iterations = 0;
     double wall_time                = 0.;
+    /** Residual norms of the Newton iterations of the last step attempted (N/m in 2-D). */
+    std::vector<double> last_residuals;
   };
 
   /** What the mechanics reports at one probe point. */

@@ -156,14 +156,12 @@ namespace hottear::macro
                         str(d.solver.newton_tolerance),
                         Double(),
                         "Converged when the residual is below it times E_hot h^(dim-1)");
-      prm.declare_entry("Macro step",
-                        str(d.solver.macro_step),
-                        Double(),
-                        "Length of the staggered thermal/mechanics steps (s)");
       prm.declare_entry("Minimum step",
                         str(d.solver.minimum_step),
                         Double(),
-                        "A failed step is halved down to this length (s), then the run stops");
+                        "A failed mechanics step rejects its thermal step too; both are redone "
+                        "with half the step, down to this length (s), then the run stops. The "
+                        "steps are Time/Macro step");
     }
     prm.leave_subsection();
     prm.leave_subsection();
@@ -216,7 +214,6 @@ namespace hottear::macro
     prm.enter_subsection("Solver");
     solver.maximum_newton_iterations = prm.get_integer("Maximum Newton iterations");
     solver.newton_tolerance          = prm.get_double("Newton tolerance");
-    solver.macro_step                = prm.get_double("Macro step");
     solver.minimum_step              = prm.get_double("Minimum step");
     prm.leave_subsection();
     prm.leave_subsection();
@@ -251,11 +248,7 @@ namespace hottear::macro
     require_positive("Mechanics/Mush/Liquid shear viscosity", mush.liquid_shear_viscosity, "Pa s");
     require_positive("Mechanics/Mush/Liquid bulk viscosity", mush.liquid_bulk_viscosity, "Pa s");
     require_positive("Mechanics/Solver/Newton tolerance", solver.newton_tolerance, "-");
-    require_positive("Mechanics/Solver/Macro step", solver.macro_step, "s");
     require_positive("Mechanics/Solver/Minimum step", solver.minimum_step, "s");
-    if (solver.minimum_step > solver.macro_step)
-      throw InputError("Mechanics/Solver/Minimum step = " + str(solver.minimum_step) +
-                       " exceeds Mechanics/Solver/Macro step = " + str(solver.macro_step) + " (s)");
     if (!(brittle_range.lower > 0. && brittle_range.lower < brittle_range.upper &&
           brittle_range.upper <= 1.))
       throw InputError("Criteria/Brittle range lower solid fraction = " + str(brittle_range.lower) +

@@ -55,9 +55,11 @@ namespace hottear::macro
       unsigned int maximum_newton_iterations = 25;
       /** Newton stops when |residual| < tolerance * E_hot * h^(dim-1). */
       double newton_tolerance = 1e-9;
-      /** Longest mechanics (= thermal macro) step (s), and the shortest a cut step may reach. */
-      double macro_step   = 2.;
-      double minimum_step = 1e-4;
+      /**
+       * The shortest a cut step may get (s). The steps themselves are the
+       * thermal model's Time/Macro step.
+       */
+      double minimum_step = 1e-3;
     } solver;
 
     /** Criteria/: the brittle range of solid fraction. */

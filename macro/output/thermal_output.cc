@@ -19,8 +19,10 @@ namespace hottear::macro
   template <int dim>
   ThermalOutput<dim>::ThermalOutput(const ThermalModel<dim> &model,
                                     const FilePath &file_path,
-                                    const bool resume)
+                                    const bool resume,
+                                    const OutputExtension<dim> *extension)
       : file_path(file_path),
+        extension(extension),
         is_root(Utilities::MPI::this_mpi_process(model.get_triangulation().get_communicator()) == 0),
         resume(resume)
   {
@@ -34,6 +36,8 @@ namespace hottear::macro
       const std::string probe = ",probe" + std::to_string(p);
       header += probe + "_T_K" + probe + "_gs" + probe + "_cooling_rate_K_per_s" + probe +
                 "_gradient_K_per_m" + probe + "_isotherm_velocity_m_per_s";
+      if (extension != nullptr)
+        header += extension->probe_columns(p);
     }
     if (!parameters.output.probe_points.empty())
     {
@@ -206,6 +210,8 @@ namespace hottear::macro
     const double solid           = model.solid_volume();
     const double front_position  = model.front_position();
     const auto probe_values      = model.probe_values();
+    const auto extra_values =
+        extension != nullptr ? extension->probe_values() : std::vector<std::vector<double>>();
     if (model.get_parameters().output.write_fields)
     {
       std::ostringstream base;
@@ -218,9 +224,15 @@ namespace hottear::macro
       if (probes != nullptr)
       {
         probes->stream << t;
-        for (const auto &v : probe_values)
+        for (unsigned int p = 0; p < probe_values.size(); ++p)
+        {
+          const auto &v = probe_values[p];
           probes->stream << ',' << v.temperature << ',' << v.solid_fraction << ',' << v.cooling_rate
                          << ',' << v.thermal_gradient << ',' << v.isotherm_velocity;
+          if (p < extra_values.size())
+            for (const double value : extra_values[p])
+              probes->stream << ',' << value;
+        }
         probes->stream << '\n' << std::flush;
       }
       if (front != nullptr)
@@ -297,6 +309,8 @@ namespace hottear::macro
     data_out.add_data_vector(local_time, "local_solidification_time_s");
     data_out.add_data_vector(material, "material_id", DataOut<dim>::type_cell_data);
     data_out.add_data_vector(subdomain, "rank", DataOut<dim>::type_cell_data);
+    if (extension != nullptr && !final_map)
+      extension->add_fields(data_out);
     data_out.build_patches();
 
     DataOutBase::VtkFlags flags;

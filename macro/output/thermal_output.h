@@ -1,5 +1,6 @@
 #pragma once
 
+#include <macro/output/output_extension.h>
 #include <macro/thermal/thermal_model.h>
 
 #include <fstream>
@@ -34,11 +35,13 @@ namespace hottear::macro
 
     /**
      * Opens the CSV files (headers written), or with @p resume leaves them for
-     * load() to take up where a checkpoint left them.
+     * load() to take up where a checkpoint left them. @p extension (optional,
+     * must outlive the writer) adds fields and probe columns (the mechanics).
      */
     ThermalOutput(const ThermalModel<dim> &model,
                   const FilePath &file_path,
-                  const bool resume = false);
+                  const bool resume                      = false,
+                  const OutputExtension<dim> *extension = nullptr);
     ~ThermalOutput();
 
     /**
@@ -76,6 +79,7 @@ namespace hottear::macro
     open_csv(const std::string &name, const std::string &header);
 
     FilePath file_path;
+    const OutputExtension<dim> *extension;
     bool is_root;
     bool resume;
     bool finished           = false;

@@ -29,8 +29,14 @@ add_test(NAME macro.Parallel.TwoRanksMatchOneRank
 set_tests_properties(macro.Parallel.TwoRanksMatchOneRank PROPERTIES LABELS "macro;mpi" TIMEOUT 300)
 hottear_add_macro_gtest(macro_robustness_test robustness_test.cc)
 # Mechanics, feeding and the classical criteria (issue 13).
-hottear_add_macro_gtest(macro_mechanics_test mechanics_test.cc)
+hottear_add_macro_gtest(macro_mechanics_test mechanics_test.cc mechanics_input_test.cc)
 hottear_add_macro_gtest(macro_feeding_test feeding_test.cc)
+add_executable(macro_mechanics_mpi_test mechanics_mpi_test.cc $<TARGET_OBJECTS:hottear_macro_test_main>)
+target_link_libraries(macro_mechanics_mpi_test PRIVATE hottear_macro GTest::gtest)
+target_compile_options(macro_mechanics_mpi_test PRIVATE -Wno-deprecated-declarations)
+add_test(NAME macro.Parallel.MechanicsTwoRanksMatchOneRank
+  COMMAND ${HOTTEAR_MPIEXEC} --allow-run-as-root --oversubscribe -np 2 $<TARGET_FILE:macro_mechanics_mpi_test>)
+set_tests_properties(macro.Parallel.MechanicsTwoRanksMatchOneRank PROPERTIES LABELS "macro;mpi" TIMEOUT 300)
 
 # `hottear cast` end to end (the driver is built by coupling/).
 if(TARGET hottear)

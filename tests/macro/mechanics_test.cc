@@ -259,7 +259,15 @@ namespace
     const auto T = fields.constant(800.), gs = fields.constant(1.);
     model.initialize(0., T, gs);
     for (unsigned int k = 1; k <= 5; ++k)
+    {
       ASSERT_TRUE(model.step(0.2 * k, T, gs)) << model.failure_report();
-    EXPECT_LE(model.statistics().n_newton_iterations, 5u * 6u);
+      // Quadratic: once in the basin, each residual is below the square of
+      // the previous one relative to the first (r_{k+1}/r_0 <= 10 (r_k/r_0)^2).
+      const auto &r = model.statistics().last_residuals;
+      ASSERT_GE(r.size(), 3u);
+      EXPECT_LE(r.size(), 8u) << "step " << k;
+      for (unsigned int i = r.size() - 2; i + 1 < r.size(); ++i)
+        EXPECT_LE(r[i + 1] / r[0], 10. * std::pow(r[i] / r[0], 2)) << "step " << k << " it " << i;
+    }
   }
 } // namespace
