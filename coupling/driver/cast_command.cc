@@ -398,6 +398,22 @@ namespace hottear::coupling
       }
       return 0;
     }
+    /** Everything after the scene is read: parameters, models, the run. */
+    int
+    run_scene(dealii::ParameterHandler &prm, const CommandLine &command_line)
+    {
+      macro::ThermalParameters parameters;
+      parameters.parse_parameters(prm);
+      // A relative mesh file is relative to the scene file, as a user reads it.
+      auto &mesh_file = parameters.geometry.mesh_file;
+      if (!mesh_file.empty() && std::filesystem::path(mesh_file).is_relative())
+        mesh_file = (std::filesystem::path(command_line.scene_file).parent_path() / mesh_file)
+                        .lexically_normal()
+                        .string();
+      if (parameters.geometry.dimension == 3)
+        return run_model<3>(parameters, prm, command_line);
+      return run_model<2>(parameters, prm, command_line);
+  }
   } // namespace
 
   int
@@ -419,16 +435,14 @@ namespace hottear::coupling
     dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
 
     read_scene(prm, command_line);
-    macro::ThermalParameters parameters;
-    parameters.parse_parameters(prm);
-    // A relative mesh file is relative to the scene file, as a user reads it.
-    auto &mesh_file = parameters.geometry.mesh_file;
-    if (!mesh_file.empty() && std::filesystem::path(mesh_file).is_relative())
-      mesh_file = (std::filesystem::path(command_line.scene_file).parent_path() / mesh_file)
-                      .lexically_normal()
-                      .string();
-    if (parameters.geometry.dimension == 3)
-      return run_model<3>(parameters, prm, command_line);
-    return run_model<2>(parameters, prm, command_line);
+    // Every input error names the scene file as well as the entry.
+    try
+    {
+      return run_scene(prm, command_line);
+    }
+    catch (const macro::InputError &error)
+    {
+      throw macro::InputError("Scene '" + command_line.scene_file + "': " + error.what());
+    }
   }
 } // namespace hottear::coupling

@@ -226,6 +226,33 @@ hottear_expect_failure(cast_micro_path_melting_below_liquidus
   "Material/Melting temperature = 900: the micro path needs the melting temperature of the pure solvent above Material/Liquidus temperature = 930.1"
   cast ${PROJECT_SOURCE_DIR}/examples/cast_micro_path.prm --set "Material/Melting temperature=900"
   --output ${RUNS}/cast_micro_path_melting_below_liquidus)
+# Mechanics, feeding and criteria entries through `hottear cast` (issue 13).
+set(CAST_BAR ${PROJECT_SOURCE_DIR}/examples/cast_constrained_bar.prm)
+hottear_expect_failure(cast_poisson_ratio
+  "Scene '.*cast_constrained_bar.prm': Mechanics/Solid/Poisson ratio = 0.5: it must lie in \\(-1, 0.5\\)"
+  cast ${CAST_BAR} --set "Mechanics/Solid/Poisson ratio=0.5" --output ${RUNS}/cast_poisson_ratio)
+hottear_expect_failure(cast_negative_modulus
+  "Scene '.*cast_constrained_bar.prm': Mechanics/Solid/Young modulus hot = -1: it must be positive \\(Pa\\)"
+  cast ${CAST_BAR} --set "Mechanics/Solid/Young modulus hot=-1" --output ${RUNS}/cast_negative_modulus)
+hottear_expect_failure(cast_zero_norton_prefactor
+  "Scene '.*cast_constrained_bar.prm': Mechanics/Solid/Norton prefactor = 0: it must be positive"
+  cast ${CAST_BAR} --set "Mechanics/Solid/Norton prefactor=0" --output ${RUNS}/cast_zero_norton_prefactor)
+hottear_expect_failure(cast_coherency_fraction
+  "Scene '.*cast_constrained_bar.prm': Mechanics/Mush/Coherency solid fraction = 1: a solid fraction strictly between 0 and 1 is needed"
+  cast ${CAST_BAR} --set "Mechanics/Mush/Coherency solid fraction=1" --output ${RUNS}/cast_coherency_fraction)
+hottear_expect_failure(cast_brittle_range_order
+  "Scene '.*cast_constrained_bar.prm': Criteria/Brittle range lower solid fraction = 0.99 and Criteria/Brittle range upper solid fraction = 0.9: they must satisfy 0 < lower < upper <= 1"
+  cast ${CAST_BAR} --set "Criteria/Brittle range lower solid fraction=0.99" --set "Criteria/Brittle range upper solid fraction=0.9" --output ${RUNS}/cast_brittle_range_order)
+hottear_expect_failure(cast_rigid_body_modes
+  "Scene '.*cast_constrained_bar.prm': Mechanics/Constraints: the metal is free to move as a rigid body \\(translation along x; translation along y; rotation about z\\).*no solve was attempted"
+  cast ${CAST_BAR} --set "Mechanics/Constraints/Mould contact=free" --output ${RUNS}/cast_rigid_body_modes)
+hottear_expect_failure(cast_feeder_boundary_id
+  "Scene '.*cast_constrained_bar.prm': Feeding/Feeder boundary id = 7: no face of the metal's boundary has this id"
+  cast ${CAST_BAR} --set "Feeding/Feeder boundary id=7" --output ${RUNS}/cast_feeder_boundary_id)
+# The constrained casting runs to 120 s and writes the mechanics' probe columns.
+add_test(NAME coupling.run.cast_constrained_bar
+  COMMAND bash -c "rm -rf ${RUNS}/cast_constrained_bar && $<TARGET_FILE:hottear> cast ${CAST_BAR} --set 'Time/End time=120' --set 'Output/Write fields=false' --output ${RUNS}/cast_constrained_bar && head -1 ${RUNS}/cast_constrained_bar/probes.csv | grep -q 'probe0_strain_rate_xx_per_s,probe0_strain_rate_yy_per_s,probe0_strain_rate_xy_per_s,probe0_liquid_pressure_Pa' && echo 'probe columns present'")
+set_tests_properties(coupling.run.cast_constrained_bar PROPERTIES LABELS coupling PASS_REGULAR_EXPRESSION "probe columns present")
 # The micro path on 2 ranks: each rank computes the same table.
 if(HOTTEAR_MPIEXEC)
   add_test(NAME coupling.run.cast_micro_path_two_ranks

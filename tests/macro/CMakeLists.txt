@@ -31,6 +31,7 @@ hottear_add_macro_gtest(macro_robustness_test robustness_test.cc)
 # Mechanics, feeding and the classical criteria (issue 13).
 hottear_add_macro_gtest(macro_mechanics_test mechanics_test.cc mechanics_input_test.cc)
 hottear_add_macro_gtest(macro_feeding_test feeding_test.cc)
+hottear_add_macro_gtest(macro_casting_mechanics_test casting_mechanics_test.cc)
 add_executable(macro_mechanics_mpi_test mechanics_mpi_test.cc $<TARGET_OBJECTS:hottear_macro_test_main>)
 target_link_libraries(macro_mechanics_mpi_test PRIVATE hottear_macro GTest::gtest)
 target_compile_options(macro_mechanics_mpi_test PRIVATE -Wno-deprecated-declarations)
