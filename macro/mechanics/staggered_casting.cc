@@ -30,6 +30,11 @@ namespace hottear::macro
       feeding_model = std::make_unique<DarcyFeeding<dim>>(
           feeding_parameters, thermal_model.get_triangulation(), thermal_model.get_dof_handler());
       feeding_model->setup();
+      // The pressure at the start: no shrinkage or deformation yet, so the
+      // metallostatic pressure where the liquid is connected to the feeder.
+      dealii::TrilinosWrappers::MPI::Vector no_rate(thermal_model.solid_fraction());
+      no_rate = 0.;
+      feeding_model->solve(thermal_model.solid_fraction(), no_rate, nullptr, nullptr);
     }
     csc_tracker.initialize(thermal_model.time(), thermal_model.solid_fraction());
     next_step = thermal_model.macro_step();
