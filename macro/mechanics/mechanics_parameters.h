@@ -84,7 +84,7 @@ namespace hottear::macro
     void
     parse_parameters(dealii::ParameterHandler &prm);
 
-    /** Value and cross-entry checks (only if enabled), messages naming the entries. */
+    /** Value and cross-entry checks (also when not enabled), messages naming the entries. */
     void
     check() const;
   };
