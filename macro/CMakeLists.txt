@@ -1,4 +1,5 @@
-# hottear_macro: the deal.II casting model (thermal part, issue 6).
+# hottear_macro: the deal.II casting model (thermal part, issue 6; mechanics,
+# feeding and the classical criteria, issue 13).
 # deal.II translation units are few on purpose (each takes about a minute):
 # explicit instantiation for dim = 2 and 3 lives in the .cc of each class.
 
@@ -14,6 +15,17 @@ add_library(hottear_macro
   thermal/arkode_stepper.cc
   thermal/thermal_model.cc
   output/thermal_output.cc
+  mechanics/elasto_viscoplastic_law.cc
+  mechanics/linear_viscous_law.cc
+  mechanics/viscosity_tensor_law.cc
+  mechanics/mechanics_parameters.cc
+  mechanics/mechanics_constraints.cc
+  mechanics/mechanics_model.cc
+  feeding/feeding_parameters.cc
+  feeding/darcy_feeding.cc
+  criteria/csc_tracker.cc
+  mechanics/staggered_casting.cc
+  output/mechanics_output.cc
   output/checkpoint.cc
 )
 target_include_directories(hottear_macro PUBLIC ${PROJECT_SOURCE_DIR})
