@@ -5,6 +5,9 @@
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/parameter_handler.h>
 
+#include <cmath>
+#include <sstream>
+
 #include <macro/base/exceptions.h>
 #include <macro/material/tabulated_path.h>
 #include <macro/feeding/feeding_parameters.h>
@@ -83,6 +86,33 @@ namespace hottear::coupling
                                   " s (set Time/Macro step: checkpoints are taken at macro-step boundaries; 0 means one piece to End time)");
       }
       return c;
+    }
+
+    /**
+     * The staggered mechanics takes one step per macro step and writes its
+     * output at macro-step boundaries: refuse a macro step of 0 (one step
+     * from 0 to End time, a silent 600 s mechanics step) and an output
+     * interval that is not a whole number of macro steps (it was rounded).
+     */
+    void
+    check_mechanics_steps(const macro::ThermalParameters::Time &time)
+    {
+      std::ostringstream s;
+      if (!(time.macro_step > 0.))
+        s << "Mechanics/Enabled = true needs Time/Macro step > 0 (the mechanics takes one step "
+             "per macro step; 0 would be one step from 0 to End time = "
+          << time.end_time << " s)";
+      else
+      {
+        const double ratio = time.output_interval / time.macro_step;
+        if (ratio < 1. - 1e-9 || std::abs(ratio - std::round(ratio)) > 1e-9 * ratio)
+          s << "Time/Output interval = " << time.output_interval
+            << " s is not a multiple of Time/Macro step = " << time.macro_step
+            << " s (with Mechanics/Enabled = true the output is written at macro-step "
+               "boundaries)";
+      }
+      if (!s.str().empty())
+        throw macro::InputError(s.str());
     }
 
     /** The micro path of the scene (Material/Solidification path = micro), as a model takes it. */
@@ -247,6 +277,8 @@ namespace hottear::coupling
       if (feeding_parameters.enabled && !mechanics_parameters.enabled)
         throw macro::InputError("Feeding/Enabled = true needs Mechanics/Enabled = true (the "
                                 "feeding flow is staggered with the mechanics)");
+      if (mechanics_parameters.enabled)
+        check_mechanics_steps(parameters.time);
       std::unique_ptr<macro::StaggeredCasting<dim>> casting;
       std::unique_ptr<macro::MechanicsOutput<dim>> mechanics_output;
       if (mechanics_parameters.enabled)

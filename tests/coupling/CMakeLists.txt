@@ -228,6 +228,12 @@ hottear_expect_failure(cast_micro_path_melting_below_liquidus
   --output ${RUNS}/cast_micro_path_melting_below_liquidus)
 # Mechanics, feeding and criteria entries through `hottear cast` (issue 13).
 set(CAST_BAR ${PROJECT_SOURCE_DIR}/examples/cast_constrained_bar.prm)
+hottear_expect_failure(cast_mechanics_without_macro_step
+  "Scene '.*cast_constrained_bar.prm': Mechanics/Enabled = true needs Time/Macro step > 0"
+  cast ${CAST_BAR} --set "Time/Macro step=0" --output ${RUNS}/cast_mechanics_without_macro_step)
+hottear_expect_failure(cast_output_interval_not_a_multiple
+  "Scene '.*cast_constrained_bar.prm': Time/Output interval = 7 s is not a multiple of Time/Macro step = 5 s"
+  cast ${CAST_BAR} --set "Time/Output interval=7" --output ${RUNS}/cast_output_interval_not_a_multiple)
 hottear_expect_failure(cast_poisson_ratio
   "Scene '.*cast_constrained_bar.prm': Mechanics/Solid/Poisson ratio = 0.5: it must lie in \\(-1, 0.5\\)"
   cast ${CAST_BAR} --set "Mechanics/Solid/Poisson ratio=0.5" --output ${RUNS}/cast_poisson_ratio)
