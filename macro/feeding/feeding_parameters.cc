@@ -1,4 +1,5 @@
 #include <macro/base/exceptions.h>
+#include <macro/base/parameter_checks.h>
 #include <macro/feeding/feeding_parameters.h>
 
 #include <cmath>
@@ -8,21 +9,8 @@ namespace hottear::macro
 {
   namespace
   {
-    std::string
-    str(const double value)
-    {
-      std::ostringstream out;
-      out.precision(12);
-      out << value;
-      return out.str();
-    }
+    using namespace parameter_checks;
 
-    void
-    require_positive(const std::string &entry, const double value, const std::string &unit)
-    {
-      if (!(value > 0.) || !std::isfinite(value))
-        throw InputError(entry + " = " + str(value) + ": it must be positive (" + unit + ")");
-    }
   } // namespace
 
   void

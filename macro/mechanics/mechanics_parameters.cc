@@ -1,6 +1,7 @@
 #include <deal.II/base/utilities.h>
 
 #include <macro/base/exceptions.h>
+#include <macro/base/parameter_checks.h>
 #include <macro/mechanics/mechanics_parameters.h>
 
 #include <cmath>
@@ -10,6 +11,7 @@ namespace hottear::macro
 {
   namespace
   {
+    using namespace parameter_checks;
     using dealii::Patterns::Anything;
     using dealii::Patterns::Bool;
     using dealii::Patterns::Double;
@@ -17,46 +19,10 @@ namespace hottear::macro
     using dealii::Patterns::List;
     using dealii::Patterns::Selection;
 
-    std::string
-    str(const double value)
-    {
-      std::ostringstream out;
-      out.precision(12);
-      out << value;
-      return out.str();
-    }
 
-    std::vector<unsigned int>
-    parse_ids(const std::string &text)
-    {
-      std::vector<unsigned int> ids;
-      for (const int id :
-           dealii::Utilities::string_to_int(dealii::Utilities::split_string_list(text)))
-        ids.push_back(static_cast<unsigned int>(id));
-      return ids;
-    }
 
-    void
-    require_positive(const std::string &entry, const double value, const std::string &unit)
-    {
-      if (!(value > 0.) || !std::isfinite(value))
-        throw InputError(entry + " = " + str(value) + ": it must be positive (" + unit + ")");
-    }
 
-    void
-    require_non_negative(const std::string &entry, const double value, const std::string &unit)
-    {
-      if (!(value >= 0.) || !std::isfinite(value))
-        throw InputError(entry + " = " + str(value) + ": it must be non-negative (" + unit + ")");
-    }
 
-    void
-    require_fraction(const std::string &entry, const double value)
-    {
-      if (!(value > 0. && value < 1.))
-        throw InputError(entry + " = " + str(value) +
-                         ": a solid fraction strictly between 0 and 1 is needed");
-    }
   } // namespace
 
   void

@@ -1,6 +1,7 @@
 #include <deal.II/base/utilities.h>
 
 #include <macro/base/exceptions.h>
+#include <macro/base/parameter_checks.h>
 #include <macro/thermal/thermal_parameters.h>
 
 #include <algorithm>
@@ -11,6 +12,7 @@ namespace hottear::macro
 {
   namespace
   {
+    using namespace parameter_checks;
     using dealii::Patterns::Anything;
     using dealii::Patterns::Bool;
     using dealii::Patterns::Double;
@@ -18,14 +20,6 @@ namespace hottear::macro
     using dealii::Patterns::List;
     using dealii::Patterns::Selection;
 
-    std::string
-    str(const double value)
-    {
-      std::ostringstream out;
-      out.precision(12);
-      out << value;
-      return out.str();
-    }
 
     std::string
     str(const std::vector<unsigned int> &ids)
@@ -36,15 +30,6 @@ namespace hottear::macro
       return out;
     }
 
-    std::vector<unsigned int>
-    parse_ids(const std::string &text)
-    {
-      std::vector<unsigned int> ids;
-      for (const int id :
-           dealii::Utilities::string_to_int(dealii::Utilities::split_string_list(text)))
-        ids.push_back(static_cast<unsigned int>(id));
-      return ids;
-    }
 
     /** "x,y; x,y" -> points. */
     std::vector<std::vector<double>>
@@ -74,19 +59,7 @@ namespace hottear::macro
       return points;
     }
 
-    void
-    require_positive(const std::string &entry, const double value, const std::string &unit)
-    {
-      if (!(value > 0.) || !std::isfinite(value))
-        throw InputError(entry + " = " + str(value) + ": it must be positive (" + unit + ")");
-    }
 
-    void
-    require_non_negative(const std::string &entry, const double value, const std::string &unit)
-    {
-      if (!(value >= 0.) || !std::isfinite(value))
-        throw InputError(entry + " = " + str(value) + ": it must be non-negative (" + unit + ")");
-    }
   } // namespace
 
   void
