@@ -32,7 +32,8 @@ add_library(hottear_micro
   mechanics/network_junctions.cc
   mechanics/load_cases.cc
   mechanics/tension_stepping.cc
-  mechanics/tension_run.cc
+  mechanics/step_engine.cc
+  mechanics/tension_load.cc
   coalescence/coalescence.cc
 )
 target_include_directories(hottear_micro PUBLIC ${PROJECT_SOURCE_DIR})

@@ -1,6 +1,7 @@
 #include <micro/base/exceptions.h>
 #include <micro/mechanics/load_cases.h>
-#include <micro/mechanics/tension_run.h>
+#include <micro/mechanics/step_engine.h>
+#include <micro/mechanics/tension_load.h>
 #include <micro/tessellation/union_find.h>
 
 #include <algorithm>
@@ -37,102 +38,7 @@ namespace hottear::micro
       return false;
     }
 
-    TensionRecord
-    make_record(const Topology &topology,
-                const SolidState &solid,
-                const SolidFaces &faces,
-                const MechanicsParameters &mechanics,
-                const BoundaryConditions &conditions,
-                const NetworkState &state,
-                const NetworkSolution &solution,
-                const double time,
-                const double strain_rate,
-                const unsigned n_steps)
-    {
-      const Box &box = topology.box;
-      TensionRecord r;
-      r.time           = time;
-      r.strain         = strain_rate * time;
-      // Total stresses: the force through a side, on its grains and on the
-      // liquid beside it (docs/theory.md section 7).
-      const auto through = [&](const Side s)
-      {
-        const unsigned k = static_cast<unsigned>(s);
-        return solution.side_reaction[k] + solution.side_liquid_force[k];
-      };
-      r.right_length          = solution.side_length[static_cast<unsigned>(Side::right)];
-      r.bottom_length         = solution.side_length[static_cast<unsigned>(Side::bottom)];
-      r.stress_xx             = through(Side::right) / r.right_length;
-      r.stress_yy             = -through(Side::bottom) / r.bottom_length;
-      r.stress_xy             = 0;
-      const double P_0        = conditions[Side::top].grain_pressure;
-      r.effective_stress_xx   = r.stress_xx + P_0;
-      r.effective_stress_yy   = r.stress_yy + P_0;
-      r.effective_stress_xy   = r.stress_xy;
-      r.n_steps        = n_steps;
-      r.solid_fraction        = micro::solid_fraction(topology, solid);
-      const Clusters clusters = find_clusters(topology, state);
-
-      r.n_clusters   = clusters.n_clusters();
-      r.min_pressure = std::numeric_limits<double>::infinity();
-      r.max_pressure = -std::numeric_limits<double>::infinity();
-      for (unsigned v = 0; v < topology.n_vertices(); ++v)
-        if (solution.vertex_is_liquid[v])
-        {
-          r.min_pressure = std::min(r.min_pressure, solution.vertex_pressure[v]);
-          r.max_pressure = std::max(r.max_pressure, solution.vertex_pressure[v]);
-        }
-      double widest = 0;
-      for (unsigned c = 0; c < topology.n_channels(); ++c)
-      {
-        if (state.bridged[c])
-        {
-          ++r.n_bridges;
-          continue;
-        }
-        if (is_pore(state, c))
-        {
-          ++r.n_pores;
-          continue;
-        }
-        const Channel &ch = topology.channels[c];
-        const double h    = solution.channel_half_width[c];
-        widest            = std::max(widest, h);
-        r.liquid_area += h * (faces.channel[c][0].length() + faces.channel[c][1].length());
-        const double p = 0.5 * (solution.vertex_pressure[ch.vertices[0]] +
-                                solution.vertex_pressure[ch.vertices[1]]);
-        if (p < cavitation_pressure(mechanics, h))
-          ++r.n_cavitating;
-      }
-      if (r.min_pressure > r.max_pressure)
-        r.min_pressure = r.max_pressure = 0;
-      r.widest_cavitation_pressure = widest > 0 ? cavitation_pressure(mechanics, widest) : 0;
-      r.dissipation                = solution.dissipation;
-      for (const double q : solution.vertex_supply)
-        r.feeding_rate += q;
-      r.backward_error  = solution.backward_error;
-      r.mass_imbalance  = solution.mass_imbalance;
-      r.force_imbalance = solution.force_imbalance;
-      return r;
-    }
   } // namespace
-
-  BoundaryConditions
-  tension_conditions(const Box &box, const TensionParameters &p)
-  {
-    BoundaryConditions c;
-    c[Side::left].fix_velocity   = true;
-    c[Side::left].velocity       = 0;
-    c[Side::bottom].fix_velocity = true;
-    c[Side::bottom].velocity     = 0;
-    c[Side::right].fix_velocity  = true;
-    c[Side::right].velocity      = p.strain_rate * box.width;
-    c[Side::top].grain_pressure  = p.pressure;
-    c[Side::top].fix_pressure    = p.ideal_feeding;
-    c[Side::top].pressure        = p.pressure;
-    c.reference_pressure         = p.pressure;
-    return c;
-  }
 
   TensionResult
   run_tension_test(const Topology &topology,
@@ -160,36 +66,16 @@ namespace hottear::micro
     if (!(steps.closure_tolerance > 0 && steps.closure_tolerance < 1e-3))
       throw InputError("the closure tolerance must lie in (0, 1e-3)");
 
-    const BoundaryConditions conditions = tension_conditions(topology.box, tension);
-    const auto record = [&](const NetworkSystem &system,
-                            const NetworkState &state,
-                            const NetworkSolution &solution,
-                            const double time,
-                            const unsigned n_steps)
-    {
-      return make_record(topology,
-                         system.solid_state(),
-                         system.faces(),
-                         mechanics,
-                         conditions,
-                         state,
-                         solution,
-                         time,
-                         tension.strain_rate,
-                         n_steps);
-    };
-    TensionRun run(topology,
-                   solid,
-                   mechanics,
-                   tension,
-                   steps,
-                   initial,
-                   conditions,
-                   on_step,
-                   solidifying,
-                   cooling_rate,
-                   record);
-    TensionResult result = run.run();
+    const TensionLoad load(topology, mechanics, tension);
+    EngineOptions options;
+    options.cavitation   = tension.cavitation;
+    options.coalescence  = tension.coalescence;
+    options.solidifying  = solidifying;
+    options.cooling_rate = cooling_rate;
+    options.on_step      = on_step;
+    options.observer     = tension.observer;
+    StepEngine engine(topology, solid, mechanics, steps, load, initial, std::move(options));
+    TensionResult result = engine.run();
     result.wall_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return result;

@@ -309,6 +309,18 @@ namespace hottear::micro
     const SolverStatistics &
     solver_statistics() const;
 
+    /**
+     * Forgets the layout and the solver's pivot sequence: the next solve
+     * is computed as by a new NetworkSystem (SparseSolver::forget_factorization;
+     * what StepEngine's snapshot and restore need to repeat a step bitwise).
+     */
+    void
+    forget_history()
+    {
+      layout_stale = true;
+      solver.forget_factorization();
+    }
+
     /** Seconds spent outside the solver (geometry, assembly, scaling, checks) so far. */
     double
     assembly_seconds() const

@@ -215,6 +215,14 @@ namespace hottear::micro
     void
     solve(const Eigen::VectorXd &rhs, Eigen::VectorXd &x);
 
+    /** The next factorize() analyses and pivots afresh. */
+    void
+    forget()
+    {
+      analysed   = false;
+      factorized = false;
+    }
+
     const SolverSettings settings;
     /** Residual and |A| |x| of the last solve, kept to allocate nothing per solve. */
     Eigen::VectorXd residual, magnitude;
@@ -418,6 +426,12 @@ namespace hottear::micro
   SparseSolver::solve(const Eigen::VectorXd &rhs, Eigen::VectorXd &x)
   {
     implementation->solve(rhs, x);
+  }
+
+  void
+  SparseSolver::forget_factorization()
+  {
+    implementation->forget();
   }
 
   const SolverStatistics &

@@ -166,6 +166,17 @@ namespace hottear::micro
     const SolverStatistics &
     statistics() const;
 
+    /**
+     * Forgets the analysis and the pivot sequence: the next factorize()
+     * analyses and pivots afresh, as a new solver would. The refactorization
+     * of a time step reuses the pivots of the last pivoting factorization,
+     * so its rounding depends on that history; a caller that must repeat a
+     * computation bit for bit (StepEngine's restore, a loaded checkpoint)
+     * forgets it at the same point both times.
+     */
+    void
+    forget_factorization();
+
   private:
     class Implementation;
     std::unique_ptr<Implementation> implementation;

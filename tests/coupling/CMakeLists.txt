@@ -368,3 +368,32 @@ hottear_expect_sweep(solidify_during_load "" "case_000"
 hottear_expect_sweep(cavitation_first_pore "" "case_000;case_001"
   "n_cases=2;groups/0/n_seeds=2;groups/0/quantities/strain_first_pore/n=2;groups/0/quantities/strain_first_pore/mean=0.005..0.04;groups/0/quantities/strain_first_pore/ci95_half_width=0..0.1"
   rve ${PROJECT_SOURCE_DIR}/examples/rve_cavitation.prm --set "Sweep/Seeds=1, 2" --set "Output/Save every=0")
+
+# The tension scenes through the stepping engine, bit-identical to stored
+# references (history, events, summary without timings; references/README.md).
+set(EXAMPLES ${PROJECT_SOURCE_DIR}/examples)
+if(NOT DEFINED HOTTEAR_UPDATE_REFERENCES)
+  set(HOTTEAR_UPDATE_REFERENCES OFF)
+endif()
+function(hottear_reference name files)
+  add_test(NAME coupling.reference.${name}
+    COMMAND ${CMAKE_COMMAND} -DHOTTEAR=$<TARGET_FILE:hottear> "-DARGS=${ARGN}" "-DFILES=${files}"
+            -DREFDIR=${CMAKE_CURRENT_SOURCE_DIR}/references/${name} -DOUTDIR=${RUNS}/reference_${name}
+            -DUPDATE=${HOTTEAR_UPDATE_REFERENCES} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_reference.cmake)
+  set_tests_properties(coupling.reference.${name} PROPERTIES LABELS coupling)
+endfunction()
+hottear_reference(rve_tension_200 "history.csv;closures.csv;summary.json"
+  rve ${EXAMPLES}/rve_tension_200.prm)
+hottear_reference(rve_tension_no_feeding "history.csv;closures.csv;summary.json"
+  rve ${EXAMPLES}/rve_tension_no_feeding.prm)
+hottear_reference(rve_cavitation "history.csv;closures.csv;pores.csv;summary.json"
+  rve ${EXAMPLES}/rve_cavitation.prm)
+hottear_reference(rve_tension_975 "case_000/history.csv;case_000/closures.csv;case_000/summary.json;sweep_summary.json"
+  rve ${EXAMPLES}/rve_tension_975.prm --set "Sweep/Seeds=1")
+set(sweep_files sweep_summary.json)
+foreach(c 000 001 002)
+  list(APPEND sweep_files case_${c}/history.csv case_${c}/history_no_feeding.csv case_${c}/closures.csv
+       case_${c}/closures_no_feeding.csv case_${c}/summary.json)
+endforeach()
+hottear_reference(rve_tension_sweep "${sweep_files}"
+  rve ${EXAMPLES}/rve_tension_sweep.prm --set "Sweep/Seeds=1")

@@ -1,5 +1,5 @@
 #include <micro/base/exceptions.h>
-#include <micro/mechanics/tension_run.h>
+#include <micro/mechanics/step_engine.h>
 #include <micro/mechanics/tension_stepping.h>
 
 #include <algorithm>
@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
 
 namespace hottear::micro
 {
@@ -15,7 +16,7 @@ namespace hottear::micro
     /** The load path ends here (not an error): why, and how to report it. */
     struct RunEnded
     {
-      TensionStatus status;
+      RunStatus status;
       std::string reason;
     };
 
@@ -47,84 +48,86 @@ namespace hottear::micro
   } // namespace
 
   const char *
-  status_name(const TensionStatus status)
+  status_name(const RunStatus status)
   {
     switch (status)
     {
-    case TensionStatus::completed:
+    case RunStatus::completed:
       return "completed";
-    case TensionStatus::locked:
+    case RunStatus::locked:
       return "locked";
-    case TensionStatus::torn:
+    case RunStatus::torn:
       return "torn";
-    case TensionStatus::neighbours_changed:
+    case RunStatus::neighbours_changed:
       return "neighbours changed";
-    case TensionStatus::unbalanced:
+    case RunStatus::unbalanced:
       return "unbalanced";
-    case TensionStatus::step_limit:
+    case RunStatus::step_limit:
       return "step limit";
     }
     return "unknown";
   }
 
-  TensionRun::TensionRun(const Topology &topology,
+  StepEngine::StepEngine(const Topology &topology,
                          const SolidState &solid,
                          const MechanicsParameters &mechanics,
-                         const TensionParameters &tension,
                          const StepParameters &steps,
+                         const LoadCase &load,
                          const NetworkState &initial,
-                         const BoundaryConditions &conditions,
-                         const std::function<void(const TensionRecord &)> &on_step,
-                         RveSolidification *solidifying,
-                         const double cooling_rate,
-                         RecordMaker make_record)
-      : topology(topology), mechanics(mechanics), tension(tension), steps(steps),
-        conditions(conditions), on_step(on_step), solidifying(solidifying),
-        cooling_rate(cooling_rate), make_record(std::move(make_record)),
-        system(topology, solidifying ? solidifying->solid_state() : solid, mechanics),
-        state(result.final_state)
+                         EngineOptions options)
+      : topology(topology), mechanics(mechanics), steps(steps), load(load),
+        options(std::move(options)),
+        system(topology,
+               this->options.solidifying ? this->options.solidifying->solid_state() : solid,
+               mechanics),
+        state(s.result.final_state)
   {
-    result.final_state = initial;
-    t_final            = tension.final_strain / tension.strain_rate;
-    dt_max             = steps.max_strain_increment / tension.strain_rate;
-    closed             = 0.5 * mechanics.coalescence_distance;
-    v_pull             = tension.strain_rate * topology.box.width;
-    undercooling       = bridging_undercoolings(
-        topology, solidifying ? solidifying->parameters().coalescence : tension.coalescence);
-    held.assign(topology.n_channels(), 0);
-    slid.assign(topology.n_channels(), 0);
+    s.result.final_state = initial;
+    closed               = 0.5 * mechanics.coalescence_distance;
+    v_pull               = load.velocity_scale();
+    undercooling         = bridging_undercoolings(topology,
+                                          this->options.solidifying
+                                                      ? this->options.solidifying->parameters().coalescence
+                                                      : this->options.coalescence);
+    s.held.assign(topology.n_channels(), 0);
+    s.slid.assign(topology.n_channels(), 0);
+  }
+
+  void
+  StepEngine::set_cooling_rate(const double rate)
+  {
+    options.cooling_rate = rate;
   }
 
   bool
-  TensionRun::is_open(const unsigned c) const
+  StepEngine::is_open(const unsigned c) const
   {
     return !state.bridged[c];
   }
 
   void
-  TensionRun::solve_at(const NetworkState &s, NetworkSolution &into)
+  StepEngine::solve_at(const NetworkState &network, NetworkSolution &into, const double time)
   {
-    ++result.n_solves;
+    ++s.result.n_solves;
     try
     {
-      system.solve(s, conditions, shrinkage, into);
+      system.solve(network, load.conditions(time), s.shrinkage, into);
     }
     catch (const MechanicsError &e)
     {
-      throw MechanicsError(at_step(result.n_steps, tension.strain_rate * t) + e.what());
+      throw MechanicsError(at_step(s.result.n_steps, strain()) + e.what());
     }
     const std::string failure = balance_failure(into, steps.balance_tolerance);
     if (!failure.empty())
-      throw RunEnded{ TensionStatus::unbalanced,
-                      at_step(result.n_steps, tension.strain_rate * t) + failure };
+      throw RunEnded{ RunStatus::unbalanced, at_step(s.result.n_steps, strain()) + failure };
   }
 
   void
-  TensionRun::nucleate(NetworkSolution &s)
+  StepEngine::nucleate(NetworkSolution &solved)
   {
     // The channel furthest below its cavitation pressure becomes a pore,
     // then the state is solved again, until none is.
-    if (!tension.cavitation)
+    if (!options.cavitation)
       return;
     for (unsigned round = 0; round < topology.n_channels(); ++round)
     {
@@ -133,10 +136,10 @@ namespace hottear::micro
       for (unsigned c = 0; c < topology.n_channels(); ++c)
         if (!state.bridged[c] && !is_pore(state, c))
         {
-          const Channel &ch = topology.channels[c];
-          const double p =
-              0.5 * (s.vertex_pressure[ch.vertices[0]] + s.vertex_pressure[ch.vertices[1]]);
-          const double deficit = cavitation_pressure(mechanics, s.channel_half_width[c]) - p;
+          const Channel &ch    = topology.channels[c];
+          const double p       = 0.5 * (solved.vertex_pressure[ch.vertices[0]] +
+                                  solved.vertex_pressure[ch.vertices[1]]);
+          const double deficit = cavitation_pressure(mechanics, solved.channel_half_width[c]) - p;
           if (deficit > worst)
           {
             worst = deficit;
@@ -151,63 +154,64 @@ namespace hottear::micro
         state.pore_pressure.assign(topology.n_channels(), 0);
       }
       state.pore[which]          = 1;
-      state.pore_pressure[which] = cavitation_pressure(mechanics, s.channel_half_width[which]);
-      result.pores.emplace_back(which, tension.strain_rate * t);
-      solve_at(state, s);
+      state.pore_pressure[which] = cavitation_pressure(mechanics, solved.channel_half_width[which]);
+      s.result.pores.emplace_back(which, strain());
+      solve_at(state, solved, s.t);
     }
   }
 
   double
-  TensionRun::pore_area(const NetworkSolution &s) const
+  StepEngine::pore_area(const NetworkSolution &solved) const
   {
-    double area = pore_supplied;
+    double area = s.pore_supplied;
     for (unsigned c = 0; c < topology.n_channels(); ++c)
       if (is_pore(state, c))
-        area += s.channel_half_width[c] *
+        area += solved.channel_half_width[c] *
                 (system.faces().channel[c][0].length() + system.faces().channel[c][1].length());
     return area;
   }
 
   void
-  TensionRun::record()
+  StepEngine::record()
   {
-    result.history.push_back(make_record(system, state, solution, t, result.n_steps));
-    TensionRecord &r = result.history.back();
-    r.n_held         = static_cast<unsigned>(std::count(held.begin(), held.end(), 1));
+    s.result.history.push_back(load.record(system, state, s.solution, s.t, s.result.n_steps));
+    StepRecord &r = s.result.history.back();
+    r.n_held      = static_cast<unsigned>(std::count(s.held.begin(), s.held.end(), 1));
     for (unsigned c = 0; c < topology.n_channels(); ++c)
-      r.n_bridges -= held[c] && state.bridged[c]; // rigid contacts are no bridges
-    r.n_slid_faces   = static_cast<unsigned>(result.slid_faces.size());
-    r.pore_area      = pore_area(solution);
-    last_pore_supply = solution.pore_supply;
-    if (solidifying)
-      r.temperature = solidifying->temperature();
-    if (on_step)
-      on_step(r);
-    if (tension.observer)
-      tension.observer({ result.n_steps, r.strain, state, solution, system.solid_state(), r });
+      r.n_bridges -= s.held[c] && state.bridged[c]; // rigid contacts are no bridges
+    r.n_slid_faces     = static_cast<unsigned>(s.result.slid_faces.size());
+    r.pore_area        = pore_area(s.solution);
+    s.last_pore_supply = s.solution.pore_supply;
+    if (options.solidifying)
+      r.temperature = options.solidifying->temperature();
+    if (options.on_step)
+      options.on_step(r);
+    if (options.observer)
+      options.observer({ s.result.n_steps, r.strain, state, s.solution, system.solid_state(), r });
   }
 
   std::vector<double>
-  TensionRun::closing_rates() const
+  StepEngine::closing_rates() const
   {
-    std::vector<double> rate = closure_rates(topology, solution);
+    std::vector<double> rate = closure_rates(topology, s.solution);
     // A solidifying RVE's films also close by their fronts' speed v*.
-    if (solidifying && !shrinkage.empty())
+    if (options.solidifying && !s.shrinkage.empty())
       for (unsigned c = 0; c < topology.n_channels(); ++c)
-        rate[c] -= shrinkage[c] / std::max(solidifying->parameters().alloy.shrinkage, 1e-300);
+        rate[c] -=
+            s.shrinkage[c] / std::max(options.solidifying->parameters().alloy.shrinkage, 1e-300);
     return rate;
   }
 
   double
-  TensionRun::step_bound(double dt, const std::vector<double> &rate) const
+  StepEngine::step_bound(double dt, const std::vector<double> &rate) const
   {
-    const std::vector<double> &h = solution.channel_half_width;
+    const std::vector<double> &h = s.solution.channel_half_width;
     const double arrived         = closed * (1 + steps.closure_tolerance);
     for (unsigned c = 0; c < topology.n_channels(); ++c)
       if (is_open(c) && rate[c] != 0)
       {
         double limit = std::numeric_limits<double>::infinity();
-        if (rate[c] < 0 && !held[c] && h[c] > arrived)
+        if (rate[c] < 0 && !s.held[c] && h[c] > arrived)
           limit = (h[c] - closed) / -rate[c];
         // Closing and opening films alike (an opening pore runs away
         // exponentially: the bound resolves it until the tear is detected).
@@ -219,37 +223,37 @@ namespace hottear::micro
   }
 
   void
-  TensionRun::evaluate(const double dt, Trial &trial)
+  StepEngine::evaluate(const double dt, Trial &trial)
   {
     trial.next  = state;
     trial.error = 0;
     if (steps.scheme == TimeScheme::forward_euler)
       for (unsigned g = 0; g < topology.n_grains(); ++g)
-        trial.next.displacement[g] += dt * solution.grain_velocity[g];
+        trial.next.displacement[g] += dt * s.solution.grain_velocity[g];
     else
     {
       NetworkState predictor = state;
       for (unsigned g = 0; g < topology.n_grains(); ++g)
-        predictor.displacement[g] += dt * solution.grain_velocity[g];
-      solve_at(predictor, second);
+        predictor.displacement[g] += dt * s.solution.grain_velocity[g];
+      solve_at(predictor, second, s.t + dt);
       for (unsigned g = 0; g < topology.n_grains(); ++g)
         trial.next.displacement[g] +=
-            0.5 * dt * (solution.grain_velocity[g] + second.grain_velocity[g]);
-      const std::vector<double> rate1 = closure_rates(topology, solution);
+            0.5 * dt * (s.solution.grain_velocity[g] + second.grain_velocity[g]);
+      const std::vector<double> rate1 = closure_rates(topology, s.solution);
       const std::vector<double> rate2 = closure_rates(topology, second);
       for (unsigned c = 0; c < topology.n_channels(); ++c)
         if (is_open(c))
           trial.error = std::max(trial.error,
                                  0.5 * dt * std::abs(rate2[c] - rate1[c]) /
-                                     (steps.tolerance * solution.channel_half_width[c]));
+                                     (steps.tolerance * s.solution.channel_half_width[c]));
     }
     trial.h = half_widths(topology, system.solid_state(), system.faces(), trial.next);
   }
 
-  TensionRun::Verdict
-  TensionRun::judge(Trial &trial, double &dt, Bracket &bracket)
+  StepEngine::Verdict
+  StepEngine::judge(Trial &trial, double &dt, Bracket &bracket)
   {
-    const std::vector<double> &h1 = solution.channel_half_width;
+    const std::vector<double> &h1 = s.solution.channel_half_width;
     const unsigned n              = topology.n_channels();
     for (unsigned c = 0; c < n; ++c)
       if (is_open(c) && !(trial.h[c] > 0))
@@ -276,11 +280,11 @@ namespace hottear::micro
         return Verdict::reject;
       }
     }
-    // A held film (liquid at d/2) that this trial presses below the band
+    // A s.held film (liquid at d/2) that this trial presses below the band
     // is a contact from the step's start on.
     pressed.clear();
     for (unsigned c = 0; c < n; ++c)
-      if (is_open(c) && held[c] && trial.h[c] < closed * (1 - steps.closure_tolerance) &&
+      if (is_open(c) && s.held[c] && trial.h[c] < closed * (1 - steps.closure_tolerance) &&
           trial.h[c] < h1[c])
         pressed.push_back(c);
     if (!pressed.empty())
@@ -333,7 +337,7 @@ namespace hottear::micro
         std::swap(trial, bracket.lo_trial);
         dt = bracket.lo;
       }
-      // The bracket shrank to round-off in t but the margin still jumps
+      // The bracket shrank to round-off in s.t but the margin still jumps
       // across the band: near locking the solve resolves the half-widths
       // only to ~1e-15 m (ill-conditioned velocities). Take this trial; the
       // films within this resolution of d/2 arrive.
@@ -346,34 +350,35 @@ namespace hottear::micro
   }
 
   double
-  TensionRun::closure_margin(const std::vector<double> &h) const
+  StepEngine::closure_margin(const std::vector<double> &h) const
   {
-    const std::vector<double> &h1 = solution.channel_half_width;
+    const std::vector<double> &h1 = s.solution.channel_half_width;
     const double upper            = closed * (1 + steps.closure_tolerance);
     const double target           = closed * (1 + 0.5 * steps.closure_tolerance);
     double F                      = std::numeric_limits<double>::infinity();
     for (unsigned c = 0; c < topology.n_channels(); ++c)
-      if (is_open(c) && !held[c] && h1[c] > upper)
+      if (is_open(c) && !s.held[c] && h1[c] > upper)
         F = std::min(F, h[c] - target);
     return F;
   }
 
   void
-  TensionRun::accept(const double dt, Trial &trial)
+  StepEngine::accept(const double dt, Trial &trial)
   {
-    const std::vector<double> &h1 = solution.channel_half_width;
+    const std::vector<double> &h1 = s.solution.channel_half_width;
     const double upper            = arrival;
-    t += dt;
-    ++result.n_steps;
-    const double strain = tension.strain_rate * t;
+    // The step clipped to the end of advance_to lands there exactly.
+    s.t = dt == landing_step ? landing_time : s.t + dt;
+    ++s.result.n_steps;
+    const double now = strain();
     for (unsigned c = 0; c < topology.n_channels(); ++c)
     {
       if (!is_open(c))
         continue;
-      result.max_film_loss = std::max(result.max_film_loss, (h1[c] - trial.h[c]) / h1[c]);
-      if (held[c])
+      s.result.max_film_loss = std::max(s.result.max_film_loss, (h1[c] - trial.h[c]) / h1[c]);
+      if (s.held[c])
       {
-        // A held film (liquid while nothing presses it) that the grains
+        // A s.held film (liquid while nothing presses it) that the grains
         // press at d/2 becomes a rigid contact: it cannot thin further.
         if (trial.h[c] <= h1[c] && trial.h[c] <= upper)
           trial.next.bridged[c] = 1;
@@ -382,71 +387,71 @@ namespace hottear::micro
       if (h1[c] <= closed * (1 + steps.closure_tolerance) || trial.h[c] > upper)
         continue;
       // Arrived at d/2: the coalescence rule (spec section 2).
-      result.max_closure_error =
-          std::max(result.max_closure_error, std::abs(trial.h[c] - closed) / closed);
+      s.result.max_closure_error =
+          std::max(s.result.max_closure_error, std::abs(trial.h[c] - closed) / closed);
       // Pressed to d/2, both kinds stop moving relative to each other (a
-      // held film is a rigid contact while pressed, docs/theory.md); only
+      // s.held film is a rigid contact while pressed, docs/theory.md); only
       // attractive ones are bridges.
       trial.next.bridged[c] = 1;
       if (undercooling[c] > 0)
       {
-        held[c] = 1;
-        result.held.emplace_back(c, strain);
+        s.held[c] = 1;
+        s.result.held.emplace_back(c, now);
       }
       else
-        result.closures.emplace_back(c, strain);
+        s.result.closures.emplace_back(c, now);
     }
     state = std::move(trial.next);
-    if (solidifying)
+    if (options.solidifying)
       solidify(dt);
   }
 
   void
-  TensionRun::solidify(const double dt)
+  StepEngine::solidify(const double dt)
   {
     // The structure keeps solidifying: the triangles see the films as
     // deformed (the coalescence rule on the total half-width), new solid,
     // coalescence bridges, a fresh layout at the next solve.
-    solidifying->advance(solidifying->temperature() + cooling_rate * dt,
-                         dt,
-                         mechanical_openings(topology, state),
-                         steps.closure_tolerance);
-    system.set_solid_state(solidifying->solid_state());
-    shrinkage           = solidifying->shrinkage_velocities();
-    const double strain = tension.strain_rate * t;
-    const double upper  = closed * (1 + steps.closure_tolerance);
+    options.solidifying->advance(options.solidifying->temperature() + options.cooling_rate * dt,
+                                 dt,
+                                 mechanical_openings(topology, state),
+                                 steps.closure_tolerance);
+    system.set_solid_state(options.solidifying->solid_state());
+    s.shrinkage        = options.solidifying->shrinkage_velocities();
+    const double now   = strain();
+    const double upper = closed * (1 + steps.closure_tolerance);
     const std::vector<double> h =
         half_widths(topology, system.solid_state(), system.faces(), state);
     for (unsigned c = 0; c < topology.n_channels(); ++c)
     {
-      if (held[c] && solidifying->bridged()[c])
+      if (s.held[c] && options.solidifying->bridged()[c])
       {
-        held[c]          = 0; // its Delta T_b has passed: a bridge now
+        s.held[c]        = 0; // its Delta T_b has passed: a bridge now
         state.bridged[c] = 1;
-        result.closures.emplace_back(c, strain);
+        s.result.closures.emplace_back(c, now);
         continue;
       }
-      if (!is_open(c) || held[c])
+      if (!is_open(c) || s.held[c])
         continue;
-      if (solidifying->bridged()[c])
+      if (options.solidifying->bridged()[c])
       {
         state.bridged[c] = 1;
-        result.closures.emplace_back(c, strain);
+        s.result.closures.emplace_back(c, now);
       }
       else if (h[c] <= upper)
       {
         // Closed by solidification (and deformation): a repulsive boundary
         // waiting for its undercooling, a liquid film until pressed.
-        held[c] = 1;
-        result.held.emplace_back(c, strain);
+        s.held[c] = 1;
+        s.result.held.emplace_back(c, now);
       }
     }
   }
 
   void
-  TensionRun::check_load_path()
+  StepEngine::check_load_path()
   {
-    // Tearing: grains far faster than the pull are no longer held by the
+    // Tearing: grains far faster than the pull are no longer s.held by the
     // load path (pores cut it, docs/theory.md); the record of this moment
     // is kept, the run stops.
     if (!(steps.tear_velocity_ratio > 0))
@@ -454,28 +459,28 @@ namespace hottear::micro
     double fastest = 0;
     unsigned which = 0;
     for (unsigned g = 0; g < topology.n_grains(); ++g)
-      if (solution.grain_velocity[g].norm() > fastest)
+      if (s.solution.grain_velocity[g].norm() > fastest)
       {
-        fastest = solution.grain_velocity[g].norm();
+        fastest = s.solution.grain_velocity[g].norm();
         which   = g;
       }
     if (fastest > steps.tear_velocity_ratio * v_pull)
     {
       std::ostringstream m;
-      m << "the RVE has torn at strain " << tension.strain_rate * t << ": grain " << which
-        << " moves at " << fastest << " m/s, " << fastest / v_pull
+      m << "the RVE has torn at strain " << strain() << ": grain " << which << " moves at "
+        << fastest << " m/s, " << fastest / v_pull
         << " times the pull velocity (the load path no longer resists the imposed motion)";
-      result.torn_strain = tension.strain_rate * t;
-      throw RunEnded{ TensionStatus::torn, m.str() };
+      s.result.torn_strain = strain();
+      throw RunEnded{ RunStatus::torn, m.str() };
     }
   }
 
   double
-  TensionRun::take_step(double dt)
+  StepEngine::take_step(double dt)
   {
     Trial trial;
     Bracket fresh;
-    fresh.F_lo      = closure_margin(solution.channel_half_width);
+    fresh.F_lo      = closure_margin(s.solution.channel_half_width);
     Bracket bracket = fresh;
     for (unsigned located = 0;;)
     {
@@ -487,37 +492,37 @@ namespace hottear::micro
       {
         for (const unsigned c : pressed)
           state.bridged[c] = 1;
-        solve_at(state, solution);
-        fresh.F_lo = closure_margin(solution.channel_half_width);
+        solve_at(state, s.solution, s.t);
+        fresh.F_lo = closure_margin(s.solution.channel_half_width);
         bracket    = fresh;
         dt         = step_bound(dt, closing_rates());
-        ++result.n_located;
+        ++s.result.n_located;
         continue;
       }
       if (verdict == Verdict::reject)
       {
-        ++result.n_rejected;
+        ++s.result.n_rejected;
         bracket = fresh;
       }
-      else if (++result.n_located, ++located > max_location_trials)
-        throw MechanicsError(at_step(result.n_steps, tension.strain_rate * t) +
+      else if (++s.result.n_located, ++located > max_location_trials)
+        throw MechanicsError(at_step(s.result.n_steps, strain()) +
                              "a closure could not be located within the closure tolerance");
-      if (dt < 1e-14 * t_final)
-        throw MechanicsError(at_step(result.n_steps, tension.strain_rate * t) +
+      if (dt < dt_min)
+        throw MechanicsError(at_step(s.result.n_steps, strain()) +
                              "the step length underflowed: films close faster than the step "
                              "control can follow");
     }
-    dt_next = steps.control == StepControl::adaptive
-                  ? dt * std::min(2.0, 0.9 / std::sqrt(std::max(trial.error, 1e-4)))
-                  : dt_max;
+    s.dt_next = steps.control == StepControl::adaptive
+                    ? dt * std::min(2.0, 0.9 / std::sqrt(std::max(trial.error, 1e-4)))
+                    : dt_max;
     accept(dt, trial);
     const std::vector<char> slid_now =
         faces_slid_past(topology, system.solid_state(), system.faces(), state);
     for (unsigned c = 0; c < topology.n_channels(); ++c)
-      if (slid_now[c] && !slid[c])
+      if (slid_now[c] && !s.slid[c])
       {
-        slid[c] = 1;
-        result.slid_faces.emplace_back(c, tension.strain_rate * t);
+        s.slid[c] = 1;
+        s.result.slid_faces.emplace_back(c, strain());
       }
     const std::string too_far = slid_too_far(topology,
                                              system.solid_state(),
@@ -525,82 +530,107 @@ namespace hottear::micro
                                              state,
                                              mechanics.material.mean_grain_diameter);
     if (!too_far.empty())
-      throw RunEnded{ TensionStatus::neighbours_changed,
-                      at_step(result.n_steps, tension.strain_rate * t) + too_far };
-    solve_at(state, solution);
-    last_step = dt;
+      throw RunEnded{ RunStatus::neighbours_changed,
+                      at_step(s.result.n_steps, strain()) + too_far };
+    solve_at(state, s.solution, s.t);
+    s.last_step = dt;
     return dt;
   }
 
   double
-  TensionRun::worst_deficit(const NetworkSolution &s) const
+  StepEngine::worst_deficit(const NetworkSolution &solved) const
   {
     double worst = -std::numeric_limits<double>::infinity();
     for (unsigned c = 0; c < topology.n_channels(); ++c)
       if (!state.bridged[c] && !is_pore(state, c))
       {
         const Channel &ch = topology.channels[c];
-        const double p_c  = cavitation_pressure(mechanics, s.channel_half_width[c]);
+        const double p_c  = cavitation_pressure(mechanics, solved.channel_half_width[c]);
         const double p =
-            0.5 * (s.vertex_pressure[ch.vertices[0]] + s.vertex_pressure[ch.vertices[1]]);
+            0.5 * (solved.vertex_pressure[ch.vertices[0]] + solved.vertex_pressure[ch.vertices[1]]);
         worst = std::max(worst, (p_c - p) / std::abs(p_c));
       }
     return worst;
   }
 
-  TensionRun::Snapshot
-  TensionRun::snapshot() const
+  StepEngine::Undo
+  StepEngine::undo_point() const
   {
     return { state,
-             solution,
-             t,
-             dt_next,
-             result.n_steps,
-             result.closures.size(),
-             result.held.size(),
-             result.slid_faces.size(),
-             result.max_film_loss,
-             result.max_closure_error,
-             held,
-             slid };
+             s.solution,
+             s.t,
+             s.dt_next,
+             s.result.n_steps,
+             s.result.closures.size(),
+             s.result.held.size(),
+             s.result.slid_faces.size(),
+             s.result.max_film_loss,
+             s.result.max_closure_error,
+             s.held,
+             s.slid };
   }
 
   void
-  TensionRun::restore(const Snapshot &s)
+  StepEngine::undo(const Undo &u)
   {
-    state          = s.state;
-    solution       = s.solution;
-    t              = s.t;
-    dt_next        = s.dt_next;
-    result.n_steps = s.n_steps;
-    result.closures.resize(s.n_closures);
-    result.held.resize(s.n_held);
-    result.slid_faces.resize(s.n_slid);
-    result.max_film_loss     = s.max_film_loss;
-    result.max_closure_error = s.max_closure_error;
-    held                     = s.held;
-    slid                     = s.slid;
+    state            = u.state;
+    s.solution       = u.solution;
+    s.t              = u.t;
+    s.dt_next        = u.dt_next;
+    s.result.n_steps = u.n_steps;
+    s.result.closures.resize(u.n_closures);
+    s.result.held.resize(u.n_held);
+    s.result.slid_faces.resize(u.n_slid);
+    s.result.max_film_loss     = u.max_film_loss;
+    s.result.max_closure_error = u.max_closure_error;
+    s.held                     = u.held;
+    s.slid                     = u.slid;
   }
 
-  TensionResult
-  TensionRun::run()
+  StepEngine::Snapshot
+  StepEngine::snapshot()
   {
-    const auto start  = std::chrono::steady_clock::now();
-    const auto finish = [&]()
-    {
-      result.wall_seconds =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      result.assembly_seconds = system.assembly_seconds();
-      result.solver           = system.solver_statistics();
-      return result;
-    };
-    const auto end = [&](const TensionStatus status, const std::string &reason)
-    {
-      result.ended_early = true;
-      result.status      = status;
-      result.end_reason  = reason;
-    };
+    system.forget_history();
+    Snapshot snap{ s, std::nullopt };
+    if (options.solidifying)
+      snap.solidification = *options.solidifying;
+    return snap;
+  }
 
+  void
+  StepEngine::restore(const Snapshot &snap)
+  {
+    if (snap.state.result.final_state.displacement.size() != topology.n_grains() ||
+        snap.state.held.size() != topology.n_channels() ||
+        snap.state.slid.size() != topology.n_channels())
+      throw std::invalid_argument("StepEngine::restore: the snapshot does not belong to this RVE");
+    if (options.solidifying && !snap.solidification)
+      throw std::invalid_argument(
+          "StepEngine::restore: the engine solidifies during the load but the snapshot holds no "
+          "solidification state");
+    s = snap.state; // `state` refers to s.result.final_state: still valid
+    if (options.solidifying)
+    {
+      *options.solidifying = *snap.solidification;
+      system.set_solid_state(options.solidifying->solid_state());
+    }
+    system.forget_history();
+  }
+
+  void
+  StepEngine::end(const RunStatus status, const std::string &reason)
+  {
+    s.result.ended_early = true;
+    s.result.status      = status;
+    s.result.end_reason  = reason;
+  }
+
+  RunStatus
+  StepEngine::start()
+  {
+    if (s.started)
+      return s.result.status;
+    s.started = true;
     try
     {
       // Films that start at d/2 (held by the solidification) follow the rule at once.
@@ -613,76 +643,123 @@ namespace hottear::micro
           // until the grains press them (then rigid contacts, accept()).
           if (undercooling[c] > 0)
           {
-            held[c] = 1;
-            result.held.emplace_back(c, 0.);
+            s.held[c] = 1;
+            s.result.held.emplace_back(c, 0.);
           }
           else
           {
             state.bridged[c] = 1;
-            result.closures.emplace_back(c, 0.);
+            s.result.closures.emplace_back(c, 0.);
           }
         }
-      solve_at(state, solution);
-      nucleate(solution);
+      solve_at(state, s.solution, s.t);
+      nucleate(s.solution);
     }
     catch (const LockedError &e)
     {
-      end(TensionStatus::locked, e.what());
-      return finish();
+      end(RunStatus::locked, e.what());
+      return s.result.status;
     }
     catch (const RunEnded &e)
     {
       end(e.status, e.reason);
-      return finish();
+      return s.result.status;
     }
     record();
+    const double rate = load.strain_rate();
+    dt_max = rate > 0 ? steps.max_strain_increment / rate : std::numeric_limits<double>::infinity();
+    s.dt_next = steps.control == StepControl::adaptive ? 0.1 * dt_max : dt_max;
+    return s.result.status;
+  }
 
-    dt_next = steps.control == StepControl::adaptive ? 0.1 * dt_max : dt_max;
+  RunStatus
+  StepEngine::advance_to(const double t_end)
+  {
+    if (!s.started)
+      start();
+    if (s.result.ended_early)
+      return s.result.status;
+    if (!(t_end >= s.t) || !std::isfinite(t_end))
+    {
+      std::ostringstream m;
+      m << "StepEngine::advance_to: the end time " << t_end << " s lies before the current time "
+        << s.t << " s";
+      throw std::invalid_argument(m.str());
+    }
+    // The load may have changed since the last call (a new macro step).
+    const double rate = load.strain_rate();
+    dt_max = rate > 0 ? steps.max_strain_increment / rate : std::numeric_limits<double>::infinity();
+    const double end_time = load.end_time();
+    dt_min                = 1e-14 * (std::isfinite(end_time) ? end_time : t_end);
+    v_pull                = load.velocity_scale();
     try
     {
-      while (t < t_final * (1 - 1e-12))
+      while (s.t < t_end * (1 - 1e-12))
       {
-        if (result.n_steps >= steps.max_steps)
-          throw RunEnded{ TensionStatus::step_limit, "the step limit was reached" };
+        if (s.result.n_steps >= steps.max_steps)
+          throw RunEnded{ RunStatus::step_limit, "the step limit was reached" };
         // Cavitating runs locate the nucleation of the next pore as well:
         // a step that takes a film's pressure below its p_c by more than
         // the tolerance is undone and shortened (the pore would otherwise
         // start from an overshoot that jumps the grains' velocities).
-        const bool locate_pores = tension.cavitation && !solidifying;
-        const Snapshot before   = locate_pores ? snapshot() : Snapshot();
-        double dt               = step_bound(std::min(dt_next, t_final - t), closing_rates());
-        const double G_start    = locate_pores ? worst_deficit(solution) : 0.;
+        const bool locate_pores = options.cavitation && !options.solidifying;
+        const Undo before       = locate_pores ? undo_point() : Undo();
+        // The last step of this call lands on t_end exactly (accept()); the
+        // step control's own proposal is kept for the next call.
+        const double proposal = s.dt_next;
+        landing_time          = t_end;
+        landing_step          = t_end - s.t;
+        double dt             = step_bound(std::min(s.dt_next, t_end - s.t), closing_rates());
+        const double G_start  = locate_pores ? worst_deficit(s.solution) : 0.;
         for (unsigned located = 0;; ++located)
         {
           const double taken = take_step(dt);
           if (!locate_pores)
             break;
-          const double G = worst_deficit(solution);
+          const double G = worst_deficit(s.solution);
           if (G <= steps.nucleation_tolerance || located >= max_location_trials)
             break;
-          restore(before);
-          ++result.n_located;
+          undo(before);
+          ++s.result.n_located;
           // Linear in the deficit from the step's start (<= 0) to here.
           dt = taken * std::clamp((0 - G_start) / (G - G_start), 1e-6, 1 - 1e-6);
         }
-        const double end_pore_supply = solution.pore_supply; // before this step's nucleations
-        nucleate(solution);
-        pore_supplied += 0.5 * last_step * (last_pore_supply + end_pore_supply);
+        if (s.t == t_end && proposal > landing_step)
+          s.dt_next = std::max(s.dt_next, proposal);
+        const double end_pore_supply = s.solution.pore_supply; // before this step's nucleations
+        nucleate(s.solution);
+        s.pore_supplied += 0.5 * s.last_step * (s.last_pore_supply + end_pore_supply);
         record();
         check_load_path();
       }
+      s.t = t_end;
     }
     catch (const LockedError &e)
     {
       std::ostringstream m;
-      m << e.what() << " at strain " << tension.strain_rate * t;
-      end(TensionStatus::locked, m.str());
+      m << e.what() << " at strain " << strain();
+      end(RunStatus::locked, m.str());
     }
     catch (const RunEnded &e)
     {
       end(e.status, e.reason);
     }
-    result.final_solution = solution;
-    return finish();
+    return s.result.status;
+  }
+
+  RunResult
+  StepEngine::run()
+  {
+    const auto begin = std::chrono::steady_clock::now();
+    if (start() == RunStatus::completed)
+    {
+      advance_to(load.end_time());
+      s.result.final_solution = s.solution;
+    }
+    s.result.wall_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+    s.result.assembly_seconds = system.assembly_seconds();
+    s.result.solver           = system.solver_statistics();
+    return s.result;
   }
 } // namespace hottear::micro
