@@ -3,6 +3,9 @@
 #include <micro/mechanics/network_system.h>
 #include <micro/mechanics/step_record.h>
 
+#include <array>
+#include <vector>
+
 namespace hottear::micro
 {
   /**
@@ -56,6 +59,17 @@ namespace hottear::micro
      */
     virtual double
     end_time() const = 0;
+
+    /**
+     * Pairs of sides that pores must not link: a connected path of pore
+     * channels from one to the other cuts the load path, and the RVE is
+     * torn (tension: bottom and top, across the pull). Empty: no tear test.
+     */
+    virtual std::vector<std::array<Side, 2>>
+    tear_sides() const
+    {
+      return {};
+    }
 
     /**
      * The load's columns of a history record at time @p t (time, strain,

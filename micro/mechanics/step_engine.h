@@ -69,6 +69,11 @@ namespace hottear::micro
     std::vector<char> held;
     /** Per channel: its faces slid past each other (recorded in result.slid_faces). */
     std::vector<char> slid;
+    /**
+     * The RVE's resistance at the start, dissipation / V^2 (W/m over
+     * (m/s)^2): the reference of the jamming test.
+     */
+    double initial_resistance = 0;
     /** The initial solve, nucleation and record were done (StepEngine::start). */
     bool started = false;
   };
@@ -266,7 +271,7 @@ namespace hottear::micro
     accept(double dt, Trial &trial);
     void
     solidify(double dt);
-    /** Sliding limit and tearing after the step's solve. */
+    /** Tearing (pores linking LoadCase::tear_sides) and jamming after the step's record. */
     void
     check_load_path();
     bool

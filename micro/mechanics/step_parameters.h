@@ -56,9 +56,20 @@ namespace hottear::micro
     /** Largest relative mass or force imbalance of any row accepted after a solve. */
     double balance_tolerance = 1e-10;
     /**
-     * Tearing (spec section 6, docs/theory.md): the RVE is torn when some
-     * grain moves faster than this multiple of the pull velocity eps_dot L_V
-     * (the load path no longer controls the motion). 0: never.
+     * Jamming (docs/theory.md section 7, "Tearing and jamming"): the run
+     * ends as locked when the RVE's resistance, its dissipation over the
+     * square of the load's velocity scale (frame-invariant), exceeds this
+     * multiple of its initial value: films between grains that (nearly)
+     * span the RVE are squeezed to d/2 and the rigid grains would have to
+     * deform. 0: never.
+     */
+    double lock_resistance_ratio = 1e6;
+    /**
+     * Tearing by runaway (docs/theory.md section 7): an RVE holding pores
+     * is torn when two grains move apart or slide across a liquid film
+     * faster than this multiple of the load's velocity scale (relative
+     * velocities: no frame changes the verdict), unless the jamming test
+     * ended it first. 0: never.
      */
     double tear_velocity_ratio = 100;
   };

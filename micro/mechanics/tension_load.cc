@@ -141,6 +141,12 @@ namespace hottear::micro
     return tension.final_strain / tension.strain_rate;
   }
 
+  std::vector<std::array<Side, 2>>
+  TensionLoad::tear_sides() const
+  {
+    return { { Side::bottom, Side::top } };
+  }
+
   StepRecord
   TensionLoad::record(const NetworkSystem &system,
                       const NetworkState &state,

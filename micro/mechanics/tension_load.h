@@ -42,6 +42,10 @@ namespace hottear::micro
     double
     end_time() const override;
 
+    /** Bottom and top: a crack of pores across the pull. */
+    std::vector<std::array<Side, 2>>
+    tear_sides() const override;
+
     StepRecord
     record(const NetworkSystem &system,
            const NetworkState &state,

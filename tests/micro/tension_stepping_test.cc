@@ -283,26 +283,36 @@ TEST(TensionStepping, FacesSlidPastTheirOwnLengthAreFlagged)
   }
 }
 
-// Item 9: a tear (grains far faster than the pull) ends the run with the
-// status, its strain and the record of that moment; here the threshold is
-// set below the pull velocity itself, so the first solve after the first
-// step already counts as torn.
+// Item 9: a tear ends the run with the status, its strain and the record of
+// that moment. Here the first pore (I = 0.6 J/m^2, P_0 = -120 kPa, no
+// feeding) runs away at once: two grains move apart across a film at
+// thousands of times the pull velocity after the first step.
 TEST(TensionStepping, TearEndsTheRunWithItsStrainAndKeepsThatRecord)
 {
-  const Topology topology = random_box_rve(60, 3);
+  const Topology topology = random_box_rve(200, 3);
   const SolidState solid  = uniform_solid_state(topology, 0.92);
-  StepParameters steps;
-  steps.tear_velocity_ratio = 0.5;
-  unsigned observed         = 0;
-  TensionParameters t       = no_feeding(0.01);
-  t.observer                = [&](const TensionStep &) { ++observed; };
+  MechanicsParameters mechanics;
+  mechanics.impregnation_factor = 0.6;
+  unsigned observed             = 0;
+  TensionParameters t           = no_feeding(0.01);
+  t.pressure                    = -120e3;
+  t.cavitation                  = true;
+  t.observer                    = [&](const TensionStep &) { ++observed; };
   const TensionResult r =
-      run_tension_test(topology, solid, MechanicsParameters(), t, steps, reference_state(topology));
+      run_tension_test(topology, solid, mechanics, t, StepParameters(), reference_state(topology));
   EXPECT_EQ(r.status, TensionStatus::torn);
   EXPECT_TRUE(r.ended_early);
+  EXPECT_FALSE(r.pores.empty());
   EXPECT_EQ(r.history.size(), 2u);
   EXPECT_EQ(observed, 2u) << "the torn moment is observed (its pictures are kept)";
   EXPECT_DOUBLE_EQ(r.torn_strain, r.history.back().strain);
   EXPECT_EQ(r.end_reason.rfind("the RVE has torn at strain ", 0), 0u) << r.end_reason;
+  EXPECT_NE(r.end_reason.find("times the load's velocity"), std::string::npos) << r.end_reason;
   EXPECT_STREQ(status_name(r.status), "torn");
+  // Without pores nothing can tear: the same threshold, no cavitation.
+  StepParameters low;
+  low.tear_velocity_ratio = 0.5;
+  const TensionResult intact = run_tension_test(
+      topology, solid, MechanicsParameters(), no_feeding(0.002), low, reference_state(topology));
+  EXPECT_EQ(intact.status, TensionStatus::completed) << intact.end_reason;
 }
