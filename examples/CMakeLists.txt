@@ -20,14 +20,16 @@ if(HOTTEAR_WITH_DEALII AND HOTTEAR_BUILD_TESTS)
     permeability.csv)
   # The reference tension test reaches 4 % strain; stress from this code's run (regression, 1e-6),
   # since issue 12 with fluxes relative to the junctions and the films' pressure (was 0.5266 Pa, 92 steps),
-  # and the closure bound on the corrected rates (96 steps).
+  # and the closure bound on the corrected rates (96 steps); since issue 12 item j per the box's
+  # height (was per the pulled side's current length, 0.974 H at 4 %: 0.597003729674762 Pa).
   # Without feeding it no longer locks before 4 % (it locked at 3.4864 % with the source's frame):
   # the vertex regions, moving with their grains, exchange liquid with the channels (docs/theory.md).
   hottear_example(rve_tension_200
-    "n_grains=200;load_case=tension;final_strain=0.04=1e-12;ended_early=OFF;end_status=completed;n_steps=96;final_stress_xx_Pa=0.597003729674762=1e-6"
+    "n_grains=200;load_case=tension;final_strain=0.04=1e-12;ended_early=OFF;end_status=completed;n_steps=96;final_stress_xx_Pa=0.581530221952582=1e-6"
     history.csv closures.csv)
+  # Per the box's height since issue 12 item j (was 1.09830450933516 per the side's length).
   hottear_example(rve_tension_no_feeding
-    "load_case=tension;ended_early=OFF;end_status=completed;final_strain=0.04=1e-12;final_stress_xx_Pa=1.09830450933516=1e-6"
+    "load_case=tension;ended_early=OFF;end_status=completed;final_strain=0.04=1e-12;final_stress_xx_Pa=1.06498568848128=1e-6"
     history.csv closures.csv)
   # The cavitation scene: the first pore, located, at 1.9288 % strain (1.656 %
   # in the source's frame; 1.943 % unlocated, an overshoot), p_c of the widest

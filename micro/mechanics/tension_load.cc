@@ -29,17 +29,23 @@ namespace hottear::micro
         const unsigned k = static_cast<unsigned>(s);
         return solution.side_reaction[k] + solution.side_liquid_force[k];
       };
-      r.right_length          = solution.side_length[static_cast<unsigned>(Side::right)];
-      r.bottom_length         = solution.side_length[static_cast<unsigned>(Side::bottom)];
-      r.stress_xx             = through(Side::right) / r.right_length;
-      r.stress_yy             = -through(Side::bottom) / r.bottom_length;
-      r.stress_xy             = 0;
-      const double P_0        = conditions[Side::top].grain_pressure;
-      r.effective_stress_xx   = r.stress_xx + P_0;
-      r.effective_stress_yy   = r.stress_yy + P_0;
-      r.effective_stress_xy   = r.stress_xy;
-      r.n_steps               = n_steps;
-      r.solid_fraction        = micro::solid_fraction(topology, solid);
+      r.right_length   = solution.side_length[static_cast<unsigned>(Side::right)];
+      r.bottom_length  = solution.side_length[static_cast<unsigned>(Side::bottom)];
+      const double P_0 = conditions[Side::top].grain_pressure;
+      // Per the RVE's size (the box's height and width), so that mirroring
+      // the RVE changes nothing: what the skeleton carries beyond P_0 (the
+      // side's force less the uniform -P_0 l it puts on the length l a
+      // pressure acts on) per box length, then sigma = sigma' - P_0 I
+      // exactly (issue 12 item j; it was the force per l: l_right and the
+      // mirrored l_left differ).
+      r.effective_stress_xx = (through(Side::right) + P_0 * r.right_length) / topology.box.height;
+      r.effective_stress_yy = -(through(Side::bottom) - P_0 * r.bottom_length) / topology.box.width;
+      r.effective_stress_xy = 0;
+      r.stress_xx           = r.effective_stress_xx - P_0;
+      r.stress_yy           = r.effective_stress_yy - P_0;
+      r.stress_xy           = 0;
+      r.n_steps             = n_steps;
+      r.solid_fraction      = micro::solid_fraction(topology, solid);
       const Clusters clusters = find_clusters(topology, state);
 
       r.n_clusters   = clusters.n_clusters();

@@ -17,7 +17,8 @@ hottear_add_gtest(micro_tests micro
   corner_rounding_test.cc
   engine_reference_test.cc
   step_engine_test.cc
-  tension_verdict_test.cc)
+  tension_verdict_test.cc
+  tension_measures_test.cc)
 target_link_libraries(micro_tests PRIVATE hottear_micro)
 target_compile_definitions(micro_tests PRIVATE
   HOTTEAR_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")

@@ -281,7 +281,7 @@ TEST(Frame, TerzaghiTotalAndEffectiveStress)
 }
 
 // Item 3: the reported stress is the work-conjugate of the imposed pull:
-// effective_stress_xx eps_dot A = dissipation at every step (the measured
+// effective_stress_xx eps_dot A = dissipation at every step (A = W H, the box) (the measured
 // reaction-based stress was; the volume average was 0.875 of it).
 TEST(Frame, StressTimesRateIsTheDissipation)
 {
@@ -299,11 +299,11 @@ TEST(Frame, StressTimesRateIsTheDissipation)
       if (P_0 == 0)
         EXPECT_GT(r.history.back().n_bridges, 0u);
       for (const TensionRecord &x : r.history)
-        EXPECT_NEAR(x.effective_stress_xx * x.right_length * t.strain_rate * topology.box.width,
+        EXPECT_NEAR(x.effective_stress_xx * topology.box.height * t.strain_rate * topology.box.width,
                     x.dissipation,
                     // P_0 = -20 kPa: the round-off of P_0 l (25 N/m) against the viscous 0.03 N/m
                     1e-10 * x.dissipation +
-                        1e-14 * std::abs(P_0) * x.right_length * t.strain_rate * topology.box.width)
+                        1e-14 * std::abs(P_0) * topology.box.height * t.strain_rate * topology.box.width)
             << "strain " << x.strain << ", P_0 " << P_0;
     }
 }

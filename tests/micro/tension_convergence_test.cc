@@ -16,7 +16,8 @@ using hottear::micro::testing::random_box_rve;
 
 // Item 6: without feeding (200 grains, uniform g = 0.92, seed 1), Heun +
 // closure control reaches 4 % with a stress that converges as f tightens
-// (measured 1.09830, 1.09877, 1.09879 Pa at f = 0.3, 0.1, 0.03), every
+// (measured 1.06499, 1.06544, 1.06546 Pa per the box's height at f = 0.3,
+// 0.1, 0.03; 1.09830, 1.09877, 1.09879 Pa per the side's length), every
 // accepted step within the bound and the same films closing.
 TEST(TensionConvergence, StressWithoutFeedingConvergesAsTheClosureBoundTightens)
 {
