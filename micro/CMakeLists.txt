@@ -33,6 +33,7 @@ add_library(hottear_micro
   mechanics/load_cases.cc
   mechanics/tension_stepping.cc
   mechanics/step_engine.cc
+  mechanics/step_engine_events.cc
   mechanics/tension_load.cc
   coalescence/coalescence.cc
 )

@@ -1,7 +1,7 @@
 #include <micro/base/exceptions.h>
 #include <micro/mechanics/step_engine.h>
+#include <micro/mechanics/step_engine_detail.h>
 #include <micro/mechanics/tension_stepping.h>
-#include <micro/tessellation/union_find.h>
 
 #include <algorithm>
 #include <chrono>
@@ -12,41 +12,10 @@
 
 namespace hottear::micro
 {
-  namespace
-  {
-    /** The load path ends here (not an error): why, and how to report it. */
-    struct RunEnded
-    {
-      RunStatus status;
-      std::string reason;
-    };
-
-    std::string
-    at_step(const unsigned step, const double strain)
-    {
-      std::ostringstream s;
-      s << "step " << step << " (strain " << strain << "): ";
-      return s.str();
-    }
-
-    /** Rate of change of every channel's half-width, dh/dt = (V_b - V_a) . n / 2. */
-    std::vector<double>
-    closure_rates(const Topology &topology, const NetworkSolution &solution)
-    {
-      std::vector<double> rate(topology.n_channels());
-      for (unsigned c = 0; c < topology.n_channels(); ++c)
-      {
-        const Channel &ch = topology.channels[c];
-        rate[c] =
-            0.5 * (solution.grain_velocity[ch.grains[1]] - solution.grain_velocity[ch.grains[0]])
-                      .dot(ch.normal);
-      }
-      return rate;
-    }
-
-    /** Closure-location trials allowed in one step before giving up. */
-    constexpr unsigned max_location_trials = 60;
-  } // namespace
+  using step_engine_detail::at_step;
+  using step_engine_detail::closure_rates;
+  using step_engine_detail::max_location_trials;
+  using step_engine_detail::RunEnded;
 
   const char *
   status_name(const RunStatus status)
@@ -121,55 +90,6 @@ namespace hottear::micro
     const std::string failure = balance_failure(into, steps.balance_tolerance);
     if (!failure.empty())
       throw RunEnded{ RunStatus::unbalanced, at_step(s.result.n_steps, strain()) + failure };
-  }
-
-  void
-  StepEngine::nucleate(NetworkSolution &solved)
-  {
-    // The channel furthest below its cavitation pressure becomes a pore,
-    // then the state is solved again, until none is.
-    if (!options.cavitation)
-      return;
-    for (unsigned round = 0; round < topology.n_channels(); ++round)
-    {
-      double worst   = 0;
-      unsigned which = invalid_index;
-      for (unsigned c = 0; c < topology.n_channels(); ++c)
-        if (!state.bridged[c] && !is_pore(state, c))
-        {
-          const Channel &ch    = topology.channels[c];
-          const double p       = 0.5 * (solved.vertex_pressure[ch.vertices[0]] +
-                                  solved.vertex_pressure[ch.vertices[1]]);
-          const double deficit = cavitation_pressure(mechanics, solved.channel_half_width[c]) - p;
-          if (deficit > worst)
-          {
-            worst = deficit;
-            which = c;
-          }
-        }
-      if (which == invalid_index)
-        return;
-      if (state.pore.empty())
-      {
-        state.pore.assign(topology.n_channels(), 0);
-        state.pore_pressure.assign(topology.n_channels(), 0);
-      }
-      state.pore[which]          = 1;
-      state.pore_pressure[which] = cavitation_pressure(mechanics, solved.channel_half_width[which]);
-      s.result.pores.emplace_back(which, strain());
-      solve_at(state, solved, s.t);
-    }
-  }
-
-  double
-  StepEngine::pore_area(const NetworkSolution &solved) const
-  {
-    double area = s.pore_supplied;
-    for (unsigned c = 0; c < topology.n_channels(); ++c)
-      if (is_pore(state, c))
-        area += solved.channel_half_width[c] *
-                (system.faces().channel[c][0].length() + system.faces().channel[c][1].length());
-    return area;
   }
 
   void
@@ -449,95 +369,6 @@ namespace hottear::micro
     }
   }
 
-  void
-  StepEngine::check_load_path()
-  {
-    // Tearing: a connected path of pores from one side to the other cuts
-    // the load path (docs/theory.md). Topological, so no frame (a uniform
-    // velocity) and no step length changes the verdict; the record of this
-    // moment is kept, the run stops.
-    if (!state.pore.empty())
-      for (const std::array<Side, 2> &sides : load.tear_sides())
-      {
-        UnionFind sets(topology.n_vertices());
-        unsigned n_pores = 0;
-        for (unsigned c = 0; c < topology.n_channels(); ++c)
-          if (is_pore(state, c))
-          {
-            sets.unite(topology.channels[c].vertices[0], topology.channels[c].vertices[1]);
-            ++n_pores;
-          }
-        std::vector<char> reached(topology.n_vertices(), 0);
-        for (unsigned c = 0; c < topology.n_channels(); ++c)
-          if (is_pore(state, c))
-            for (const unsigned v : topology.channels[c].vertices)
-              if (topology.vertices[v].sides & side_bit(sides[0]))
-                reached[sets.find(v)] = 1;
-        for (unsigned c = 0; c < topology.n_channels(); ++c)
-          if (is_pore(state, c))
-            for (const unsigned v : topology.channels[c].vertices)
-              if ((topology.vertices[v].sides & side_bit(sides[1])) && reached[sets.find(v)])
-              {
-                std::ostringstream m;
-                m << "the RVE has torn at strain " << strain() << ": pores link the "
-                  << side_name(sides[0]) << " and the " << side_name(sides[1]) << " side ("
-                  << n_pores << " pores; the load path is cut)";
-                s.result.torn_strain = strain();
-                throw RunEnded{ RunStatus::torn, m.str() };
-              }
-      }
-    // Jamming: the resistance (frame-invariant: the dissipation) diverges
-    // as films between grains that span the RVE are squeezed to d/2.
-    if (steps.lock_resistance_ratio > 0 && v_pull > 0 && s.initial_resistance > 0)
-    {
-      const double ratio = s.solution.dissipation / (v_pull * v_pull) / s.initial_resistance;
-      if (ratio > steps.lock_resistance_ratio)
-      {
-        std::ostringstream m;
-        m << "the RVE has jammed at strain " << strain()
-          << ": its resistance (dissipation / V^2) is " << ratio
-          << " times its initial value, beyond " << steps.lock_resistance_ratio
-          << " (films between grains that span the RVE squeezed to d/2: the rigid grains would "
-             "have to deform)";
-        throw RunEnded{ RunStatus::locked, m.str() };
-      }
-    }
-    // Runaway: grains far faster than the load relative to a neighbour
-    // across a liquid film, once pores let them go (relative, so
-    // frame-invariant). Without pores the liquid network is intact, and
-    // fast relative motion is the squeeze of films near d/2 (a jam, above).
-    const bool has_pores =
-        std::find(state.pore.begin(), state.pore.end(), char(1)) != state.pore.end();
-    if (!(steps.tear_velocity_ratio > 0) || !(v_pull > 0) || !has_pores)
-      return;
-    double fastest = 0;
-    unsigned which = invalid_index;
-    for (unsigned c = 0; c < topology.n_channels(); ++c)
-      if (!state.bridged[c])
-      {
-        const Channel &ch = topology.channels[c];
-        const double moving =
-            (s.solution.grain_velocity[ch.grains[1]] - s.solution.grain_velocity[ch.grains[0]])
-                .norm();
-        if (moving > fastest)
-        {
-          fastest = moving;
-          which   = c;
-        }
-      }
-    if (fastest > steps.tear_velocity_ratio * v_pull)
-    {
-      const Channel &ch = topology.channels[which];
-      std::ostringstream m;
-      m << "the RVE has torn at strain " << strain() << ": grains " << ch.grains[0] << " and "
-        << ch.grains[1] << " move apart at " << fastest << " m/s across channel " << which << ", "
-        << fastest / v_pull
-        << " times the load's velocity (the load path no longer resists the imposed motion)";
-      s.result.torn_strain = strain();
-      throw RunEnded{ RunStatus::torn, m.str() };
-    }
-  }
-
   double
   StepEngine::take_step(double dt)
   {
@@ -598,22 +429,6 @@ namespace hottear::micro
     solve_at(state, s.solution, s.t);
     s.last_step = dt;
     return dt;
-  }
-
-  double
-  StepEngine::worst_deficit(const NetworkSolution &solved) const
-  {
-    double worst = -std::numeric_limits<double>::infinity();
-    for (unsigned c = 0; c < topology.n_channels(); ++c)
-      if (!state.bridged[c] && !is_pore(state, c))
-      {
-        const Channel &ch = topology.channels[c];
-        const double p_c  = cavitation_pressure(mechanics, solved.channel_half_width[c]);
-        const double p =
-            0.5 * (solved.vertex_pressure[ch.vertices[0]] + solved.vertex_pressure[ch.vertices[1]]);
-        worst = std::max(worst, (p_c - p) / std::abs(p_c));
-      }
-    return worst;
   }
 
   StepEngine::Undo
