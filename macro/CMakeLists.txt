@@ -12,6 +12,7 @@ add_library(hottear_macro
   geometry/casting_geometry.cc
   geometry/casting_domain.cc
   thermal/thermal_state.cc
+  thermal/solid_fraction_history.cc
   thermal/arkode_stepper.cc
   thermal/thermal_model.cc
   output/thermal_output.cc

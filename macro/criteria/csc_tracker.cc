@@ -13,6 +13,12 @@ namespace hottear::macro
   }
 
   template <int dim>
+  CscTracker<dim>::CscTracker(ThermalModel<dim> &thermal)
+      : dof_handler(thermal.get_dof_handler()), thermal_model(&thermal)
+  {
+  }
+
+  template <int dim>
   void
   CscTracker<dim>::initialize(const double t, const Vector &solid_fraction)
   {
@@ -34,6 +40,9 @@ namespace hottear::macro
     csc_ghosted.reinit(owned_dofs, relevant, comm);
     csc_ghosted   = -1.;
     previous_time = t;
+    if (thermal_model)
+      for (unsigned int k = 0; k < 3; ++k)
+        thermal_times[k] = &thermal_model->track_solid_fraction(fractions[k]);
     update(t, solid_fraction);
   }
 
@@ -45,6 +54,13 @@ namespace hottear::macro
     Vector csc(owned_dofs, comm);
     for (const auto i : owned_dofs)
     {
+      if (thermal_model)
+      {
+        const double t40 = (*thermal_times[0])(i), t90 = (*thermal_times[1])(i),
+                     t99 = (*thermal_times[2])(i);
+        csc(i) = (t40 >= 0. && t99 >= 0. && t90 > t40) ? (t99 - t90) / (t90 - t40) : -1.;
+        continue;
+      }
       const double before = previous_fraction(i), after = solid_fraction(i);
       for (unsigned int k = 0; k < 3; ++k)
         if (times[k](i) < 0. && after >= fractions[k])

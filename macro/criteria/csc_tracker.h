@@ -3,6 +3,8 @@
 #include <deal.II/dofs/dof_handler.h>
 #include <deal.II/lac/trilinos_vector.h>
 
+#include <macro/thermal/thermal_model.h>
+
 namespace hottear::macro
 {
   /**
@@ -10,9 +12,14 @@ namespace hottear::macro
    * history (docs/theory.md, eq. C3): CSC = t_V / t_R with t_V the time from
    * g_l = 0.1 to g_l = 0.01 (g_s 0.90 -> 0.99, the vulnerable period) and t_R
    * the time from g_l = 0.6 to 0.1 (g_s 0.40 -> 0.90, the stress-relief
-   * period), Clyne and Davies (1981). The crossing times are interpolated
-   * linearly between the steps update() sees. Nodal, on the scalar (thermal)
+   * period), Clyne and Davies (1981). Nodal, on the scalar (thermal)
    * DoFHandler; -1 where a node has not passed g_s = 0.99 yet.
+   *
+   * Built on a ThermalModel, the crossing times are the thermal model's,
+   * resolved within its own accepted steps (ThermalModel::
+   * track_solid_fraction(), registered by initialize()): they do not depend
+   * on how often update() is called. Built on a DoFHandler alone (prescribed
+   * g_s fields), they are interpolated linearly between the update() calls.
    */
   template <int dim> class CscTracker
   {
@@ -22,13 +29,24 @@ namespace hottear::macro
     /** Solid fractions of Clyne and Davies' three instants. */
     static constexpr double fractions[3] = { 0.4, 0.9, 0.99 };
 
+    /** Crossing times from the g_s given to initialize() and update(). */
     explicit CscTracker(const dealii::DoFHandler<dim> &scalar_dof_handler);
 
-    /** Starts the histories at time @p t with nodal g_s (ghosted). */
+    /**
+     * Crossing times from @p thermal's own steps; initialize() registers the
+     * three fractions with it (at its initial state). @p thermal must
+     * outlive the tracker.
+     */
+    explicit CscTracker(ThermalModel<dim> &thermal);
+
+    /** Starts the histories at time @p t with nodal g_s (ghosted; unused on a ThermalModel). */
     void
     initialize(const double t, const Vector &solid_fraction);
 
-    /** Records the crossings between the previous call and time @p t. */
+    /**
+     * Records the crossings between the previous call and time @p t (on a
+     * ThermalModel: takes its crossing times, @p solid_fraction unused).
+     */
     void
     update(const double t, const Vector &solid_fraction);
 
@@ -43,11 +61,13 @@ namespace hottear::macro
     const Vector &
     crossing_time(const unsigned int k) const
     {
-      return times_ghosted[k];
+      return thermal_model ? *thermal_times[k] : times_ghosted[k];
     }
 
   private:
     const dealii::DoFHandler<dim> &dof_handler;
+    ThermalModel<dim> *thermal_model = nullptr;
+    const Vector *thermal_times[3]   = { nullptr, nullptr, nullptr };
     dealii::IndexSet owned_dofs;
     double previous_time = 0.;
     Vector previous_fraction;

@@ -169,6 +169,13 @@ namespace hottear::macro
 
   template <int dim>
   void
+  DarcyFeeding<dim>::set_thermal_strain_rate(const ThermalRate &rate)
+  {
+    thermal_rate = rate;
+  }
+
+  template <int dim>
+  void
   DarcyFeeding<dim>::solve(const Vector &solid_fraction,
                            const Vector &solid_fraction_rate,
                            const DoFHandler<dim> *velocity_dofs,
@@ -202,7 +209,7 @@ namespace hottear::macro
     TrilinosWrappers::SparseMatrix matrix;
     matrix.reinit(owned_dofs, owned_dofs, pattern, communicator);
     Vector rhs_shrinkage(owned_dofs, communicator), rhs_deformation(owned_dofs, communicator),
-        lumped(owned_dofs, communicator);
+        lumped(owned_dofs, communicator), mechanical_rate(owned_dofs, communicator);
 
     const QGauss<dim> quadrature(2);
     FEValues<dim> fe_values(dof_handler.get_fe(),
@@ -217,7 +224,8 @@ namespace hottear::macro
     const unsigned int n_q    = quadrature.size();
     const unsigned int n_dofs = dof_handler.get_fe().n_dofs_per_cell();
     FullMatrix<double> cell_matrix(n_dofs, n_dofs);
-    dealii::Vector<double> cell_shrinkage(n_dofs), cell_deformation(n_dofs), cell_lumped(n_dofs);
+    dealii::Vector<double> cell_shrinkage(n_dofs), cell_deformation(n_dofs), cell_lumped(n_dofs),
+        cell_rate(n_dofs);
     std::vector<types::global_dof_index> dofs(n_dofs);
     std::vector<double> gs(n_q), gs_rate(n_q), divergence(n_q, 0.);
     const FEValuesExtractors::Vector v_extractor(0);
@@ -243,8 +251,20 @@ namespace hottear::macro
       cell_shrinkage   = 0.;
       cell_deformation = 0.;
       cell_lumped      = 0.;
+      cell_rate        = 0.;
       for (unsigned int q = 0; q < n_q; ++q)
       {
+        // Mass of the mush (docs/theory.md, F1): the solid's mechanical
+        // volume change, weighted by the density of what moves with the
+        // skeleton (1 + beta g_s: solid at rho_s, liquid at rho_l, over
+        // rho_l); its thermal contraction changes the density, not the
+        // volume to feed.
+        const double mechanical =
+            divergence[q] - (thermal_rate ? thermal_rate(typename Triangulation<dim>::active_cell_iterator(
+                                                &triangulation, cell->level(), cell->index()),
+                                            q)
+                          : 0.);
+        const double deformation = (1. + beta * gs[q]) * mechanical;
         const SymmetricTensor<2, dim> mobility =
             permeability->permeability(fe_values.quadrature_point(q), gs[q]) / mu;
         const double JxW = fe_values.JxW(q);
@@ -255,19 +275,22 @@ namespace hottear::macro
             cell_matrix(i, j) +=
                 fe_values.shape_grad(i, q) * (mobility * fe_values.shape_grad(j, q)) * JxW;
           cell_shrinkage(i) -= beta * gs_rate[q] * phi_i * JxW;
-          cell_deformation(i) -= divergence[q] * phi_i * JxW;
+          cell_deformation(i) -= deformation * phi_i * JxW;
           cell_lumped(i) += phi_i * JxW;
+          cell_rate(i) += mechanical * phi_i * JxW;
         }
       }
       constraints.distribute_local_to_global(
           cell_matrix, cell_shrinkage, dofs, matrix, rhs_shrinkage);
       constraints.distribute_local_to_global(cell_deformation, dofs, rhs_deformation);
       lumped.add(dofs, cell_lumped);
+      mechanical_rate.add(dofs, cell_rate);
     }
     matrix.compress(VectorOperation::add);
     rhs_shrinkage.compress(VectorOperation::add);
     rhs_deformation.compress(VectorOperation::add);
     lumped.compress(VectorOperation::add);
+    mechanical_rate.compress(VectorOperation::add);
     // Rows of nodes outside the flow domain: identity (their value is set below).
     for (const auto i : owned_dofs)
       if (constraints.is_constrained(i))
@@ -320,7 +343,7 @@ namespace hottear::macro
           pressure(i)    = p_m + q;
           state(i)       = feeding_state::fed;
           critical(i)    = -1.;
-          const double rate = lumped(i) > 0. ? -rhs_deformation(i) / lumped(i) : 0.;
+          const double rate = lumped(i) > 0. ? mechanical_rate(i) / lumped(i) : 0.;
           if (q_deformation(i) < 0. && rate > 0.)
             critical(i) =
                 rate * (p_m - parameters.cavitation_pressure + q_shrinkage(i)) / -q_deformation(i);

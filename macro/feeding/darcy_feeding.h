@@ -9,6 +9,7 @@
 #include <macro/feeding/feeding_parameters.h>
 #include <macro/feeding/permeability.h>
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -28,7 +29,8 @@ namespace hottear::macro
 
   /**
    * Darcy flow of the liquid through the mush (docs/theory.md, eq. F1-F4):
-   * div((K / mu) grad q) = beta dg_s/dt + div(v_s) for q = p - p_m, p_m = p_a +
+   * div((K / mu) grad q) = beta dg_s/dt + (1 + beta g_s) (div v_s - tr eps_th')
+   * (the mass balance of the mush, docs/theory.md F1) for q = p - p_m, p_m = p_a +
    * rho_l g (y_top - y) the metallostatic pressure of the feeder whose top
    * (Feeding/Feeder boundary id, at height y_top) is at p_a. Solved with Q1
    * elements on the scalar (thermal) DoFHandler, over the open metal cells
@@ -54,6 +56,32 @@ namespace hottear::macro
     /** Replaces Kozeny-Carman (the RVEs' permeability); must outlive the model. */
     void
     set_permeability(std::shared_ptr<const Permeability<dim>> permeability);
+
+    /**
+     * Trace of the thermal strain rate (1/s) at quadrature point @p q of the
+     * 2 x 2 (x 2) Gauss rule of a locally owned metal cell.
+     */
+    using ThermalRate = std::function<double(
+        const typename dealii::Triangulation<dim>::active_cell_iterator &cell,
+        const unsigned int q)>;
+
+    /**
+     * The thermal strain rate of the coherent mush, subtracted from div v_s
+     * in the deformation term (docs/theory.md, F1): thermal contraction
+     * changes the phases' density, not the volume the liquid must fill.
+     * Without it the term is (1 + beta g_s) div v_s.
+     */
+    void
+    set_thermal_strain_rate(const ThermalRate &rate);
+
+    /** set_thermal_strain_rate() from @p mechanics' last step (must outlive the feeding). */
+    template <typename Mechanics>
+    void
+    set_mechanics(const Mechanics &mechanics)
+    {
+      set_thermal_strain_rate([&mechanics](const auto &cell, const unsigned int q)
+                              { return mechanics.cell_states(cell)[q].thermal_volumetric_rate; });
+    }
 
     /** Checks the feeder boundary id against the metal's boundary (InputError). */
     void
@@ -96,7 +124,10 @@ namespace hottear::macro
     {
       return state_ghosted;
     }
-    /** RDG's critical volumetric strain rate (1/s), -1 where deformation does not lower p. */
+    /**
+     * RDG's critical mechanical volumetric strain rate div v_s - tr eps_th'
+     * (1/s), -1 where deformation does not lower p.
+     */
     const Vector &
     critical_strain_rate() const
     {
@@ -128,6 +159,7 @@ namespace hottear::macro
     const dealii::DoFHandler<dim> &dof_handler;
     MPI_Comm communicator;
     std::shared_ptr<const Permeability<dim>> permeability;
+    ThermalRate thermal_rate;
     dealii::IndexSet owned_dofs, relevant_dofs;
     double feeder_top = 0.;
 

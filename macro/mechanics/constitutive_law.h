@@ -24,10 +24,18 @@ namespace hottear::macro
     dealii::SymmetricTensor<2, 3> viscoplastic_strain;
     /** Total strain rate over the last step (1/s). */
     dealii::SymmetricTensor<2, 3> strain_rate;
+    /** Trace of the thermal strain rate over the last step (1/s; 0 where not coherent). */
+    double thermal_volumetric_rate = 0.;
     /** Accumulated equivalent viscoplastic strain. */
     double equivalent_viscoplastic_strain = 0.;
     /** Accumulated tensile strain while g_s was in the brittle range (Criteria/). */
     double brittle_strain = 0.;
+    /**
+     * The thermal model's time in the brittle range (s, since t = 0) at this
+     * point at the end of the last step, when the mechanics is given it
+     * (MechanicsModel::set_brittle_range_time()).
+     */
+    double brittle_range_time = 0.;
     double temperature    = 0.;
     double solid_fraction = 0.;
     /** g_s at or above Mechanics/Mush/Coherency solid fraction at the end of the step. */

@@ -17,6 +17,7 @@
 #include <macro/mechanics/mechanics_constraints.h>
 #include <macro/mechanics/mechanics_model.h>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -74,6 +75,13 @@ namespace hottear::macro
   MechanicsModel<dim>::set_law_selector(const LawSelector &selector)
   {
     law_selector = selector;
+  }
+
+  template <int dim>
+  void
+  MechanicsModel<dim>::set_brittle_range_time(const Vector *time_in_range)
+  {
+    brittle_range_time = time_in_range;
   }
 
   template <int dim>
@@ -179,7 +187,7 @@ namespace hottear::macro
     velocity_ghosted     = 0.;
     const QGauss<dim> quadrature(2);
     FEValues<dim> scalar_values(scalar_dof_handler.get_fe(), quadrature, update_values);
-    std::vector<double> T(n_q_points), gs(n_q_points);
+    std::vector<double> T(n_q_points), gs(n_q_points), range_time(n_q_points, 0.);
     for (const auto &cell : triangulation.active_cell_iterators())
       if (cell->is_locally_owned() && cell->material_id() == material_id::metal)
       {
@@ -188,6 +196,8 @@ namespace hottear::macro
         scalar_values.reinit(scalar_cell);
         scalar_values.get_function_values(temperature, T);
         scalar_values.get_function_values(solid_fraction, gs);
+        if (brittle_range_time)
+          scalar_values.get_function_values(*brittle_range_time, range_time);
         for (unsigned int q = 0; q < n_q_points; ++q)
         {
           auto &state          = states[cell->active_cell_index() * n_q_points + q];
@@ -195,6 +205,7 @@ namespace hottear::macro
           state.temperature    = T[q];
           state.solid_fraction = gs[q];
           state.coherent       = gs[q] >= parameters.mush.coherency_solid_fraction;
+          state.brittle_range_time = range_time[q];
         }
       }
     trial_states = states;
@@ -223,7 +234,7 @@ namespace hottear::macro
     dealii::Vector<double> cell_residual(n_dofs);
     std::vector<types::global_dof_index> dof_indices(n_dofs);
     std::vector<SymmetricTensor<2, dim>> grad_new(n_q_points), grad_old(n_q_points);
-    std::vector<double> T(n_q_points), gs(n_q_points);
+    std::vector<double> T(n_q_points), gs(n_q_points), range_time(n_q_points, 0.);
     std::vector<SymmetricTensor<2, 3>> shape_strain(n_dofs);
     Tensor<1, dim> traction;
     for (unsigned int d = 0; d < dim && d < parameters.constraints.traction.size(); ++d)
@@ -246,6 +257,8 @@ namespace hottear::macro
       scalar_values.reinit(scalar_cell);
       scalar_values.get_function_values(temperature, T);
       scalar_values.get_function_values(solid_fraction, gs);
+      if (brittle_range_time)
+        scalar_values.get_function_values(*brittle_range_time, range_time);
       fe_values[u].get_function_symmetric_gradients(trial_ghosted, grad_new);
       fe_values[u].get_function_symmetric_gradients(displacement_ghosted, grad_old);
       cell_matrix   = 0.;
@@ -261,17 +274,33 @@ namespace hottear::macro
         input.time_step        = time_step;
         input.temperature      = T[q];
         input.solid_fraction   = gs[q];
-        // Thermal strain only from a point that was already coherent: its
-        // strain-free reference is the state at coherency (docs/theory.md, M2).
-        if (coherent && old.coherent)
+        // Thermal strain only while coherent: a point's strain-free
+        // reference is the state at coherency (docs/theory.md, M2). A point
+        // that becomes coherent within the step does so at the share
+        // `onset` of the step before its end (g_s linear in time): the
+        // solid law takes that part of the step, from zero stress, so that
+        // the result does not jump with where the steps fall.
+        double onset = (coherent && old.coherent) ? 1. : 0.;
+        if (coherent && !old.coherent)
+          onset = gs[q] > old.solid_fraction
+                      ? std::clamp((gs[q] - coherency) / (gs[q] - old.solid_fraction), 1e-9, 1.)
+                      : 1.;
+        if (coherent)
           input.thermal_strain_increment =
-              parameters.thermal_expansion(0.5 * (T[q] + old.temperature)) *
+              onset * parameters.thermal_expansion(0.5 * (T[q] + old.temperature)) *
               (T[q] - old.temperature) * unit_symmetric_tensor<3>();
         MaterialPointState start = old;
+        LawInput law_input       = input;
         if (coherent && !old.coherent)
+        {
           start.stress = SymmetricTensor<2, 3>();
+          law_input.strain_increment *= onset;
+          law_input.time_step *= onset;
+        }
         const ConstitutiveLaw &law = law_at(fe_values.quadrature_point(q), T[q], gs[q], coherent);
-        const LawResult result     = law.update(input, start);
+        LawResult result           = law.update(law_input, start);
+        if (coherent && !old.coherent)
+          result.tangent *= onset;
         laws_converged             = laws_converged && result.converged;
 
         now                = old;
@@ -282,12 +311,31 @@ namespace hottear::macro
         now.equivalent_viscoplastic_strain +=
             std::sqrt(2. / 3.) * result.viscoplastic_strain_increment.norm();
         now.strain_rate    = input.strain_increment / time_step;
+        now.thermal_volumetric_rate = trace(input.thermal_strain_increment) / time_step;
         now.temperature    = T[q];
         now.solid_fraction = gs[q];
         now.coherent       = coherent;
-        if (gs[q] >= range.lower && gs[q] <= range.upper)
-          now.brittle_strain += std::max(
-              0., largest_principal<dim>(input.strain_increment - input.thermal_strain_increment));
+        now.brittle_range_time = range_time[q];
+        // The share of the step spent in the brittle range (docs/macro.md,
+        // "Criteria within the thermal steps"): from the thermal model's
+        // own steps if given, else g_s linear in time over the step. Not
+        // the range test on g_s at the step's end, which depends on where
+        // the steps fall (a step across the eutectic never sees the range).
+        double share = 0.;
+        if (brittle_range_time)
+          share = std::clamp((range_time[q] - old.brittle_range_time) / time_step, 0., 1.);
+        else
+        {
+          const double a = std::min(old.solid_fraction, gs[q]);
+          const double b = std::max(old.solid_fraction, gs[q]);
+          share = (b > a) ? std::max(0., std::min(b, range.upper) - std::max(a, range.lower)) / (b - a)
+                          : (a >= range.lower && a <= range.upper ? 1. : 0.);
+        }
+        if (share > 0.)
+          now.brittle_strain +=
+              share * std::max(0.,
+                               largest_principal<dim>(input.strain_increment -
+                                                      input.thermal_strain_increment));
 
         const double JxW = fe_values.JxW(q);
         for (unsigned int i = 0; i < n_dofs; ++i)

@@ -90,6 +90,19 @@ namespace hottear::macro
     void
     set_boundary_displacement(std::shared_ptr<dealii::Function<dim>> displacement);
 
+    /**
+     * The nodal time (s, since t = 0, ghosted, on the scalar DoFHandler)
+     * spent with g_s in the brittle range, as the thermal model records it
+     * within its own steps (ThermalModel::track_solid_fraction_window()).
+     * With it, a step adds its tensile strain increment times the share of
+     * the step spent in the range; without it, the share of the range
+     * overlapped by g_s linear in time over the step (docs/macro.md,
+     * "Criteria within the thermal steps"). The vector must outlive the
+     * model and be current whenever initialize() and step() are called.
+     */
+    void
+    set_brittle_range_time(const Vector *time_in_range);
+
     /** Unknowns, constraints, the rigid-body check (InputError) and probes. */
     void
     setup(const std::vector<std::vector<double>> &probe_points = {});
@@ -211,6 +224,7 @@ namespace hottear::macro
     dealii::IndexSet owned_dofs, relevant_dofs;
     dealii::AffineConstraints<double> constraints, newton_constraints;
     std::shared_ptr<dealii::Function<dim>> boundary_displacement;
+    const Vector *brittle_range_time = nullptr;
     dealii::TrilinosWrappers::SparseMatrix tangent_matrix;
     Vector residual, newton_update;
     Vector displacement_owned, displacement_ghosted, velocity_ghosted;

@@ -12,7 +12,7 @@ namespace hottear::macro
       : thermal_model(thermal),
         mechanics_parameters(mechanics_parameters),
         feeding_parameters(feeding_parameters),
-        csc_tracker(thermal.get_dof_handler())
+        csc_tracker(thermal)
   {
   }
 
@@ -23,6 +23,8 @@ namespace hottear::macro
     mechanics_model = std::make_unique<MechanicsModel<dim>>(
         mechanics_parameters, thermal_model.get_triangulation(), thermal_model.get_dof_handler());
     mechanics_model->setup(thermal_model.get_parameters().output.probe_points);
+    mechanics_model->set_brittle_range_time(&thermal_model.track_solid_fraction_window(
+        mechanics_parameters.brittle_range.lower, mechanics_parameters.brittle_range.upper));
     mechanics_model->initialize(
         thermal_model.time(), thermal_model.temperature(), thermal_model.solid_fraction());
     if (feeding_parameters.enabled)
@@ -30,6 +32,7 @@ namespace hottear::macro
       feeding_model = std::make_unique<DarcyFeeding<dim>>(
           feeding_parameters, thermal_model.get_triangulation(), thermal_model.get_dof_handler());
       feeding_model->setup();
+      feeding_model->set_mechanics(*mechanics_model);
       // The pressure at the start: no shrinkage or deformation yet, so the
       // metallostatic pressure where the liquid is connected to the feeder.
       dealii::TrilinosWrappers::MPI::Vector no_rate(thermal_model.solid_fraction());

@@ -176,6 +176,16 @@ namespace hottear::macro
           std::string("ARKode error ") + std::to_string(code) + " in " + function + ": " + message;
   }
 
+  void
+  ArkodeStepper::interpolate(const double t, Vector &y) const
+  {
+    auto view      = make_nvector_view(y, static_cast<SUNContext>(context));
+    const int flag = ARKStepGetDky(arkode_memory, t, 0, view);
+    if (flag < 0)
+      throw SolverError(std::string("ARKStepGetDky at t = ") + std::to_string(t) + " s: " +
+                        ARKStepGetReturnFlagName(flag));
+  }
+
   ArkodeStepper::Counters
   ArkodeStepper::running_counters() const
   {

@@ -102,6 +102,15 @@ namespace hottear::macro
             Vector &y,
             const std::vector<double> &output_times = {});
 
+    /**
+     * ARKode's dense output at @p t within the last accepted step (inside
+     * the accepted_step callback): @p y (laid out like the state) is set to
+     * the interpolant there. Does not change the integration. Throws
+     * SolverError if ARKode refuses @p t.
+     */
+    void
+    interpolate(const double t, Vector &y) const;
+
     /** The counters of the running integration (inside callbacks). */
     Counters
     running_counters() const;

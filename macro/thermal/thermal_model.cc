@@ -143,6 +143,7 @@ namespace hottear::macro
                        &newton_rhs,
                        &newton_solution,
                        &history_temperature,
+                       &history_enthalpy,
                        &step_liquidus_time,
                        &step_solidus_time })
       v->reinit(owned_dofs, communicator);
@@ -666,9 +667,46 @@ namespace hottear::macro
         if (history_temperature.begin()[k] <= path->solidus())
           state.solidus_time.begin()[k] = 0.;
       }
+    initialize_fraction_history();
     update_observables();
     previous_boundary_time       = 0.;
     previous_temperature_ghosted = temperature_ghosted;
+  }
+
+  template <int dim>
+  void
+  ThermalModel<dim>::initialize_fraction_history()
+  {
+    fraction_history.initialize(
+        state.time, state.enthalpy.begin(), state.enthalpy, state.fraction_time, state.window_time);
+  }
+
+  template <int dim>
+  const TrilinosWrappers::MPI::Vector &
+  ThermalModel<dim>::track_solid_fraction(const double fraction)
+  {
+    if (state.time != 0. || state.statistics.n_steps != 0)
+      throw SolverError("track_solid_fraction: register before the first advance_to()");
+    fraction_history.add_fraction(
+        fraction, *path, enthalpy_relation, metal_volume, reference_capacity);
+    initialize_fraction_history();
+    fraction_time_ghosted.emplace_back(owned_dofs, relevant_dofs, communicator);
+    update_observables();
+    return fraction_time_ghosted.back();
+  }
+
+  template <int dim>
+  const TrilinosWrappers::MPI::Vector &
+  ThermalModel<dim>::track_solid_fraction_window(const double lower, const double upper)
+  {
+    if (state.time != 0. || state.statistics.n_steps != 0)
+      throw SolverError("track_solid_fraction_window: register before the first advance_to()");
+    fraction_history.add_window(
+        lower, upper, *path, enthalpy_relation, metal_volume, reference_capacity);
+    initialize_fraction_history();
+    window_time_ghosted.emplace_back(owned_dofs, relevant_dofs, communicator);
+    update_observables();
+    return window_time_ghosted.back();
   }
 
   template <int dim>
@@ -686,6 +724,9 @@ namespace hottear::macro
       throw SolverError("restore_state: the state belongs to another mesh or partition (" +
                         std::to_string(saved.enthalpy.size()) + " unknowns, the model has " +
                         std::to_string(owned_dofs.size()) + ")");
+    if (saved.fraction_time.size() != fraction_history.n_fractions() ||
+        saved.window_time.size() != fraction_history.n_windows())
+      throw SolverError("restore_state: the state tracks other solid fractions or windows");
     state = saved;
     update_observables();
     previous_boundary_time       = state.time;
@@ -765,6 +806,10 @@ namespace hottear::macro
     temperature_rate_ghosted = dtdt;
     liquidus_time_ghosted    = state.liquidus_time;
     solidus_time_ghosted     = state.solidus_time;
+    for (unsigned int f = 0; f < fraction_time_ghosted.size(); ++f)
+      fraction_time_ghosted[f] = state.fraction_time[f];
+    for (unsigned int w = 0; w < window_time_ghosted.size(); ++w)
+      window_time_ghosted[w] = state.window_time[w];
   }
 
   template <int dim>
@@ -807,6 +852,8 @@ namespace hottear::macro
     state.time          = t;
     state.liquidus_time = step_liquidus_time;
     state.solidus_time  = step_solidus_time;
+    state.fraction_time = step_fraction_time;
+    state.window_time   = step_window_time;
     state.statistics    = live;
     update_observables();
     notify_observers();
@@ -850,9 +897,33 @@ namespace hottear::macro
     callbacks.solve = [this](const double gamma, const Vector &r, Vector &x)
     { return solve_newton_system(gamma, r, x); };
     Vector step_temperature(owned_dofs, communicator);
+    Vector dense_state;
     callbacks.accepted_step = [&](const double t, const double, const Vector &y)
     {
       compute_temperature(y, step_temperature);
+      if (fraction_history.n_fractions() + fraction_history.n_windows() > 0)
+      {
+        // The tracked fractions on ARKode's dense output at the ends of
+        // equal pieces of the step, linear within each piece: a long step
+        // through the eutectic plateau is not one straight line.
+        const double t_old = history_time;
+        double t0          = t_old;
+        for (unsigned int piece = 1; piece <= dense_pieces; ++piece)
+        {
+          const double t1 = piece == dense_pieces ? t : t_old + (t - t_old) * piece / dense_pieces;
+          if (piece < dense_pieces)
+          {
+            if (dense_state.size() != y.size())
+              dense_state.reinit(y);
+            stepper->interpolate(t1, dense_state);
+          }
+          const Vector &y1 = piece < dense_pieces ? dense_state : y;
+          fraction_history.update(
+              t0, t1, history_enthalpy.begin(), y1.begin(), step_fraction_time, step_window_time);
+          std::copy(y1.begin(), y1.begin() + lumped_volume.size(), history_enthalpy.begin());
+          t0 = t1;
+        }
+      }
       update_history(t, step_temperature);
     };
     const double wall_start = wall_clock();
@@ -882,6 +953,9 @@ namespace hottear::macro
     history_time                      = t_start;
     step_liquidus_time                = state.liquidus_time;
     step_solidus_time                 = state.solidus_time;
+    history_enthalpy                  = state.enthalpy;
+    step_fraction_time                = state.fraction_time;
+    step_window_time                  = state.window_time;
     solver_statistics                 = SolverStatistics();
     const Vector temperature_at_start = temperature_ghosted;
     failure_message.clear();
@@ -936,6 +1010,8 @@ namespace hottear::macro
     state.next_step     = next_step;
     state.liquidus_time = step_liquidus_time;
     state.solidus_time  = step_solidus_time;
+    state.fraction_time = step_fraction_time;
+    state.window_time   = step_window_time;
     auto &s             = state.statistics;
     s.time              = end_time;
     s.last_step         = c.last_step;

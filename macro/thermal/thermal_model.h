@@ -14,10 +14,12 @@
 #include <macro/geometry/casting_domain.h>
 #include <macro/material/enthalpy_relation.h>
 #include <macro/material/solidification_path.h>
+#include <macro/thermal/solid_fraction_history.h>
 #include <macro/thermal/solver_statistics.h>
 #include <macro/thermal/thermal_parameters.h>
 #include <macro/thermal/thermal_state.h>
 
+#include <deque>
 #include <functional>
 #include <map>
 #include <memory>
@@ -247,6 +249,32 @@ namespace hottear::macro
     {
       return liquidus ? liquidus_time_ghosted : solidus_time_ghosted;
     }
+    /**
+     * @name Criteria inside the thermal steps (docs/macro.md, "Criteria
+     * within the thermal steps"). Register after setup(), at the initial
+     * state (before the first advance_to()); the registrations survive
+     * reset_to_initial_state() and travel with save_state()/checkpoints.
+     */
+    ///@{
+    /**
+     * Records, per metal node, the first time g_s reaches @p fraction,
+     * interpolated within the accepted ARKode step that crossed it (linear
+     * in the integrated enthalpy). Returns the nodal crossing times (s, -1 =
+     * not yet; ghosted), a reference that stays valid and current.
+     */
+    const dealii::TrilinosWrappers::MPI::Vector &
+    track_solid_fraction(const double fraction);
+    /**
+     * Records, per metal node, the time (s) spent with g_s in [@p lower,
+     * @p upper] since t = 0, summed over the accepted ARKode steps (the
+     * enthalpy linear within each). Returns the nodal values (ghosted), a
+     * reference that stays valid and current: the difference over a macro
+     * step is that step's time in the window (the brittle-range strain).
+     */
+    const dealii::TrilinosWrappers::MPI::Vector &
+    track_solid_fraction_window(const double lower, const double upper);
+    ///@}
+
     /** Total enthalpy of the domain (J; J/m in 2-D). */
     double
     total_enthalpy() const;
@@ -395,8 +423,18 @@ namespace hottear::macro
     Vector temperature_ghosted, solid_fraction_ghosted, temperature_rate_ghosted;
     Vector liquidus_time_ghosted, solidus_time_ghosted, previous_temperature_ghosted;
     double previous_boundary_time = 0.;
-    /** History update: T and time at the end of the last accepted ARKode step. */
-    Vector history_temperature;
+    /** History update: T, y and time at the end of the last accepted ARKode step. */
+    Vector history_temperature, history_enthalpy;
+    /** Tracked solid fractions and windows: thresholds, and the macro step's values. */
+    SolidFractionHistory fraction_history;
+    std::vector<Vector> step_fraction_time, step_window_time;
+    /** Pieces of each accepted step on which the tracked fractions use the dense output. */
+    static constexpr unsigned int dense_pieces = 8;
+    /** Ghosted copies at time() (deque: the references handed out stay valid). */
+    std::deque<Vector> fraction_time_ghosted, window_time_ghosted;
+    /** Starts the tracked fractions and windows at the current state. */
+    void
+    initialize_fraction_history();
     double history_time = 0.;
     /** The macro-step's liquidus/solidus times (copied into the state when the step succeeds). */
     Vector step_liquidus_time, step_solidus_time;

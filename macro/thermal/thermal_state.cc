@@ -10,7 +10,7 @@ namespace hottear::macro
 {
   namespace
   {
-    constexpr std::uint64_t format_tag = 0x68747468726d3031ULL; // "htthrm01"
+    constexpr std::uint64_t format_tag = 0x68747468726d3032ULL; // "htthrm02"
 
     template <typename T>
     void
@@ -63,6 +63,12 @@ namespace hottear::macro
     put_vector(out, enthalpy);
     put_vector(out, liquidus_time);
     put_vector(out, solidus_time);
+    put(out, static_cast<std::uint64_t>(fraction_time.size()));
+    put(out, static_cast<std::uint64_t>(window_time.size()));
+    for (const auto &v : fraction_time)
+      put_vector(out, v);
+    for (const auto &v : window_time)
+      put_vector(out, v);
     const auto &s = statistics;
     put(out, s.time);
     put(out, s.last_step);
@@ -91,6 +97,19 @@ namespace hottear::macro
     get_vector(in, enthalpy, "the enthalpy");
     get_vector(in, liquidus_time, "the liquidus times");
     get_vector(in, solidus_time, "the solidus times");
+    const auto n_fractions = get<std::uint64_t>(in);
+    const auto n_windows   = get<std::uint64_t>(in);
+    if (n_fractions != fraction_time.size() || n_windows != window_time.size())
+      throw SolverError("thermal state: it tracks " + std::to_string(n_fractions) +
+                        " solid fractions and " + std::to_string(n_windows) +
+                        " solid-fraction windows, the model " +
+                        std::to_string(fraction_time.size()) + " and " +
+                        std::to_string(window_time.size()) +
+                        " (written with other criteria enabled)");
+    for (auto &v : fraction_time)
+      get_vector(in, v, "a solid-fraction crossing time");
+    for (auto &v : window_time)
+      get_vector(in, v, "a solid-fraction window time");
     auto &s     = statistics;
     s.time      = get<double>(in);
     s.last_step = get<double>(in);

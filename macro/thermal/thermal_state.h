@@ -5,6 +5,7 @@
 #include <macro/thermal/solver_statistics.h>
 
 #include <iosfwd>
+#include <vector>
 
 namespace hottear::macro
 {
@@ -36,6 +37,16 @@ namespace hottear::macro
     double heat_received = 0.;
     /** Solidification history per owned dof: liquidus and solidus crossing times (s, -1 = not yet). */
     dealii::TrilinosWrappers::MPI::Vector liquidus_time, solidus_time;
+    /**
+     * Per solid fraction registered with ThermalModel::track_solid_fraction(),
+     * per owned dof: the time g_s first reached it (s, -1 = not yet).
+     */
+    std::vector<dealii::TrilinosWrappers::MPI::Vector> fraction_time;
+    /**
+     * Per window registered with ThermalModel::track_solid_fraction_window(),
+     * per owned dof: the time spent with g_s in it since t = 0 (s).
+     */
+    std::vector<dealii::TrilinosWrappers::MPI::Vector> window_time;
     /** Counters summed over every macro step since t = 0 (wall time excluded from equality). */
     SolverStatistics statistics;
 
@@ -44,7 +55,8 @@ namespace hottear::macro
     write(std::ostream &out) const;
     /**
      * Reads what write() wrote into vectors already sized to the model's
-     * partition; throws SolverError if the sizes or the format do not match.
+     * partition (and as many tracked fractions and windows); throws
+     * SolverError if the sizes or the format do not match.
      */
     void
     read(std::istream &in);

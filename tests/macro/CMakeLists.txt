@@ -75,3 +75,19 @@ if(TARGET hottear)
     DISCOVERY_TIMEOUT 60
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endif()
+
+# The classical criteria against the macro step (issue 13, review); the
+# convergence study (five runs, about a minute) is "slow".
+add_executable(macro_criteria_step_test criteria_step_test.cc $<TARGET_OBJECTS:hottear_macro_test_main>)
+target_link_libraries(macro_criteria_step_test PRIVATE hottear_macro GTest::gtest)
+target_compile_options(macro_criteria_step_test PRIVATE -Wno-deprecated-declarations)
+add_test(NAME CriteriaSteps.BrittleRangeStrainAndCscAgreeBetweenFiveAndOneSecondSteps
+  COMMAND macro_criteria_step_test
+    --gtest_filter=CriteriaSteps.BrittleRangeStrainAndCscAgreeBetweenFiveAndOneSecondSteps)
+set_tests_properties(CriteriaSteps.BrittleRangeStrainAndCscAgreeBetweenFiveAndOneSecondSteps
+  PROPERTIES LABELS "macro")
+add_test(NAME CriteriaSteps.BrittleRangeStrainConvergesWithTheMacroStep
+  COMMAND macro_criteria_step_test
+    --gtest_filter=CriteriaSteps.BrittleRangeStrainConvergesWithTheMacroStep)
+set_tests_properties(CriteriaSteps.BrittleRangeStrainConvergesWithTheMacroStep
+  PROPERTIES LABELS "macro;slow" TIMEOUT 600)

@@ -1,6 +1,9 @@
 // Darcy feeding and the classical criteria against closed forms (issue 13):
 // 1-D Darcy flow, RDG's pressure drop of a steady front, cut-off pockets,
 // Clyne-Davies' CSC.
+#include <deal.II/fe/fe_system.h>
+#include <deal.II/numerics/vector_tools.h>
+
 #include <macro/base/exceptions.h>
 #include <macro/criteria/csc_tracker.h>
 #include <macro/feeding/darcy_feeding.h>
@@ -60,6 +63,69 @@ namespace
     EXPECT_GT(scale, 0.);
     EXPECT_LT(error, 1e-9 * scale);
     EXPECT_EQ(feeding.n_cut_off_nodes(), 0u);
+  }
+
+  /**
+   * The deformation term of the mush's mass balance (docs/theory.md, F1):
+   * (1 + beta g_s)(div v_s - tr eps_th'). Uniform g_s, no shrinkage, the
+   * solid stretched along the bar, v_s = (r x, 0), while it contracts
+   * thermally at tr eps_th' = c: (K/mu) q'' = (1 + beta g_s)(r - c), q(0) =
+   * 0, q'(L) = 0. Before, the term was div v_s alone: drop r mu/K (L x -
+   * x^2/2), 0.69 of the closed form here (the thermal contraction counted
+   * as volume to feed, the solid's density ignored).
+   */
+  /** v = (r x, 0). */
+  struct Stretch : Function<2>
+  {
+    explicit Stretch(const double rate)
+        : Function<2>(2), rate(rate)
+    {
+    }
+    double
+    value(const Point<2> &x, const unsigned int component) const override
+    {
+      return component == 0 ? rate * x[0] : 0.;
+    }
+    double rate;
+  };
+
+  TEST(Feeding, DeformationTermIsTheMushMassBalance)
+  {
+    const double L = 0.1, gs = 0.5, r = 1e-3, c = -4e-4;
+    Fields fields(L, 0.01, 40, 4);
+    FeedingParameters p  = feeding_parameters();
+    p.feeder_boundary_id = 0;
+    const FESystem<2> vector_fe(FE_Q<2>(1), 2);
+    DoFHandler<2> velocity_dofs(fields.triangulation);
+    velocity_dofs.distribute_dofs(vector_fe);
+    IndexSet relevant;
+    DoFTools::extract_locally_relevant_dofs(velocity_dofs, relevant);
+    const auto velocity_field = [&](const double rate) {
+      DarcyFeeding<2>::Vector owned(velocity_dofs.locally_owned_dofs(), MPI_COMM_WORLD);
+      VectorTools::interpolate(velocity_dofs, Stretch(rate), owned);
+      DarcyFeeding<2>::Vector ghosted(velocity_dofs.locally_owned_dofs(), relevant, MPI_COMM_WORLD);
+      ghosted = owned;
+      return ghosted;
+    };
+    const auto stretched = velocity_field(r), contracting = velocity_field(c);
+    const double K = KozenyCarman<2>(p.permeability_length, p.kozeny_carman_constant).scalar(gs);
+    const double S = (1. + p.shrinkage * gs) * (r - c);
+
+    DarcyFeeding<2> feeding(p, fields.triangulation, fields.dof_handler);
+    feeding.setup();
+    feeding.set_thermal_strain_rate([c](const auto &, const unsigned int) { return c; });
+    feeding.solve(fields.constant(gs), fields.constant(0.), &velocity_dofs, &stretched);
+    const auto [error, scale] = nodal_error(fields, feeding.pressure_drop(), [&](const Point<2> &x) {
+      return S * p.liquid_viscosity / K * (L * x[0] - 0.5 * x[0] * x[0]);
+    });
+    EXPECT_GT(scale, 0.);
+    EXPECT_LT(error, 1e-9 * scale);
+
+    // Free thermal contraction (div v_s = tr eps_th') needs no feeding.
+    feeding.solve(fields.constant(gs), fields.constant(0.), &velocity_dofs, &contracting);
+    const double rest =
+        nodal_error(fields, feeding.pressure_drop(), [](const Point<2> &) { return 0.; }).first;
+    EXPECT_LT(rest, 1e-12 * scale);
   }
 
   /**
