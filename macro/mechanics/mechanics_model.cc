@@ -19,6 +19,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 namespace hottear::macro
@@ -494,17 +495,40 @@ namespace hottear::macro
         }
       }
     const double global = Utilities::MPI::max(largest, communicator);
-    // The lowest rank holding the maximum reports its point.
-    const unsigned int rank  = Utilities::MPI::this_mpi_process(communicator);
-    const unsigned int owner = Utilities::MPI::min(
-        largest == global ? rank : Utilities::MPI::n_mpi_processes(communicator), communicator);
-    std::vector<double> coordinates(dim, 0.);
-    if (rank == owner)
-      for (unsigned int d = 0; d < dim; ++d)
-        coordinates[d] = where[d];
-    Utilities::MPI::sum(coordinates, communicator, coordinates);
+    // The casting is symmetric: mirror points carry the same value up to
+    // rounding, which the partition changes. Every point within 1e-4 of the
+    // maximum is a candidate and the lexicographically smallest (x, then y,
+    // then z) is reported, on any number of ranks.
+    const double threshold = global - 1e-4 * std::abs(global);
+    bool have = false;
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      if (cell->is_locally_owned() && cell->material_id() == material_id::metal)
+      {
+        fe_values.reinit(cell);
+        for (unsigned int q = 0; q < n_q_points; ++q)
+        {
+          const Point<dim> &point = fe_values.quadrature_point(q);
+          if (states[cell->active_cell_index() * n_q_points + q].brittle_strain < threshold)
+            continue;
+          bool smaller = !have;
+          for (unsigned int d = 0; d < dim && have; ++d)
+            if (point[d] != where[d])
+            {
+              smaller = point[d] < where[d];
+              break;
+            }
+          if (smaller)
+            where = point;
+          have = true;
+        }
+      }
     for (unsigned int d = 0; d < dim; ++d)
-      where[d] = coordinates[d];
+    {
+      const double mine  = have ? where[d] : std::numeric_limits<double>::infinity();
+      const double least = Utilities::MPI::min(mine, communicator);
+      have               = have && mine == least;
+      where[d]           = least;
+    }
     return { global, where };
   }
 
