@@ -30,6 +30,8 @@ add_library(hottear_micro
   mechanics/network_system.cc
   mechanics/network_refinement.cc
   mechanics/network_junctions.cc
+  mechanics/network_periodic.cc
+  mechanics/macro_load.cc
   mechanics/load_cases.cc
   mechanics/tension_stepping.cc
   mechanics/tension_run.cc

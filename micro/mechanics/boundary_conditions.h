@@ -38,6 +38,43 @@ namespace hottear::micro
     penalty
   };
 
+  /**
+   * Drained (the RVE exchanges liquid with the macro scale at the mean
+   * pressure P) or undrained (no exchange: only the deviatoric part of D
+   * can be imposed; the mean pressure is a result).
+   */
+  enum class MacroFeeding
+  {
+    drained,
+    undrained
+  };
+
+  /** How the liquid supply of a drained periodic RVE enters its vertices (docs/theory.md section 9). */
+  enum class SupplyRule
+  {
+    /** In proportion to each vertex's share of the liquid area (half of each film's 2 h L). */
+    liquid_area,
+    /** The same amount at every liquid vertex (the alternative compared in docs/theory.md). */
+    per_vertex
+  };
+
+  /**
+   * A macroscopic load on a periodic RVE (spec section 4, "Macroscopic
+   * load"): grain velocities V = D x + a periodic fluctuation (grain 0's
+   * cluster at rest: the translation is free), the mean liquid pressure P.
+   */
+  struct MacroLoad
+  {
+    /** Off: a periodic RVE accepts fixed grains only. */
+    bool active = false;
+    /** Symmetric macroscopic strain rate D, 1/s (the spin is not applied: grains do not rotate). */
+    Eigen::Matrix2d strain_rate = Eigen::Matrix2d::Zero();
+    /** Macroscopic liquid pressure P, Pa: the weighted mean liquid pressure (drained). */
+    double pressure = 0;
+    MacroFeeding feeding = MacroFeeding::drained;
+    SupplyRule supply    = SupplyRule::liquid_area;
+  };
+
   /** Everything imposed on a grain network for one solve. */
   struct BoundaryConditions
   {
@@ -59,6 +96,8 @@ namespace hottear::micro
     std::vector<double> vertex_supply;
     /** Natural conditions: external force on each grain, N/m (empty: none). */
     std::vector<Point> grain_force;
+    /** Periodic RVEs: the macroscopic load (moving grains). */
+    MacroLoad macro;
 
     SideCondition &
     operator[](const Side s)

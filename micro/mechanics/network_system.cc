@@ -189,10 +189,10 @@ namespace hottear::micro
   {
     const unsigned n_vertices = topo.n_vertices();
     const bool periodic       = topo.boundary == BoundaryKind::periodic;
-    if (periodic && !conditions.fix_all_grains)
+    if (periodic && !conditions.fix_all_grains && !conditions.macro.active)
       throw MechanicsError(
-          "moving grains in a periodic RVE need a macroscopic strain rate, which is not "
-          "implemented yet: periodic RVEs support fixed grains (permeability) only");
+          "moving grains in a periodic RVE need a macroscopic load (BoundaryConditions::macro): "
+          "without it periodic RVEs support fixed grains (permeability) only");
 
     clusters                  = find_clusters(topo, state);
     bridged_in_layout         = state.bridged;
@@ -305,6 +305,11 @@ namespace hottear::micro
         if (imposing_side[u] < 0)
           imposing_side[u] = static_cast<int>(f.side);
       }
+    // A periodic RVE under a macroscopic load is free to translate: grain
+    // 0's cluster is held at rest (V = D x + a fluctuation, one pinned).
+    if (periodic && !conditions.fix_all_grains)
+      for (unsigned d = 0; d < 2; ++d)
+        is_imposed[n_vertices + 2 * clusters.cluster_of[0] + d] = 1;
 
     // Liquid components without an imposed pressure: if a uniform pressure in
     // them pushes no free grain, their level is undetermined (a sealed pocket).
@@ -377,6 +382,8 @@ namespace hottear::micro
     for (unsigned v = 0; v < n_vertices; ++v)
       if (is_liquid_vertex[v] && sealed_vertex[components.find(v)])
         sealed_root[v] = components.find(v);
+    if (periodic && !conditions.fix_all_grains)
+      macro_layout(state);
 
     // Rows of the matrix.
     const bool penalty = parameters.constraints == ConstraintMethod::penalty;
@@ -567,6 +574,8 @@ namespace hottear::micro
     {
       rotate_to_global(c, channel_matrix(geometry.h, geometry.overlap, ChannelCoefficients()), K);
       offset.setZero();
+      if (conditions.macro.active)
+        macro_offset(state, e, conditions.macro.strain_rate, K, offset);
       return geometry.h;
     }
     if (!(geometry.h > 0))
@@ -598,6 +607,8 @@ namespace hottear::micro
       offset.setZero();
     else
       offset = local_from_global(c).transpose() * (E * s);
+    if (conditions.macro.active)
+      macro_offset(state, e, conditions.macro.strain_rate, K, offset);
     return geometry.h;
   }
 
@@ -714,6 +725,24 @@ namespace hottear::micro
           applied[n_vertices + 2 * k] += conditions.grain_force[g].x();
           applied[n_vertices + 2 * k + 1] += conditions.grain_force[g].y();
         }
+    }
+    if (conditions.macro.active)
+    {
+      // The liquid a drained RVE draws from the macro scale, spread by the weights.
+      macro_weights(state, conditions);
+      double Q = 0;
+      if (conditions.macro.feeding == MacroFeeding::drained)
+      {
+        Q = conditions.macro.strain_rate.trace() * deformed_area(topo.box, state.displacement_gradient);
+        // The faces' shrinkage beta v* opens every film on both sides.
+        if (!shrinkage_velocity.empty())
+          for (const unsigned c : liquid_channels)
+            Q += shrinkage_velocity[c] *
+                 (solid_faces_.channel[c][0].length() + solid_faces_.channel[c][1].length());
+      }
+      for (unsigned v = 0; v < n_vertices; ++v)
+        applied[v] += macro_weight[v] * Q;
+      solution.macro.liquid_supply = Q;
     }
     if (!conditions.fix_all_grains)
       for (unsigned f = 0; f < topo.n_boundary_faces(); ++f)
@@ -1094,6 +1123,8 @@ namespace hottear::micro
     solution.backward_error   = direct_backward_error; // of the direct solve (the refinement's corrections have their own)
     solution.n_sealed_pockets = n_sealed;
     solution.sealed_root      = sealed_root;
+    if (conditions.macro.active)
+      macro_balances(state, conditions, solution);
     for (const double p : solution.vertex_pressure)
       if (!std::isfinite(p))
         throw MechanicsError("non-finite pressure after the solve");

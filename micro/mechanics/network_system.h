@@ -47,6 +47,13 @@ namespace hottear::micro
     Eigen::Matrix2d displacement_gradient = Eigen::Matrix2d::Zero();
   };
 
+  /** Area det(I + G) A_0 of a periodic cell of reference box @p box under the displacement gradient @p G, m^2. */
+  inline double
+  deformed_area(const Box &box, const Eigen::Matrix2d &G)
+  {
+    return box.area() * ((1 + G(0, 0)) * (1 + G(1, 1)) - G(0, 1) * G(1, 0));
+  }
+
   /** A network at rest in its reference configuration, with no bridges. */
   NetworkState
   reference_state(const Topology &topology);
@@ -178,6 +185,31 @@ namespace hottear::micro
     explicit MechanicsError(const std::string &message) : std::runtime_error(message) {}
   };
 
+  /**
+   * The averages of a periodic RVE under a macroscopic load
+   * (BoundaryConditions::macro; docs/theory.md section 9), tension positive.
+   */
+  struct MacroAverages
+  {
+    /** Terzaghi effective stress sigma' = sigma + P I (symmetric), Pa. */
+    Eigen::Matrix2d effective_stress = Eigen::Matrix2d::Zero();
+    /** Total stress sigma, work-conjugate to D, Pa. */
+    Eigen::Matrix2d stress = Eigen::Matrix2d::Zero();
+    /** Mean liquid pressure (the supply weights), Pa: P drained, a result undrained. */
+    double mean_pressure = 0;
+    /** Liquid drawn from the macro scale, m^2/s per unit depth (tr(D) A drained, 0 undrained). */
+    double liquid_supply = 0;
+    /** Dissipation per unit area U^T S U / A, W/m^2 (Hill-Mandel: sigma' : D). */
+    double dissipation = 0;
+    /** Current area of the periodic cell det(I + G) A_0, m^2. */
+    double area = 0;
+    /**
+     * |M_1 + A I| / A, with M_1 the moment a uniform unit pressure gives: how
+     * well the discrete contours close (a uniform pressure adds -p I exactly when 0).
+     */
+    double contour_error = 0;
+  };
+
   /** Everything one solve yields (SI units, global frame). */
   struct NetworkSolution
   {
@@ -264,6 +296,8 @@ namespace hottear::micro
      * changes by what is supplied minus this. Zero in the reference frame.
      */
     double vertex_region_rate = 0;
+    /** Periodic RVE under a macroscopic load: stresses, supply, dissipation (else zero). */
+    MacroAverages macro;
   };
 
   /**
@@ -304,6 +338,17 @@ namespace hottear::micro
           const BoundaryConditions &conditions,
           const std::vector<double> &shrinkage_velocity,
           NetworkSolution &solution);
+
+    /**
+     * Periodic RVE under a macroscopic load: the tangent d sigma' / d [D_xx,
+     * D_yy, 2 D_xy] (Voigt, Pa s) at the geometry of the last solve(), from
+     * three more right-hand sides on its factorization (the response is
+     * linear in D at fixed geometry). Call right after solve() with the same
+     * @p state and @p conditions. Undrained: the deviatoric response
+     * (T [1, 1, 0] = 0).
+     */
+    Eigen::Matrix3d
+    macro_tangent(const NetworkState &state, const BoundaryConditions &conditions);
 
     /** Statistics of the underlying sparse solver. */
     const SolverStatistics &
@@ -409,6 +454,48 @@ namespace hottear::micro
             std::size_t e,
             Eigen::Matrix<double, 6, 6> &K,
             Eigen::Matrix<double, 6, 1> &offset) const;
+
+    /** Periodic macroscopic load (network_periodic.cc): the moments one solution gives. */
+    struct MacroMoments
+    {
+      /** sum F_b (x) o + sum p sweep (x) t over the elements, with the pressures in the gauge, N/m * m. */
+      Eigen::Matrix2d moment = Eigen::Matrix2d::Zero();
+      /** The same for a uniform unit pressure and no motion. */
+      Eigen::Matrix2d unit_moment = Eigen::Matrix2d::Zero();
+      /** U^T S U over the elements, W/m. */
+      double dissipation = 0;
+    };
+    /** Layout: pins grain 0's cluster (the free translation), finds the fed component. */
+    void
+    macro_layout(const NetworkState &state);
+    /** The supply weights of the liquid vertices (sum 1) at @p state. */
+    void
+    macro_weights(const NetworkState &state, const BoundaryConditions &conditions);
+    /**
+     * The known part that @p D adds to element @p e: grain b's image moves by
+     * D F o, and each mass row is taken in its vertex's frame (D F t).
+     */
+    void
+    macro_offset(const NetworkState &state,
+                 std::size_t e,
+                 const Eigen::Matrix2d &D,
+                 const Eigen::Matrix<double, 6, 6> &K,
+                 Eigen::Matrix<double, 6, 1> &offset) const;
+    /** Moments of the extended solution @p value (pressures in the solve's gauge) under @p D. */
+    MacroMoments
+    macro_moments(const NetworkState &state,
+                  const BoundaryConditions &conditions,
+                  const Eigen::Matrix2d &D,
+                  const Eigen::VectorXd &value) const;
+    /** After the solve: the mean-pressure gauge, the stresses, the dissipation. */
+    void
+    macro_balances(const NetworkState &state,
+                   const BoundaryConditions &conditions,
+                   NetworkSolution &solution);
+    /** Per vertex: supply weight (drained macroscopic load). */
+    std::vector<double> macro_weight;
+    /** The root of the liquid component the macro scale feeds (invalid_index: none). */
+    unsigned macro_root = invalid_index;
 
     /** The film of boundary face @p f (its half-width, length and frame). */
     BoundaryFilm

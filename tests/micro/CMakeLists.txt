@@ -26,3 +26,8 @@ gtest_discover_tests(micro_slow_tests
   PROPERTIES LABELS "micro;slow"
   DISCOVERY_TIMEOUT 60
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
+# The RVE under a macroscopic load and the RVE component (issue 14).
+hottear_add_gtest(micro_rve_tests micro
+  macro_load_test.cc)
+target_link_libraries(micro_rve_tests PRIVATE hottear_micro)

@@ -1,0 +1,267 @@
+// Periodic RVEs under a macroscopic strain rate and liquid pressure
+// (docs/theory.md section 9): linearity, tangent, Hill-Mandel, Terzaghi,
+// mass balance, frame and image invariance.
+
+#include <micro/mechanics/load_cases.h>
+#include <micro/mechanics/macro_load.h>
+#include <micro/microstructure/nuclei.h>
+#include <micro/solid/solid_state.h>
+#include <micro/tessellation/tessellation.h>
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+
+#include <cmath>
+#include <random>
+
+using namespace hottear::micro;
+
+namespace
+{
+  Topology
+  periodic_rve(const unsigned n, const std::uint64_t seed)
+  {
+    RandomNucleiParameters p;
+    p.n_grains = n;
+    p.seed     = seed;
+    return tessellate(generate_random_nuclei(p), BoundaryKind::periodic);
+  }
+
+  /** A deformed state: small random fluctuations and a macroscopic gradient. */
+  NetworkState
+  deformed_state(const Topology &topology, const double g, const std::uint64_t seed)
+  {
+    NetworkState state = reference_state(topology);
+    std::mt19937_64 random(seed);
+    std::uniform_real_distribution<double> u(-1, 1);
+    double h_min = INFINITY;
+    for (const Channel &c : topology.channels)
+      h_min = std::min(h_min, half_width(c.height, g));
+    for (Point &d : state.displacement)
+      d = 0.2 * h_min * Point(u(random), u(random));
+    state.displacement_gradient << 2e-4, 1e-4, -0.5e-4, -1e-4;
+    return state;
+  }
+
+  Eigen::Vector3d
+  voigt(const Eigen::Matrix2d &s)
+  {
+    return Eigen::Vector3d(s(0, 0), s(1, 1), s(0, 1));
+  }
+
+  Eigen::Vector3d
+  engineering(const Eigen::Matrix2d &D)
+  {
+    return Eigen::Vector3d(D(0, 0), D(1, 1), 2 * D(0, 1));
+  }
+
+  /** Moves grain @p g to its periodic image at +@p shift (the same RVE, another representative). */
+  void
+  move_to_image(Topology &topology, NetworkState &state, const unsigned g, const Point &shift)
+  {
+    Grain &grain = topology.grains[g];
+    grain.nucleus += shift;
+    grain.position += shift;
+    for (Point &p : grain.corners)
+      p += shift;
+    for (Channel &c : topology.channels)
+    {
+      if (c.grains[0] == g)
+      {
+        for (Point &p : c.end_points)
+          p += shift;
+        c.offset += shift;
+      }
+      if (c.grains[1] == g)
+        c.offset -= shift;
+    }
+    state.displacement[g] += state.displacement_gradient * shift;
+  }
+
+  const double g_solid = 0.9;
+} // namespace
+
+TEST(MacroLoad, RandomPeriodicTangentIsSymmetricPsdAndGivesTheStress)
+{
+  for (const std::uint64_t seed : { 3u, 7u })
+  {
+    const Topology topology = periodic_rve(150, seed);
+    const SolidState solid  = uniform_solid_state(topology, g_solid);
+    NetworkSystem system(topology, solid, MechanicsParameters());
+    const NetworkState state = deformed_state(topology, g_solid, seed);
+    const Eigen::Matrix2d D  = strain_rate_tensor({ { 3e-3, -1e-3, 2e-3 } });
+    const BoundaryConditions conditions = macro_conditions(D, -2e4);
+    const NetworkSolution s            = system.solve(state, conditions);
+    const Eigen::Matrix3d T            = system.macro_tangent(state, conditions);
+    const double scale                 = T.norm();
+    EXPECT_GT(scale, 0);
+    EXPECT_LT((T - T.transpose()).norm(), 1e-10 * scale) << "reciprocity\n" << T;
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(0.5 * (T + T.transpose()));
+    EXPECT_GT(eigen.eigenvalues().minCoeff(), -1e-10 * scale) << eigen.eigenvalues().transpose();
+    const Eigen::Vector3d predicted = T * engineering(D);
+    const Eigen::Vector3d stress    = voigt(s.macro.effective_stress);
+    EXPECT_LT((predicted - stress).norm(), 1e-10 * stress.norm())
+        << predicted.transpose() << " vs " << stress.transpose();
+    // Hill-Mandel: sigma' : D = sigma : D + P tr D = the micro dissipation per area.
+    const double power = (s.macro.effective_stress.array() * D.array()).sum();
+    EXPECT_NEAR(power, s.macro.dissipation, 1e-10 * s.macro.dissipation);
+    const double total = (s.macro.stress.array() * D.array()).sum() + -2e4 * D.trace();
+    // (sigma : D and P tr D nearly cancel: relative to the larger term.)
+    EXPECT_NEAR(total, s.macro.dissipation, 1e-10 * (s.macro.dissipation + std::abs(2e4 * D.trace())));
+    EXPECT_GT(s.macro.dissipation, 0);
+    // The mass balance of the RVE: it draws tr(D) times its area.
+    EXPECT_NEAR(s.macro.liquid_supply, D.trace() * s.macro.area, 1e-14 * std::abs(D.trace() * s.macro.area));
+    EXPECT_NEAR(s.macro.area, deformed_area(topology.box, state.displacement_gradient), 1e-20);
+    EXPECT_LT(s.mass_imbalance, 1e-10);
+    EXPECT_LT(s.force_imbalance, 1e-10);
+    EXPECT_LT(s.macro.contour_error, 1e-10);
+  }
+}
+
+TEST(MacroLoad, APressureShiftMovesNoGrainAndShiftsOnlyTheTotalStress)
+{
+  const Topology topology = periodic_rve(120, 5);
+  const SolidState solid  = uniform_solid_state(topology, g_solid);
+  NetworkSystem system(topology, solid, MechanicsParameters());
+  const NetworkState state = deformed_state(topology, g_solid, 5);
+  const Eigen::Matrix2d D  = strain_rate_tensor({ { -1e-3, 4e-3, -1e-3 } });
+  const NetworkSolution a  = system.solve(state, macro_conditions(D, 0));
+  const double shift       = 3.7e5;
+  const NetworkSolution b  = system.solve(state, macro_conditions(D, shift));
+  double v_scale = 0;
+  for (const Point &v : a.grain_velocity)
+    v_scale = std::max(v_scale, v.norm());
+  for (unsigned g = 0; g < topology.n_grains(); ++g)
+    EXPECT_LT((a.grain_velocity[g] - b.grain_velocity[g]).norm(), 1e-12 * v_scale) << "grain " << g;
+  const double s_scale = a.macro.effective_stress.norm();
+  EXPECT_LT((a.macro.effective_stress - b.macro.effective_stress).norm(), 1e-10 * s_scale);
+  EXPECT_LT((b.macro.stress - a.macro.stress + shift * Eigen::Matrix2d::Identity()).norm(),
+            1e-10 * (s_scale + shift));
+  EXPECT_DOUBLE_EQ(b.macro.mean_pressure, shift);
+}
+
+TEST(MacroLoad, ResultDoesNotDependOnWhichImageStandsForAGrain)
+{
+  Topology topology        = periodic_rve(120, 11);
+  const SolidState solid   = uniform_solid_state(topology, g_solid);
+  NetworkState state       = deformed_state(topology, g_solid, 11);
+  const Eigen::Matrix2d D  = strain_rate_tensor({ { 2e-3, 1e-3, 1.5e-3 } });
+  const BoundaryConditions conditions = macro_conditions(D, 1e4);
+  NetworkSolution a;
+  Eigen::Matrix3d Ta;
+  {
+    NetworkSystem system(topology, solid, MechanicsParameters());
+    a  = system.solve(state, conditions);
+    Ta = system.macro_tangent(state, conditions);
+  }
+  // Grains 5 and 17 represented by images one period right and one up.
+  const Point right(topology.box.width, 0), up(0, topology.box.height);
+  move_to_image(topology, state, 5, right);
+  move_to_image(topology, state, 17, up);
+  check_topology(topology);
+  NetworkSystem system(topology, solid, MechanicsParameters());
+  const NetworkSolution b  = system.solve(state, conditions);
+  const Eigen::Matrix3d Tb = system.macro_tangent(state, conditions);
+  const Eigen::Matrix2d F  = Eigen::Matrix2d::Identity() + state.displacement_gradient;
+  double v_scale           = 0;
+  for (const Point &v : a.grain_velocity)
+    v_scale = std::max(v_scale, v.norm());
+  for (unsigned g = 0; g < topology.n_grains(); ++g)
+  {
+    // The image moves with V + D F shift: the same motion of the material.
+    const Point expected = a.grain_velocity[g] + (g == 5 ? Point(D * F * right) : g == 17 ? Point(D * F * up) : Point::Zero());
+    EXPECT_LT((b.grain_velocity[g] - expected).norm(), 1e-10 * v_scale) << "grain " << g;
+  }
+  for (unsigned v = 0; v < topology.n_vertices(); ++v)
+    EXPECT_NEAR(a.vertex_pressure[v], b.vertex_pressure[v], 1e-9 * std::abs(a.macro.effective_stress.norm())) << "vertex " << v;
+  EXPECT_LT((a.macro.stress - b.macro.stress).norm(), 1e-10 * a.macro.stress.norm());
+  EXPECT_LT((Ta - Tb).norm(), 1e-10 * Ta.norm());
+}
+
+TEST(MacroLoad, UniformTranslationOfTheGrainsChangesNothing)
+{
+  const Topology topology = periodic_rve(100, 2);
+  const SolidState solid  = uniform_solid_state(topology, g_solid);
+  NetworkSystem system(topology, solid, MechanicsParameters());
+  NetworkState state            = deformed_state(topology, g_solid, 2);
+  const BoundaryConditions load = macro_conditions(strain_rate_tensor({ { 1e-3, 2e-3, -3e-3 } }), 0);
+  const NetworkSolution a       = system.solve(state, load);
+  for (Point &d : state.displacement)
+    d += Point(3e-7, -1e-7);
+  const NetworkSolution b = system.solve(state, load);
+  EXPECT_LT((a.macro.stress - b.macro.stress).norm(), 1e-12 * a.macro.stress.norm());
+  for (unsigned g = 0; g < topology.n_grains(); ++g)
+    EXPECT_LT((a.grain_velocity[g] - b.grain_velocity[g]).norm(), 1e-12 * 1e-3 * topology.box.width);
+}
+
+TEST(MacroLoad, UndrainedRveTakesTheDeviatoricPartAndExchangesNoLiquid)
+{
+  const Topology topology = periodic_rve(120, 9);
+  const SolidState solid  = uniform_solid_state(topology, g_solid);
+  NetworkSystem system(topology, solid, MechanicsParameters());
+  const NetworkState state  = deformed_state(topology, g_solid, 9);
+  const Eigen::Matrix2d D   = strain_rate_tensor({ { 3e-3, 1e-3, 1e-3 } });
+  const double P            = -5e4;
+  const BoundaryConditions c = macro_conditions(D, P, MacroFeeding::undrained);
+  EXPECT_DOUBLE_EQ(c.macro.strain_rate.trace(), 0);
+  const NetworkSolution s   = system.solve(state, c);
+  const Eigen::Matrix3d T   = system.macro_tangent(state, c);
+  EXPECT_EQ(s.macro.liquid_supply, 0);
+  EXPECT_LT(s.mass_imbalance, 1e-10);
+  EXPECT_LT((T * Eigen::Vector3d(1, 1, 0)).norm(), 1e-12 * T.norm()) << "a volumetric rate does nothing";
+  const Eigen::Vector3d stress = voigt(s.macro.effective_stress);
+  EXPECT_LT((T * engineering(D) - stress).norm(), 1e-10 * stress.norm());
+  EXPECT_NEAR(0.5 * s.macro.stress.trace(), -P, 1e-10 * std::abs(P)) << "P is the mean total pressure";
+  const double power = (s.macro.effective_stress.array() * c.macro.strain_rate.array()).sum();
+  EXPECT_NEAR(power, s.macro.dissipation, 1e-10 * s.macro.dissipation);
+}
+
+TEST(MacroLoad, PerVertexSupplyAlsoBalancesButChangesTheStress)
+{
+  const Topology topology = periodic_rve(150, 4);
+  const SolidState solid  = uniform_solid_state(topology, g_solid);
+  NetworkSystem system(topology, solid, MechanicsParameters());
+  const NetworkState state = deformed_state(topology, g_solid, 4);
+  const Eigen::Matrix2d D  = strain_rate_tensor({ { 4e-3, 0, 0 } });
+  const NetworkSolution a  = system.solve(state, macro_conditions(D, 0, MacroFeeding::drained, SupplyRule::liquid_area));
+  const NetworkSolution b  = system.solve(state, macro_conditions(D, 0, MacroFeeding::drained, SupplyRule::per_vertex));
+  EXPECT_LT(b.mass_imbalance, 1e-10);
+  const double power = (b.macro.effective_stress.array() * D.array()).sum();
+  EXPECT_NEAR(power, b.macro.dissipation, 1e-10 * b.macro.dissipation);
+  EXPECT_NEAR(a.macro.liquid_supply, b.macro.liquid_supply, 1e-20);
+  // Different rules, different flows: measured in docs/theory.md section 9.
+  EXPECT_GT(std::abs(a.macro.effective_stress(0, 0) - b.macro.effective_stress(0, 0)),
+            1e-6 * std::abs(a.macro.effective_stress(0, 0)));
+  std::cout << "[ measured ] liquid-area rule sigma'_xx = " << a.macro.effective_stress(0, 0)
+            << " Pa, per-vertex rule " << b.macro.effective_stress(0, 0) << " Pa; dissipation "
+            << a.macro.dissipation << " and " << b.macro.dissipation << " W/m^2\n";
+}
+
+TEST(MacroLoad, PeriodicPermeabilityAtTheReferenceEqualsComputePermeability)
+{
+  const Topology topology = periodic_rve(150, 3);
+  const SolidState solid  = uniform_solid_state(topology, g_solid);
+  MechanicsParameters mechanics;
+  NetworkSystem system(topology, solid, mechanics);
+  const Eigen::Matrix2d K = periodic_permeability(system, reference_state(topology), mechanics.material.viscosity);
+  const PermeabilityResult r = compute_permeability(topology, solid, mechanics);
+  EXPECT_LT((K - r.K).norm(), 1e-10 * r.K.norm());
+}
+
+TEST(MacroLoad, MovingPeriodicGrainsWithoutAMacroLoadIsAnError)
+{
+  const Topology topology = periodic_rve(100, 3);
+  NetworkSystem system(topology, uniform_solid_state(topology, g_solid), MechanicsParameters());
+  try
+  {
+    system.solve(reference_state(topology), BoundaryConditions());
+    FAIL();
+  }
+  catch (const MechanicsError &e)
+  {
+    EXPECT_STREQ(e.what(),
+                 "moving grains in a periodic RVE need a macroscopic load (BoundaryConditions::macro): "
+                 "without it periodic RVEs support fixed grains (permeability) only");
+  }
+}
