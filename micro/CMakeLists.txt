@@ -2,6 +2,7 @@
 # SuiteSparse) only -- never on deal.II.
 add_library(hottear_micro
   base/box.cc
+  base/binary_io.cc
   microstructure/nuclei.cc
   tessellation/tessellation.cc
   tessellation/box_tessellation.cc
@@ -13,6 +14,7 @@ add_library(hottear_micro
   solidification/wedge_solidification.cc
   solidification/rve_solidification.cc
   solidification/corner_rounding.cc
+  solidification/solidification_state_io.cc
   output/atomic_file.cc
   output/rve_pictures.cc
   output/network_tables.cc
@@ -36,7 +38,11 @@ add_library(hottear_micro
   mechanics/tension_stepping.cc
   mechanics/tension_run.cc
   coalescence/coalescence.cc
+  rve/granular_rve.cc
 )
+# The state files name the hottear version that wrote them.
+set_source_files_properties(rve/granular_rve.cc PROPERTIES
+  COMPILE_DEFINITIONS HOTTEAR_VERSION="${PROJECT_VERSION}")
 target_include_directories(hottear_micro PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hottear_micro PUBLIC Eigen3::Eigen CGAL::CGAL)
 target_compile_features(hottear_micro PUBLIC cxx_std_17)

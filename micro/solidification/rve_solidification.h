@@ -145,6 +145,13 @@ namespace hottear::micro
       return *topology;
     }
 
+    /** Appends everything advance() changes (checkpoints; solidification_state_io.cc). */
+    void
+    write_state(BinaryWriter &out) const;
+    /** Reads what write_state() wrote for an RVE built on the same topology and parameters. */
+    void
+    read_state(BinaryReader &in);
+
   private:
     const Topology *topology;
     RveSolidificationParameters parameters_;

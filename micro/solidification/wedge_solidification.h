@@ -1,5 +1,7 @@
 #pragma once
 
+#include <micro/base/binary_io.h>
+
 #include <micro/solidification/alloy.h>
 #include <micro/solidification/wedge_grid.h>
 
@@ -189,6 +191,13 @@ namespace hottear::micro
     /** Bytes of state stored per triangle. */
     std::size_t
     bytes_per_triangle() const;
+
+    /** Appends everything advance() changes (checkpoints; solidification_state_io.cc). */
+    void
+    write_state(BinaryWriter &out) const;
+    /** Reads what write_state() wrote for a batch built with the same heights and parameters. */
+    void
+    read_state(BinaryReader &in);
 
   private:
     static constexpr std::uint8_t complete_flag = 1;

@@ -29,5 +29,6 @@ gtest_discover_tests(micro_slow_tests
 
 # The RVE under a macroscopic load and the RVE component (issue 14).
 hottear_add_gtest(micro_rve_tests micro
-  macro_load_test.cc)
+  macro_load_test.cc
+  granular_rve_test.cc)
 target_link_libraries(micro_rve_tests PRIVATE hottear_micro)

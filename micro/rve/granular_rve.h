@@ -1,0 +1,111 @@
+#pragma once
+
+#include <micro/mechanics/macro_load.h>
+#include <micro/microstructure/nuclei.h>
+#include <micro/rve/micro_model.h>
+#include <micro/solidification/rve_solidification.h>
+
+#include <memory>
+#include <string>
+
+namespace hottear::micro
+{
+  /** What a granular RVE is built from (its parameters and its seed). */
+  struct GranularRveParameters
+  {
+    /** Grains, mean diameter, hard-core separation and the seed of the nuclei. */
+    RandomNucleiParameters nuclei;
+    /**
+     * Solidify the fully liquid RVE from the liquidus to
+     * initial_temperature at cooling_rate (true), or take a frozen
+     * structure of uniform solid fraction solid_fraction (false).
+     */
+    bool solidify         = false;
+    double solid_fraction = 0.92;
+    RveSolidificationParameters solidification;
+    /** Temperature the RVE is solidified to before its first advance, K. */
+    double initial_temperature = 900;
+    /** Cooling rate of the initial solidification, K/s (< 0). */
+    double cooling_rate = -1;
+    /** Temperature change per step of the initial solidification, K. */
+    double temperature_step = 1;
+    /** Keep solidifying during advance() from temperature_start to temperature_end. */
+    bool solidify_during_load = false;
+    MechanicsParameters mechanics;
+    MacroFeeding feeding = MacroFeeding::drained;
+    SupplyRule supply    = SupplyRule::liquid_area;
+    /** Largest |D|_F dt of one micro step. */
+    double max_strain_increment = 1e-3;
+    /** No film closes by more than this fraction of its half-width in one micro step. */
+    double closure_fraction = 0.3;
+    /** A solve whose mass or force balance is worse than this fails the advance. */
+    double balance_tolerance = 1e-8;
+    /**
+     * Torn when a grain's fluctuation velocity exceeds this multiple of
+     * |D|_F L (the strain rate no longer controls the motion); 0: never.
+     */
+    double tear_velocity_ratio = 100;
+    /** A film whose liquid falls below its cavitation pressure p_gas - I/h tears the RVE. */
+    bool cavitation_tears = true;
+  };
+
+  /**
+   * A periodic granular RVE driven by a macroscopic strain rate and liquid
+   * pressure: micro::MicroModel for the coupling (docs/theory.md section 9,
+   * docs/user-guide.md "The RVE under a macroscopic load"). Built from its
+   * parameters and seed: nuclei, periodic tessellation, solidification to
+   * the initial temperature. Each advance() sub-steps the network (closure
+   * bound, bridging at d/2, solidification during load) and returns the
+   * averages at the end; restore() goes back to before the last advance;
+   * save()/load() write and read the whole state (one versioned binary
+   * file with a checksum).
+   */
+  class GranularRve : public MicroModel
+  {
+  public:
+    /** Throws InputError for bad parameters (naming them) and TessellationError. */
+    explicit GranularRve(const GranularRveParameters &parameters);
+    ~GranularRve() override;
+    GranularRve(const GranularRve &) = delete;
+    GranularRve &
+    operator=(const GranularRve &) = delete;
+
+    MacroOutput
+    advance(const MacroInput &input, double dt) override;
+
+    void
+    restore() override;
+
+    void
+    save(std::ostream &out) const override;
+
+    /** As MicroModel::load(); errors name @p file_name. */
+    void
+    load(std::istream &in, const std::string &file_name);
+
+    void
+    load(std::istream &in) override
+    {
+      load(in, "the RVE state");
+    }
+
+    /** The current mechanical state (displacements, G, bridges). */
+    const NetworkState &
+    state() const;
+    const Topology &
+    topology() const;
+    /** Time advanced so far, s. */
+    double
+    time() const;
+    /** Micro steps taken so far. */
+    unsigned
+    n_steps() const;
+
+    /** Format version of save(); load() refuses others. */
+    static constexpr std::uint32_t format_version = 1;
+
+  private:
+    struct Impl;
+    std::unique_ptr<Impl> impl;
+  };
+} // namespace hottear::micro

@@ -1,0 +1,196 @@
+// The granular RVE as a component (micro::MicroModel): advance, restore,
+// save/load bitwise, bad state files, statuses.
+
+#include <micro/base/binary_io.h>
+#include <micro/rve/granular_rve.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <sstream>
+
+using namespace hottear::micro;
+
+namespace
+{
+  GranularRveParameters
+  small_rve(const bool solidify = false)
+  {
+    GranularRveParameters p;
+    p.nuclei.n_grains = 80;
+    p.nuclei.seed     = 1;
+    p.solid_fraction  = 0.9;
+    if (solidify)
+    {
+      p.solidify             = true;
+      p.initial_temperature  = 929.5; // gs ~ 0.9 at -1 K/s
+      p.solidify_during_load = true;
+    }
+    return p;
+  }
+
+  MacroInput
+  load(const double T0 = 929.5, const double T1 = 929.4)
+  {
+    MacroInput in;
+    in.strain_rate       = { { 4e-3, -1e-3, 1e-3 } };
+    in.liquid_pressure   = -1e4;
+    in.temperature_start = T0;
+    in.temperature_end   = T1;
+    return in;
+  }
+
+  /** Bitwise equality of two outputs (every number, the status and the reason). */
+  void
+  expect_identical(const MacroOutput &a, const MacroOutput &b)
+  {
+    EXPECT_EQ(a.status, b.status);
+    EXPECT_EQ(a.reason, b.reason);
+    EXPECT_EQ(0, std::memcmp(a.stress.data(), b.stress.data(), sizeof(a.stress)));
+    EXPECT_EQ(0, std::memcmp(a.effective_stress.data(), b.effective_stress.data(), sizeof(a.stress)));
+    EXPECT_EQ(0, std::memcmp(&a.tangent, &b.tangent, sizeof(a.tangent)));
+    EXPECT_EQ(0, std::memcmp(a.permeability.data(), b.permeability.data(), sizeof(a.permeability)));
+    EXPECT_EQ(0, std::memcmp(&a.liquid_supply, &b.liquid_supply, sizeof(double)));
+    EXPECT_EQ(0, std::memcmp(&a.cavitation_margin, &b.cavitation_margin, sizeof(double)));
+    EXPECT_EQ(0, std::memcmp(&a.dissipation, &b.dissipation, sizeof(double)));
+    EXPECT_EQ(0, std::memcmp(&a.solid_fraction, &b.solid_fraction, sizeof(double)));
+    EXPECT_EQ(a.n_steps, b.n_steps);
+  }
+
+  void
+  expect_identical(const NetworkState &a, const NetworkState &b)
+  {
+    ASSERT_EQ(a.displacement.size(), b.displacement.size());
+    EXPECT_EQ(0, std::memcmp(a.displacement.data(), b.displacement.data(), a.displacement.size() * sizeof(Point)));
+    EXPECT_EQ(0, std::memcmp(a.displacement_gradient.data(), b.displacement_gradient.data(), 4 * sizeof(double)));
+    EXPECT_EQ(a.bridged, b.bridged);
+  }
+
+  std::string
+  error_of(GranularRve &rve, const std::string &bytes)
+  {
+    std::istringstream in(bytes);
+    try
+    {
+      rve.load(in, "state.bin");
+    }
+    catch (const BinaryFormatError &e)
+    {
+      return e.what();
+    }
+    return "";
+  }
+} // namespace
+
+TEST(GranularRve, AdvanceReportsTheMacroscopicResponse)
+{
+  GranularRve rve(small_rve());
+  const MacroOutput out = rve.advance(load(), 0.25);
+  ASSERT_EQ(out.status, MicroStatus::ok) << out.reason;
+  EXPECT_GT(out.n_steps, 1u);
+  const double area = deformed_area(rve.topology().box, rve.state().displacement_gradient);
+  EXPECT_NEAR(out.liquid_supply, 3e-3 * area, 1e-12 * 3e-3 * area) << "tr(D) A";
+  // sigma' = T [D_xx, D_yy, 2 D_xy] at the end geometry; sigma = sigma' - P I.
+  const double D[3] = { 4e-3, -1e-3, 2e-3 };
+  for (unsigned r = 0; r < 3; ++r)
+  {
+    double s = 0;
+    for (unsigned c = 0; c < 3; ++c)
+      s += out.tangent[r][c] * D[c];
+    EXPECT_NEAR(out.effective_stress[r], s, 1e-9 * std::abs(out.effective_stress[0]));
+  }
+  EXPECT_DOUBLE_EQ(out.stress[0], out.effective_stress[0] + 1e4);
+  EXPECT_DOUBLE_EQ(out.stress[2], out.effective_stress[2]);
+  EXPECT_GT(out.permeability[0], 0);
+  EXPECT_GT(out.permeability[1], 0);
+  EXPECT_GT(out.cavitation_margin, 0);
+  EXPECT_NEAR(out.solid_fraction, 0.9, 1e-12);
+  // F = I + G follows dF/dt = D F (forward Euler: first order in |D| dt).
+  EXPECT_NEAR(rve.state().displacement_gradient(0, 0), std::expm1(4e-3 * 0.25), 1e-3 * 1e-3);
+}
+
+TEST(GranularRve, RestoreThenAdvanceEqualsOneAdvanceBitwise)
+{
+  GranularRve a(small_rve()), b(small_rve());
+  a.advance(load(), 0.1);
+  b.advance(load(), 0.1);
+  const MacroOutput one = a.advance(load(), 0.2);
+  MacroInput other      = load();
+  other.strain_rate     = { { -2e-3, 5e-3, 0 } };
+  b.advance(other, 0.2); // a rejected macro step
+  b.restore();
+  const MacroOutput again = b.advance(load(), 0.2);
+  expect_identical(one, again);
+  expect_identical(a.state(), b.state());
+}
+
+TEST(GranularRve, SaveLoadContinuesBitwise)
+{
+  for (const bool solidify : { false, true })
+  {
+    GranularRve straight(small_rve(solidify)), first(small_rve(solidify)), second(small_rve(solidify));
+    MacroOutput expected, got;
+    for (unsigned k = 0; k < 4; ++k)
+      expected = straight.advance(load(929.5 - 0.1 * k, 929.4 - 0.1 * k), 0.1);
+    for (unsigned k = 0; k < 2; ++k)
+      first.advance(load(929.5 - 0.1 * k, 929.4 - 0.1 * k), 0.1);
+    std::stringstream file;
+    first.save(file);
+    second.load(file, "state.bin");
+    for (unsigned k = 2; k < 4; ++k)
+      got = second.advance(load(929.5 - 0.1 * k, 929.4 - 0.1 * k), 0.1);
+    ASSERT_EQ(expected.status, MicroStatus::ok) << expected.reason;
+    expect_identical(expected, got);
+    expect_identical(straight.state(), second.state());
+    EXPECT_EQ(straight.n_steps(), second.n_steps());
+    EXPECT_EQ(straight.time(), second.time());
+  }
+}
+
+TEST(GranularRve, BadStateFilesGiveClearErrors)
+{
+  GranularRve rve(small_rve());
+  rve.advance(load(), 0.05);
+  std::stringstream file;
+  rve.save(file);
+  const std::string good = file.str();
+  GranularRve target(small_rve());
+  EXPECT_EQ(error_of(target, good), "");
+
+  std::string corrupt = good;
+  corrupt[corrupt.size() - 100] ^= 0x10;
+  EXPECT_EQ(error_of(target, corrupt),
+            "state.bin: corrupt: the checksum of the state does not match its header (written by "
+            "hottear 0.1.0)");
+
+  const std::string truncated = good.substr(0, good.size() - 10);
+  EXPECT_EQ(error_of(target, truncated),
+            "state.bin: truncated: the header announces " +
+                std::to_string(good.size() - 42) + " bytes of state, the file holds " +
+                std::to_string(good.size() - 52) + " (written by hottear 0.1.0)");
+
+  EXPECT_EQ(error_of(target, "# a text file\n"), "state.bin: not a HTRVEST1 file (wrong magic bytes)");
+  EXPECT_EQ(error_of(target, good.substr(0, 10)), "state.bin: truncated reading the format version at byte 8");
+
+  std::string version = good;
+  version[8]          = 7;
+  EXPECT_EQ(error_of(target, version), "state.bin: format version 7, this hottear reads version 1 only");
+
+  GranularRveParameters other = small_rve();
+  other.nuclei.seed           = 2;
+  GranularRve different(other);
+  EXPECT_EQ(error_of(different, good), "state.bin: incompatible: written for seed = 1, this RVE has 2");
+}
+
+TEST(GranularRve, CavitationTearsAndFailuresAreStatusesNotExceptions)
+{
+  GranularRve rve(small_rve());
+  MacroInput in      = load();
+  in.liquid_pressure = -2e6; // below -I/h of the widest films
+  const MacroOutput out = rve.advance(in, 0.01);
+  EXPECT_EQ(out.status, MicroStatus::torn);
+  EXPECT_LT(out.cavitation_margin, 0);
+  EXPECT_NE(out.reason.find("below its cavitation pressure"), std::string::npos) << out.reason;
+  EXPECT_THROW(rve.advance(in, 0), std::invalid_argument);
+}
