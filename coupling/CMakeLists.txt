@@ -9,6 +9,7 @@ add_library(hottear_coupling
   rve/rve_plots.cc
   rve/sweep.cc
   rve/sweep_statistics.cc
+  rve/macro_run.cc
 )
 # deal_ii_setup_target uses the plain target_link_libraries signature, so do we.
 target_link_libraries(hottear_coupling hottear_micro hottear_macro)

@@ -29,6 +29,11 @@ if(HOTTEAR_WITH_DEALII AND HOTTEAR_BUILD_TESTS)
   hottear_example(rve_tension_no_feeding
     "load_case=tension;ended_early=OFF;end_status=completed;final_strain=0.04=1e-12;final_stress_xx_Pa=1.09830450933516=1e-6"
     history.csv closures.csv)
+  # The periodic RVE under pure shear, drained, to 1 % (issue 14): regression values of this
+  # code's run (1e-6); the tangent's symmetry and sigma' = T D are unit tests (micro_rve_tests).
+  hottear_example(rve_macro
+    "load_case=macro;macro_status=ok;final_strain=0.01=1e-12;n_macro_steps=10;liquid_supply_m2_s=0;effective_stress_xx_Pa=0.00567735174961675=1e-6;effective_stress_xy_Pa=0.000760533560342979=1e-6;tangent_Pa_s/2/2=1.06240425128138=1e-6;K_xx_m2=4.83761513587981e-14=1e-6"
+    history.csv rve-state.bin)
   # The cavitation scene: the first pore, located, at 1.9288 % strain (1.656 %
   # in the source's frame; 1.943 % unlocated, an overshoot), p_c of the widest
   # film reaching P_0 there; 15 pores follow gradually to 4 % (no runaway).

@@ -12,6 +12,7 @@
 #include <micro/tessellation/tessellation.h>
 
 #include <coupling/driver/commands.h>
+#include <coupling/rve/macro_run.h>
 #include <coupling/rve/rve_plots.h>
 #include <coupling/rve/rve_scene.h>
 #include <coupling/rve/sweep.h>
@@ -437,6 +438,12 @@ end
             (std::filesystem::path(command_line.scene_file).parent_path() / scene.nuclei_file)
                 .lexically_normal()
                 .string();
+      if (!scene.macro.initial_state.empty() && !command_line.scene_file.empty() &&
+          std::filesystem::path(scene.macro.initial_state).is_relative())
+        scene.macro.initial_state =
+            (std::filesystem::path(command_line.scene_file).parent_path() / scene.macro.initial_state)
+                .lexically_normal()
+                .string();
       // Fail on bad nuclei before creating anything.
       const micro::Nuclei nuclei = make_nuclei(scene);
       if (command_line.validate)
@@ -528,6 +535,8 @@ end
       }
       else if (scene.load_case == "permeability")
         load = run_permeability(scene, topology, state, bridged, output);
+      else if (scene.load_case == "macro")
+        load = run_macro(scene, output);
       extra.insert(extra.end(), load.begin(), load.end());
       write_summary(topology, state, scene, tessellation_s, extra, output.file("summary.json"));
       {

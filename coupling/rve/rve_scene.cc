@@ -4,7 +4,9 @@
 #include <micro/base/format.h>
 
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
+#include <vector>
 #include <string>
 
 #include <coupling/rve/rve_scene.h>
@@ -15,6 +17,7 @@ namespace hottear::coupling
 {
   namespace
   {
+    using dealii::Patterns::Anything;
     using dealii::Patterns::Bool;
     using dealii::Patterns::Double;
     using dealii::Patterns::FileName;
@@ -22,6 +25,68 @@ namespace hottear::coupling
     using dealii::Patterns::Selection;
 
     using micro::format_number;
+
+    /**
+     * Load/Case = macro: the strain rate tensor's three components, the
+     * periodic box, the random nuclei the state file records. @p fail
+     * throws the scene's error.
+     */
+    template <typename Fail>
+    void
+    check_macro_entries(RveScene &result, const std::string &tensor, const Fail &fail)
+    {
+      std::vector<double> values;
+      std::string item;
+      std::stringstream list(tensor);
+      while (std::getline(list, item, ','))
+      {
+        const std::size_t first = item.find_first_not_of(" \t"), last = item.find_last_not_of(" \t");
+        const std::string word  = first == std::string::npos ? "" : item.substr(first, last - first + 1);
+        std::size_t used        = 0;
+        double value            = 0;
+        try
+        {
+          value = std::stod(word, &used);
+        }
+        catch (const std::exception &)
+        {
+          used = 0;
+        }
+        if (word.empty() || used != word.size() || !std::isfinite(value))
+          fail("Load/Strain rate tensor = " + tensor + ": '" + word +
+               "' is not a number (give D_xx, D_yy, D_xy in 1/s, separated by commas).");
+        values.push_back(value);
+      }
+      if (values.size() != 3)
+        fail("Load/Strain rate tensor = " + tensor + ": it needs three components D_xx, D_yy, D_xy "
+             "(1/s, separated by commas); it has " + std::to_string(values.size()) + ".");
+      result.macro.strain_rate = { { values[0], values[1], values[2] } };
+      const double norm        = std::sqrt(values[0] * values[0] + values[1] * values[1] +
+                                    2 * values[2] * values[2]);
+      if (!(norm > 0))
+        fail("Load/Strain rate tensor = " + tensor + ": |D| = 0, nothing moves; give a non-zero rate.");
+      if (!result.tension.ideal_feeding &&
+          std::abs(values[0] - values[1]) + 2 * std::abs(values[2]) == 0)
+        fail("Load/Strain rate tensor = " + tensor + " is purely volumetric and Load/Feeding = none "
+             "(undrained) imposes only its deviatoric part: nothing moves; use Load/Feeding = ideal.");
+      if (result.feeding_both)
+        fail("Load/Feeding = both runs the tension test twice; Load/Case = macro takes ideal "
+             "(drained) or none (undrained).");
+      if (result.boundary != micro::BoundaryKind::periodic)
+        fail("Load/Case = macro needs Microstructure/Boundary = periodic: the strain rate tensor "
+             "acts through the periodic sides, and a box RVE cannot be made periodic (box RVEs "
+             "under a macroscopic load are not implemented).");
+      if (!result.nuclei_file.empty())
+        fail("Load/Case = macro draws its nuclei from Microstructure/Number of grains and Seed "
+             "(the state file records them): Microstructure/Nuclei file = " + result.nuclei_file +
+             " is not supported.");
+      if (!(result.macro.strain_increment > 0))
+        fail("Load/Macro strain increment = " + format_number(result.macro.strain_increment) +
+             ": it must be positive.");
+      if (!(result.tension.final_strain > 0))
+        fail("Load/Final strain = " + format_number(result.tension.final_strain) +
+             ": it must be positive.");
+    }
   } // namespace
 
   void
@@ -185,25 +250,56 @@ namespace hottear::coupling
     prm.enter_subsection("Load");
     prm.declare_entry("Case",
                       "none",
-                      Selection("none|solidify|tension|permeability"),
+                      Selection("none|solidify|tension|permeability|macro"),
                       "none: microstructure only (cooled to the solid fraction unless the model is uniform); "
                       "solidify: the same, writing the solidification path; tension: the tension test (left and "
                       "bottom symmetry planes, right side pulled, top loaded by the pressure); "
-                      "permeability: grains fixed, a pressure drop across the RVE.");
+                      "permeability: grains fixed, a pressure drop across the RVE; macro: a periodic RVE "
+                      "under the macroscopic strain rate tensor and liquid pressure (FE2), to the final "
+                      "strain |D|_F t.");
     prm.declare_entry("Strain rate", "4e-3", Double(0), "Imposed strain rate eps_dot in 1/s (> 0).");
-    prm.declare_entry("Final strain", "0.04", Double(0), "Engineering strain at which tension ends (> 0).");
+    prm.declare_entry("Final strain",
+                      "0.04",
+                      Double(0),
+                      "Engineering strain at which tension ends (> 0); macro: the run ends when |D|_F t "
+                      "reaches it.");
+    prm.declare_entry("Strain rate tensor",
+                      "4e-3, -4e-3, 0",
+                      Anything(),
+                      "Macro: the macroscopic strain rate D_xx, D_yy, D_xy in 1/s (tensor components; "
+                      "the RVE takes the symmetric part, no spin; undrained only the deviatoric part).");
+    prm.declare_entry("Macro strain increment",
+                      "1e-3",
+                      Double(0),
+                      "Macro: |D|_F times the length of one macroscopic step (one advance of the RVE, one "
+                      "row of history.csv), > 0.");
+    prm.declare_entry("Supply",
+                      "liquid-area",
+                      Selection("liquid-area|per-vertex"),
+                      "Macro, drained: how the liquid drawn from the macro scale (tr(D) A) enters the "
+                      "vertices: in proportion to their liquid area (docs/theory.md section 9) or the "
+                      "same at every vertex (the alternative compared there).");
+    prm.declare_entry("Initial state",
+                      "",
+                      Anything(),
+                      "Macro: an RVE state file written by an earlier run (Output/State file) to "
+                      "continue from; empty: a new RVE. It must come from the same Microstructure, "
+                      "Solidification and Material entries.");
     prm.declare_entry(
         "Feeding",
         "ideal",
         Selection("ideal|none|both"),
         "ideal: liquid at the top held at the pressure, flux free; none: no flux at the top; "
         "both: ideal, then none on the same RVE (one stress-strain chart; the second run's "
-        "files and summary keys end in _no_feeding).");
+        "files and summary keys end in _no_feeding). Macro: ideal = drained (liquid exchanged "
+        "with the macro scale at the pressure), none = undrained (no exchange, the deviatoric part "
+        "of D, the pressure is the mean total pressure).");
     prm.declare_entry("Pressure",
                       "0",
                       Double(),
                       "Pressure P_0 in Pa on the top side: a force -P_0 L_b n on its grains and, with "
-                      "ideal feeding, the liquid pressure there.");
+                      "ideal feeding, the liquid pressure there. Macro: the macroscopic liquid pressure P "
+                      "(drained: the RVE's mean liquid pressure; undrained: -tr(sigma)/2).");
     prm.declare_entry("Cavitation",
                       "false",
                       Bool(),
@@ -294,6 +390,12 @@ namespace hottear::coupling
         "liquid flow, forces, pores), png (the same, when rsvg-convert is installed), vtu "
         "(steps/grains_NNNNNN.vtu and steps/channels_NNNNNN.vtu, listed in steps.pvd for "
         "ParaView); a comma-separated list.");
+    prm.declare_entry("State file",
+                      "rve-state.bin",
+                      Anything(),
+                      "Load/Case = macro: the RVE's whole state at the end, a versioned binary file "
+                      "with a checksum, in the output directory (Load/Initial state continues from "
+                      "it); empty: none.");
     prm.declare_entry("Initial grains",
                       "false",
                       Bool(),
@@ -408,6 +510,10 @@ namespace hottear::coupling
     result.tension.cavitation         = prm.get_bool("Cavitation");
     // The coalescence rule under load: the same boundaries as the cooling's.
     result.tension.coalescence        = result.solidification.coalescence;
+    result.macro.strain_increment     = prm.get_double("Macro strain increment");
+    result.macro.supply               = prm.get("Supply");
+    result.macro.initial_state        = prm.get("Initial state");
+    const std::string tensor          = prm.get("Strain rate tensor");
     const std::string direction       = prm.get("Direction");
     result.permeability_directions    = { { direction != "y", direction != "x" } };
     result.permeability_pressure_drop = prm.get_double("Pressure drop");
@@ -445,6 +551,7 @@ namespace hottear::coupling
     result.label_grains = prm.get_bool("Label grains");
     result.save_every     = prm.get_integer("Save every");
     result.initial_grains = prm.get_bool("Initial grains");
+    result.macro.state_file = prm.get("State file");
     {
       const std::string formats = prm.get("Step pictures");
       for (const auto &[name, flag] : { std::pair<const char *, bool *>{ "svg", &result.step_svg },
@@ -499,6 +606,8 @@ namespace hottear::coupling
     }
     if (result.load_case == "permeability")
       positive("Load/Pressure drop", result.permeability_pressure_drop, "Pa");
+    if (result.load_case == "macro")
+      check_macro_entries(result, tensor, fail);
     if (result.save_every > 0)
     {
       const std::string entry = "Output/Save every = " + std::to_string(result.save_every);

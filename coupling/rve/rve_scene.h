@@ -48,7 +48,7 @@ namespace hottear::coupling
     micro::MechanicsParameters mechanics;
 
     // subsection Load
-    /** none (microstructure only), solidify, tension or permeability. */
+    /** none (microstructure only), solidify, tension, permeability or macro. */
     std::string load_case = "none";
     micro::TensionParameters tension;
     /** Load/Feeding = both: run ideal feeding (tension.ideal_feeding), then no feeding. */
@@ -57,6 +57,21 @@ namespace hottear::coupling
     std::array<bool, 2> permeability_directions = { { true, true } };
     /** Pressure difference across the RVE for the permeability, Pa. */
     double permeability_pressure_drop = 1;
+
+    /** Load/Case = macro: the periodic RVE under a macroscopic strain rate (docs/user-guide.md). */
+    struct Macro
+    {
+      /** D_xx, D_yy, D_xy (tensor components), 1/s. */
+      std::array<double, 3> strain_rate{ { 4e-3, -4e-3, 0 } };
+      /** |D|_F t of one advance (one macroscopic step). */
+      double strain_increment = 1e-3;
+      /** liquid-area or per-vertex. */
+      std::string supply = "liquid-area";
+      /** State file to start from (written by an earlier run); empty: a new RVE. */
+      std::string initial_state;
+      /** State file written at the end (in the output directory); empty: none. */
+      std::string state_file = "rve-state.bin";
+    } macro;
 
     // subsection Time stepping
     micro::StepParameters steps;

@@ -5,6 +5,7 @@
 #include <micro/tessellation/tessellation.h>
 
 #include <cmath>
+#include <limits>
 #include <istream>
 #include <optional>
 #include <ostream>
@@ -30,7 +31,8 @@ namespace hottear::micro
                { "minimum separation", p.nuclei.minimum_separation },
                { "solidify", double(p.solidify) },
                { "solid fraction", p.solidify ? 0. : p.solid_fraction },
-               { "initial temperature", p.solidify ? p.initial_temperature : 0. },
+               { "initial temperature", p.solidify && !(p.target_solid_fraction > 0) ? p.initial_temperature : 0. },
+               { "target solid fraction", p.solidify ? p.target_solid_fraction : 0. },
                { "cooling rate", p.solidify ? p.cooling_rate : 0. },
                { "solidify during load", double(p.solidify_during_load) },
                { "viscosity", p.mechanics.material.viscosity },
@@ -115,11 +117,21 @@ namespace hottear::micro
       m.now.solidification.emplace(m.topology, parameters.solidification);
       RveSolidification &rve = *m.now.solidification;
       const double step      = std::abs(parameters.temperature_step);
-      while (rve.temperature() > parameters.initial_temperature)
+      if (parameters.target_solid_fraction > 0)
       {
-        const double T = std::max(parameters.initial_temperature, rve.temperature() - step);
-        rve.advance(T, (rve.temperature() - T) / -parameters.cooling_rate);
+        CoolingParameters cooling;
+        cooling.cooling_rate          = parameters.cooling_rate;
+        cooling.target_solid_fraction = parameters.target_solid_fraction;
+        cooling.temperature_step      = step;
+        cooling.feeding_sides         = 0;
+        cool_to_solid_fraction(rve, cooling);
       }
+      else
+        while (rve.temperature() > parameters.initial_temperature)
+        {
+          const double T = std::max(parameters.initial_temperature, rve.temperature() - step);
+          rve.advance(T, (rve.temperature() - T) / -parameters.cooling_rate);
+        }
       m.now.network.bridged = rve.bridged();
     }
     else
@@ -139,6 +151,17 @@ namespace hottear::micro
   GranularRve::topology() const
   {
     return impl->topology;
+  }
+  const SolidState &
+  GranularRve::solid_state() const
+  {
+    return impl->solid();
+  }
+  double
+  GranularRve::temperature() const
+  {
+    return impl->now.solidification ? impl->now.solidification->temperature()
+                                    : std::numeric_limits<double>::quiet_NaN();
   }
   double
   GranularRve::time() const

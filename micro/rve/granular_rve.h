@@ -25,6 +25,11 @@ namespace hottear::micro
     RveSolidificationParameters solidification;
     /** Temperature the RVE is solidified to before its first advance, K. */
     double initial_temperature = 900;
+    /**
+     * > 0: solidify to this mean solid fraction instead (located to 1e-6;
+     * the temperature reached is then the initial temperature).
+     */
+    double target_solid_fraction = 0;
     /** Cooling rate of the initial solidification, K/s (< 0). */
     double cooling_rate = -1;
     /** Temperature change per step of the initial solidification, K. */
@@ -94,6 +99,12 @@ namespace hottear::micro
     state() const;
     const Topology &
     topology() const;
+    /** The solid fractions in use. */
+    const SolidState &
+    solid_state() const;
+    /** Temperature of a solidifying RVE, K (NaN for a frozen structure). */
+    double
+    temperature() const;
     /** Time advanced so far, s. */
     double
     time() const;

@@ -82,6 +82,23 @@ hottear_expect_failure(unknown_command
   "unknown command 'tessellate'"
   tessellate ${SCENES}/small.prm)
 
+# Load/Case = macro (issue 14): bad input names the entry; a run and its continuation.
+hottear_expect_failure(macro_tensor_components
+  "Scene '.*macro_small.prm': Load/Strain rate tensor = 1e-3, 2e-3: it needs three components D_xx, D_yy, D_xy \\(1/s, separated by commas\\); it has 2."
+  rve ${SCENES}/macro_small.prm --set "Load/Strain rate tensor=1e-3, 2e-3" --output ${RUNS}/macro_tensor_components)
+hottear_expect_failure(macro_tensor_word
+  "Load/Strain rate tensor = 1e-3, x, 0: 'x' is not a number \\(give D_xx, D_yy, D_xy in 1/s, separated by commas\\)."
+  rve ${SCENES}/macro_small.prm --set "Load/Strain rate tensor=1e-3, x, 0" --output ${RUNS}/macro_tensor_word)
+hottear_expect_failure(macro_box
+  "Scene '.*macro_small.prm': Load/Case = macro needs Microstructure/Boundary = periodic: the strain rate tensor acts through the periodic sides, and a box RVE cannot be made periodic"
+  rve ${SCENES}/macro_small.prm --set "Microstructure/Boundary=box" --output ${RUNS}/macro_box)
+hottear_expect_failure(macro_corrupt_state
+  "Load/Initial state = .*corrupt_state.bin: not a HTRVEST1 file \\(wrong magic bytes\\)"
+  rve ${SCENES}/macro_small.prm --set "Load/Initial state=corrupt_state.bin" --output ${RUNS}/macro_corrupt_state)
+hottear_expect_summary(macro_small "history.csv;rve-state.bin;summary.json"
+  "load_case=macro;macro_status=ok;final_strain=0.002=1e-12;n_macro_steps=2"
+  rve ${SCENES}/macro_small.prm)
+
 set(NETWORK_FILES "grains.csv;vertices.csv;channels.csv;boundary_faces.csv;rve.svg;rve.vtu;summary.json;parameters_used.prm")
 hottear_expect_summary(small_box "${NETWORK_FILES}"
   "n_grains=50;euler_characteristic=2;boundary=box;solid_fraction=0.92=1e-12"

@@ -24,7 +24,7 @@ namespace
     if (solidify)
     {
       p.solidify             = true;
-      p.initial_temperature  = 929.5; // gs ~ 0.9 at -1 K/s
+      p.initial_temperature  = 911; // gs ~ 0.9 (Scheil: c_l = c_0 (1 - g)^(k - 1))
       p.solidify_during_load = true;
     }
     return p;
