@@ -13,6 +13,7 @@
 #include <Eigen/Eigenvalues>
 
 #include <cmath>
+#include <map>
 #include <random>
 
 using namespace hottear::micro;
@@ -263,5 +264,133 @@ TEST(MacroLoad, MovingPeriodicGrainsWithoutAMacroLoadIsAnError)
     EXPECT_STREQ(e.what(),
                  "moving grains in a periodic RVE need a macroscopic load (BoundaryConditions::macro): "
                  "without it periodic RVEs support fixed grains (permeability) only");
+  }
+}
+
+namespace
+{
+  /**
+   * The periodic Voronoi network of a hexagonal lattice of spacing @p s,
+   * n_x grains per row and n_y rows (even) in the rectangle n_x s by
+   * n_y s sqrt(3)/2, built by hand: CGAL's periodic triangulation needs a
+   * square domain, and a hexagonal lattice is periodic only in a rectangle
+   * of aspect n_x / (n_y sqrt(3)/2). Cells are regular hexagons of radius
+   * s / sqrt(3).
+   */
+  Topology
+  periodic_hexagonal_lattice(const unsigned n_x, const unsigned n_y, const double s)
+  {
+    const double dy = s * std::sqrt(3.) / 2, r = s / std::sqrt(3.);
+    Topology t;
+    t.box      = Box{ n_x * s, n_y * dy };
+    t.boundary = BoundaryKind::periodic;
+    const auto grain_at = [&](const long column, const long row)
+    {
+      const long rr = ((row % long(n_y)) + n_y) % n_y, cc = ((column % long(n_x)) + n_x) % n_x;
+      return unsigned(rr * n_x + cc);
+    };
+    for (unsigned row = 0; row < n_y; ++row)
+      for (unsigned c = 0; c < n_x; ++c)
+      {
+        Grain g;
+        g.nucleus  = Point((row % 2 ? 0.5 * s : 0.) + c * s, row * dy);
+        g.position = g.nucleus;
+        t.grains.push_back(g);
+      }
+    // Vertices: corner x in units of s/2, y in units of r/2 (exact on this lattice).
+    std::map<std::pair<long, long>, unsigned> vertex_of;
+    const auto vertex = [&](const Point &p)
+    {
+      const long kx = ((std::lround(p.x() / (0.5 * s)) % long(2 * n_x)) + 2 * n_x) % (2 * n_x);
+      const long ky = ((std::lround(p.y() / (0.5 * r)) % long(3 * n_y)) + 3 * n_y) % (3 * n_y);
+      const auto [it, added] = vertex_of.emplace(std::make_pair(kx, ky), t.vertices.size());
+      if (added)
+      {
+        Vertex v;
+        v.position = Point(kx * 0.5 * s, ky * 0.5 * r);
+        t.vertices.push_back(v);
+      }
+      return it->second;
+    };
+    const auto direction = [](const double degrees)
+    { return Point(std::cos(degrees * M_PI / 180), std::sin(degrees * M_PI / 180)); };
+    std::map<std::pair<unsigned, unsigned>, unsigned> channel_of; // (grain, direction k)
+    for (unsigned g = 0; g < t.n_grains(); ++g)
+    {
+      Grain &grain      = t.grains[g];
+      const unsigned row = g / n_x, column = g % n_x;
+      for (unsigned k = 0; k < 6; ++k)
+        grain.corners.push_back(grain.nucleus + r * direction(60. * k - 30));
+      for (const Point &p : grain.corners)
+        grain.vertices.push_back(vertex(p));
+      for (unsigned k = 0; k < 6; ++k)
+      {
+        // Neighbour in direction 60 k: its lattice indices.
+        static const int step_even[6][2] = { { 1, 0 }, { 0, 1 }, { -1, 1 }, { -1, 0 }, { -1, -1 }, { 0, -1 } };
+        static const int step_odd[6][2]  = { { 1, 0 }, { 1, 1 }, { 0, 1 }, { -1, 0 }, { 0, -1 }, { 1, -1 } };
+        const int *d          = row % 2 ? step_odd[k] : step_even[k];
+        const unsigned b      = grain_at(long(column) + d[0], long(row) + d[1]);
+        const Point seen      = grain.nucleus + s * direction(60. * k);
+        const Point offset    = seen - t.grains[b].nucleus;
+        Grain::Edge edge;
+        if (g < b)
+        {
+          edge.index = t.n_channels();
+          t.channels.push_back(make_channel(g,
+                                            b,
+                                            grain.nucleus,
+                                            seen,
+                                            { { grain.vertices[k], grain.vertices[(k + 1) % 6] } },
+                                            { { grain.corners[k], grain.corners[(k + 1) % 6] } },
+                                            offset));
+          channel_of[{ g, k }] = edge.index;
+        }
+        else
+          edge.index = channel_of.at({ b, (k + 3) % 6 });
+        grain.edges.push_back(edge);
+      }
+    }
+    count_grains_at_vertices(t);
+    build_elementary_triangles(t);
+    check_topology(t);
+    return t;
+  }
+} // namespace
+
+TEST(MacroLoad, HexagonalLatticeTangentIsIsotropicAndEqualsItsClosedForm)
+{
+  const double s = 100e-6, mu = 1.5e-3;
+  for (const double g : { 0.85, 0.92, 0.96 })
+  {
+    const Topology topology = periodic_hexagonal_lattice(6, 6, s);
+    ASSERT_EQ(topology.n_channels(), 3 * topology.n_grains());
+    ASSERT_EQ(topology.n_vertices(), 2 * topology.n_grains());
+    const SolidState solid = uniform_solid_state(topology, g);
+    NetworkSystem system(topology, solid, MechanicsParameters());
+    const NetworkState state            = reference_state(topology);
+    const BoundaryConditions conditions = macro_conditions(strain_rate_tensor({ { 2e-3, -1e-3, 1e-3 } }), 0);
+    const NetworkSolution solution      = system.solve(state, conditions);
+    const Eigen::Matrix3d T             = system.macro_tangent(state, conditions);
+    const double scale                  = T.norm();
+    EXPECT_NEAR(T(0, 0), T(1, 1), 1e-8 * scale) << T;
+    EXPECT_NEAR(T(2, 2), 0.5 * (T(0, 0) - T(0, 1)), 1e-8 * scale) << T;
+    for (const auto &[i, j] : { std::pair{ 0, 2 }, std::pair{ 1, 2 }, std::pair{ 2, 0 }, std::pair{ 2, 1 } })
+      EXPECT_LT(std::abs(T(i, j)), 1e-8 * scale) << "shear-normal coupling " << i << j << "\n" << T;
+    // Closed form: a Bravais lattice moves affinely, every vertex at the same
+    // pressure, so only squeeze (C2) and shear (C3) of the three channel
+    // directions per grain dissipate: T = (s^2 / A_cell) sum_k C2 a a^T + C3 b b^T,
+    // a = (n_x^2, n_y^2, n_x n_y), b = (-n_x n_y, n_x n_y, (n_x^2 - n_y^2)/2).
+    const double L = std::sqrt(g) * s / std::sqrt(3.), h = 0.5 * s * (1 - std::sqrt(g));
+    const double C2 = mu * std::pow(L / (2 * h), 3), C3 = mu * L / (2 * h);
+    Eigen::Matrix3d closed = Eigen::Matrix3d::Zero();
+    for (unsigned k = 0; k < 3; ++k)
+    {
+      const double nx = std::cos(k * M_PI / 3), ny = std::sin(k * M_PI / 3);
+      const Eigen::Vector3d a(nx * nx, ny * ny, nx * ny), b(-nx * ny, nx * ny, 0.5 * (nx * nx - ny * ny));
+      closed += C2 * a * a.transpose() + C3 * b * b.transpose();
+    }
+    closed *= s * s / (s * s * std::sqrt(3.) / 2);
+    EXPECT_LT((T - closed).norm(), 1e-8 * closed.norm()) << "g = " << g << "\n" << T << "\nclosed form\n" << closed;
+    EXPECT_LT(solution.mass_imbalance, 1e-10);
   }
 }
