@@ -277,7 +277,7 @@ namespace hottear::coupling
                       "liquid-area",
                       Selection("liquid-area|per-vertex"),
                       "Macro, drained: how the liquid drawn from the macro scale (tr(D) A) enters the "
-                      "vertices: in proportion to their liquid area (docs/theory.md section 9) or the "
+                      "vertices: in proportion to their liquid area (docs/theory.md section 11) or the "
                       "same at every vertex (the alternative compared there).");
     prm.declare_entry("Initial state",
                       "",

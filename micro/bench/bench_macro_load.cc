@@ -6,7 +6,8 @@
 // one process, Release: one solve (assembly + factorization + solve), the
 // tangent after it (three more right-hand sides on the factorization), a
 // GranularRve advance over a macroscopic step of 0.1 % strain (|D|_F dt =
-// 1e-3, uniform g = 0.92), and save + load of its state. Prints Markdown
+// 1e-3, uniform g = 0.92; the second advance of an RVE, as in a coupled run:
+// the first also builds the layout), and save + load of its state. Prints Markdown
 // table rows for docs/benchmarks.md.
 
 #include <micro/mechanics/macro_load.h>
@@ -94,7 +95,8 @@ main(int argc, char **argv)
       GranularRve rve(p);
       MacroInput input;
       input.strain_rate = d;
-      auto t            = Clock::now();
+      rve.advance(input, 1e-3 / rate); // the first advance also builds the layout and analysis
+      auto t                = Clock::now();
       const MacroOutput out = rve.advance(input, 1e-3 / rate);
       advance.push_back(since(t));
       steps = out.n_steps;

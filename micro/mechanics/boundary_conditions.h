@@ -49,7 +49,7 @@ namespace hottear::micro
     undrained
   };
 
-  /** How the liquid supply of a drained periodic RVE enters its vertices (docs/theory.md section 9). */
+  /** How the liquid supply of a drained periodic RVE enters its vertices (docs/theory.md section 11). */
   enum class SupplyRule
   {
     /** In proportion to each vertex's share of the liquid area (half of each film's 2 h L). */

@@ -1,4 +1,4 @@
-// A periodic RVE under a macroscopic load (docs/theory.md section 9): the
+// A periodic RVE under a macroscopic load (docs/theory.md section 11): the
 // image velocities D F o of the grains across periodic sides, the mass
 // balance of each vertex in its own frame, the liquid supply from the macro
 // scale, the mean-pressure gauge, the stresses work-conjugate to D and the

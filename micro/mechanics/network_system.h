@@ -187,7 +187,7 @@ namespace hottear::micro
 
   /**
    * The averages of a periodic RVE under a macroscopic load
-   * (BoundaryConditions::macro; docs/theory.md section 9), tension positive.
+   * (BoundaryConditions::macro; docs/theory.md section 11), tension positive.
    */
   struct MacroAverages
   {

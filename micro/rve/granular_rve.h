@@ -56,7 +56,7 @@ namespace hottear::micro
 
   /**
    * A periodic granular RVE driven by a macroscopic strain rate and liquid
-   * pressure: micro::MicroModel for the coupling (docs/theory.md section 9,
+   * pressure: micro::MicroModel for the coupling (docs/theory.md section 11,
    * docs/user-guide.md "The RVE under a macroscopic load"). Built from its
    * parameters and seed: nuclei, periodic tessellation, solidification to
    * the initial temperature. Each advance() sub-steps the network (closure

@@ -1,5 +1,5 @@
 // Periodic RVEs under a macroscopic strain rate and liquid pressure
-// (docs/theory.md section 9): linearity, tangent, Hill-Mandel, Terzaghi,
+// (docs/theory.md section 11): linearity, tangent, Hill-Mandel, Terzaghi,
 // mass balance, frame and image invariance.
 
 #include <micro/mechanics/load_cases.h>
@@ -231,7 +231,7 @@ TEST(MacroLoad, PerVertexSupplyAlsoBalancesButChangesTheStress)
   const double power = (b.macro.effective_stress.array() * D.array()).sum();
   EXPECT_NEAR(power, b.macro.dissipation, 1e-10 * b.macro.dissipation);
   EXPECT_NEAR(a.macro.liquid_supply, b.macro.liquid_supply, 1e-20);
-  // Different rules, different flows: measured in docs/theory.md section 9.
+  // Different rules, different flows: measured in docs/theory.md section 11.
   EXPECT_GT(std::abs(a.macro.effective_stress(0, 0) - b.macro.effective_stress(0, 0)),
             1e-6 * std::abs(a.macro.effective_stress(0, 0)));
   std::cout << "[ measured ] liquid-area rule sigma'_xx = " << a.macro.effective_stress(0, 0)
