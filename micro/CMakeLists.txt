@@ -36,7 +36,8 @@ add_library(hottear_micro
   mechanics/macro_load.cc
   mechanics/load_cases.cc
   mechanics/tension_stepping.cc
-  mechanics/tension_run.cc
+  mechanics/step_engine.cc
+  mechanics/tension_load.cc
   coalescence/coalescence.cc
   rve/granular_rve.cc
 )
