@@ -1,8 +1,10 @@
 #pragma once
 
+#include <micro/mechanics/load_case.h>
 #include <micro/mechanics/network_system.h>
 
 #include <array>
+#include <limits>
 
 namespace hottear::micro
 {
@@ -40,4 +42,58 @@ namespace hottear::micro
    */
   Eigen::Matrix2d
   periodic_permeability(NetworkSystem &fixed_grains, const NetworkState &state, double viscosity);
+
+  /**
+   * The macroscopic load as a load case of the stepping engine
+   * (StepEngine): a periodic RVE under D and P (macro_conditions), which may
+   * change between advances (set_input). Its strain measure is |D|_F t,
+   * accumulated over the inputs; its records hold the volume-averaged
+   * stresses (MacroAverages), the supply as the feeding rate and the
+   * network's pressures and balances.
+   *
+   * The topology must outlive the object (the parameters are copied).
+   */
+  class MacroLoadCase : public LoadCase
+  {
+  public:
+    MacroLoadCase(const Topology &topology,
+                  const MechanicsParameters &mechanics,
+                  MacroFeeding feeding = MacroFeeding::drained,
+                  SupplyRule supply    = SupplyRule::liquid_area,
+                  double final_strain  = std::numeric_limits<double>::infinity());
+
+    /** D (1/s) and P (Pa) from time @p t_begin (s) on; the strain so far is kept. */
+    void
+    set_input(const Eigen::Matrix2d &D, double P, double t_begin);
+
+    const BoundaryConditions &
+    conditions(double t) const override;
+    /** |D|_F L_V, m/s: the tear test's scale. */
+    double
+    velocity_scale() const override;
+    /** |D|_F of the imposed (undrained: deviatoric) D, 1/s. */
+    double
+    strain_rate() const override;
+    /** The strain at @p t_begin plus |D|_F (t - t_begin). */
+    double
+    strain(double t) const override;
+    /** Where |D|_F t reaches the final strain (+infinity by default), s. */
+    double
+    end_time() const override;
+    StepRecord
+    record(const NetworkSystem &system,
+           const NetworkState &state,
+           const NetworkSolution &solution,
+           double t,
+           unsigned n_steps) const override;
+
+  private:
+    const Topology &topology;
+    const MechanicsParameters mechanics;
+    MacroFeeding feeding;
+    SupplyRule supply;
+    double final_strain;
+    BoundaryConditions conditions_;
+    double t_begin = 0, strain_begin = 0;
+  };
 } // namespace hottear::micro

@@ -28,9 +28,15 @@ namespace hottear::micro
       return s.str();
     }
 
-    /** Rate of change of every channel's half-width, dh/dt = (V_b - V_a) . n / 2. */
+    /**
+     * Rate of change of every channel's half-width, dh/dt = (V_b - V_a) . n / 2;
+     * under a macroscopic load (@p image = D F, else null) grain b's image
+     * across a periodic side moves by D F o more.
+     */
     std::vector<double>
-    closure_rates(const Topology &topology, const NetworkSolution &solution)
+    closure_rates(const Topology &topology,
+                  const NetworkSolution &solution,
+                  const Eigen::Matrix2d *image = nullptr)
     {
       std::vector<double> rate(topology.n_channels());
       for (unsigned c = 0; c < topology.n_channels(); ++c)
@@ -39,8 +45,17 @@ namespace hottear::micro
         rate[c] =
             0.5 * (solution.grain_velocity[ch.grains[1]] - solution.grain_velocity[ch.grains[0]])
                       .dot(ch.normal);
+        if (image && ch.offset.squaredNorm() != 0)
+          rate[c] += 0.5 * (*image * ch.offset).dot(ch.normal);
       }
       return rate;
+    }
+
+    /** Periodic RVE under a macroscopic load: dG/dt = D (I + G) (docs/theory.md section 11). */
+    Eigen::Matrix2d
+    gradient_rate(const BoundaryConditions &conditions, const Eigen::Matrix2d &G)
+    {
+      return conditions.macro.strain_rate * (Eigen::Matrix2d::Identity() + G);
     }
 
     /** Closure-location trials allowed in one step before giving up. */
@@ -193,7 +208,10 @@ namespace hottear::micro
   std::vector<double>
   StepEngine::closing_rates() const
   {
-    std::vector<double> rate = closure_rates(topology, s.solution);
+    const BoundaryConditions &conditions = load.conditions(s.t);
+    const Eigen::Matrix2d image          = gradient_rate(conditions, state.displacement_gradient);
+    std::vector<double> rate =
+        closure_rates(topology, s.solution, conditions.macro.active ? &image : nullptr);
     // A solidifying RVE's films also close by their fronts' speed v*.
     if (options.solidifying && !s.shrinkage.empty())
       for (unsigned c = 0; c < topology.n_channels(); ++c)
@@ -227,20 +245,33 @@ namespace hottear::micro
   {
     trial.next  = state;
     trial.error = 0;
+    // A macroscopic load also moves the periodic cell: F = I + G, dF/dt = D F.
+    const BoundaryConditions &conditions = load.conditions(s.t);
+    const bool macro                     = conditions.macro.active;
+    const Eigen::Matrix2d image          = gradient_rate(conditions, state.displacement_gradient);
     if (steps.scheme == TimeScheme::forward_euler)
+    {
       for (unsigned g = 0; g < topology.n_grains(); ++g)
         trial.next.displacement[g] += dt * s.solution.grain_velocity[g];
+      if (macro)
+        trial.next.displacement_gradient += dt * image;
+    }
     else
     {
       NetworkState predictor = state;
       for (unsigned g = 0; g < topology.n_grains(); ++g)
         predictor.displacement[g] += dt * s.solution.grain_velocity[g];
+      if (macro)
+        predictor.displacement_gradient += dt * image;
       solve_at(predictor, second, s.t + dt);
       for (unsigned g = 0; g < topology.n_grains(); ++g)
         trial.next.displacement[g] +=
             0.5 * dt * (s.solution.grain_velocity[g] + second.grain_velocity[g]);
-      const std::vector<double> rate1 = closure_rates(topology, s.solution);
-      const std::vector<double> rate2 = closure_rates(topology, second);
+      const Eigen::Matrix2d image2 = gradient_rate(conditions, predictor.displacement_gradient);
+      if (macro)
+        trial.next.displacement_gradient += 0.5 * dt * (image + image2);
+      const std::vector<double> rate1 = closure_rates(topology, s.solution, macro ? &image : nullptr);
+      const std::vector<double> rate2 = closure_rates(topology, second, macro ? &image2 : nullptr);
       for (unsigned c = 0; c < topology.n_channels(); ++c)
         if (is_open(c))
           trial.error = std::max(trial.error,

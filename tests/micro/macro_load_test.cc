@@ -4,6 +4,7 @@
 
 #include <micro/mechanics/load_cases.h>
 #include <micro/mechanics/macro_load.h>
+#include <micro/mechanics/step_engine.h>
 #include <micro/microstructure/nuclei.h>
 #include <micro/solid/solid_state.h>
 #include <micro/tessellation/tessellation.h>
@@ -393,4 +394,55 @@ TEST(MacroLoad, HexagonalLatticeTangentIsIsotropicAndEqualsItsClosedForm)
     EXPECT_LT((T - closed).norm(), 1e-8 * closed.norm()) << "g = " << g << "\n" << T << "\nclosed form\n" << closed;
     EXPECT_LT(solution.mass_imbalance, 1e-10);
   }
+}
+
+TEST(MacroLoad, TheSteppingEngineRunsTheMacroscopicLoad)
+{
+  // The same engine as the tension test (StepEngine), with the macro load case.
+  const Topology topology = periodic_rve(100, 6);
+  const SolidState solid  = uniform_solid_state(topology, g_solid);
+  MechanicsParameters mechanics;
+  MacroLoadCase load(topology, mechanics);
+  const Eigen::Matrix2d D = strain_rate_tensor({ { 4e-3, -2e-3, 1e-3 } });
+  load.set_input(D, -1e3, 0);
+  StepParameters steps; // Heun, closure control
+  StepEngine engine(topology, solid, mechanics, steps, load, reference_state(topology));
+  const double t1 = 0.5, t2 = 1.0;
+  ASSERT_EQ(engine.advance_to(t1), RunStatus::completed);
+  // A new macro step: another D from t1 on.
+  const Eigen::Matrix2d D2 = strain_rate_tensor({ { -1e-3, 3e-3, 0 } });
+  load.set_input(D2, -1e3, t1);
+  ASSERT_EQ(engine.advance_to(t2), RunStatus::completed);
+  const NetworkState &state = engine.result().final_state;
+  // F = exp(D2 (t2 - t1)) exp(D t1) with Heun: second order.
+  const auto expm = [](const Eigen::Matrix2d &A)
+  {
+    Eigen::Matrix2d E = Eigen::Matrix2d::Identity(), term = Eigen::Matrix2d::Identity();
+    for (unsigned k = 1; k < 20; ++k)
+    {
+      term = term * A / double(k);
+      E += term;
+    }
+    return E;
+  };
+  const Eigen::Matrix2d F = expm(D2 * (t2 - t1)) * expm(D * t1);
+  EXPECT_LT((Eigen::Matrix2d::Identity() + state.displacement_gradient - F).norm(), 1e-8);
+  EXPECT_NEAR(load.strain(t2), D.norm() * t1 + D2.norm() * (t2 - t1), 1e-15);
+  // Every record: Hill-Mandel and the supply tr(D) A.
+  ASSERT_GE(engine.result().history.size(), 3u);
+  for (const StepRecord &r : engine.result().history)
+  {
+    const Eigen::Matrix2d &Dr = r.time <= t1 ? D : D2;
+    if (r.time == 0 || r.time == t1)
+      continue; // the load changes there
+    const double power = r.effective_stress_xx * Dr(0, 0) + r.effective_stress_yy * Dr(1, 1) +
+                         2 * r.effective_stress_xy * Dr(0, 1);
+    const double area = deformed_area(topology.box, Eigen::Matrix2d::Zero());
+    EXPECT_NEAR(power * area, r.dissipation, 2e-3 * r.dissipation) << "t = " << r.time; // area at the reference
+    EXPECT_LT(r.mass_imbalance, 1e-10);
+  }
+  // At the end, exactly (the record has no cell area: there to the area change, 2e-3).
+  const MacroAverages &end = engine.solution().macro;
+  EXPECT_NEAR((end.effective_stress.array() * D2.array()).sum(), end.dissipation, 1e-10 * end.dissipation);
+  EXPECT_NEAR(engine.solution().macro.liquid_supply, D2.trace() * engine.solution().macro.area, 1e-12 * std::abs(D2.trace() * engine.solution().macro.area));
 }
