@@ -32,7 +32,7 @@ if(HOTTEAR_WITH_DEALII AND HOTTEAR_BUILD_TESTS)
   # The periodic RVE under pure shear, drained, to 1 % (issue 14): regression values of this
   # code's run (1e-6); the tangent's symmetry and sigma' = T D are unit tests (micro_rve_tests).
   hottear_example(rve_macro
-    "load_case=macro;macro_status=ok;final_strain=0.01=1e-12;n_macro_steps=10;liquid_supply_m2_s=0;effective_stress_xx_Pa=0.00567735174961675=1e-6;effective_stress_xy_Pa=0.000760533560342979=1e-6;tangent_Pa_s/2/2=1.06240425128138=1e-6;K_xx_m2=4.83761513587981e-14=1e-6"
+    "load_case=macro;macro_status=ok;final_strain=0.01=1e-12;n_macro_steps=10;liquid_supply_m2_s=0;effective_stress_xx_Pa=0.00566603907027431=1e-6;effective_stress_xy_Pa=0.000758580087240876=1e-6;tangent_Pa_s/2/2=1.06203057753652=1e-6;K_xx_m2=4.84018140619134e-14=1e-6;n_steps=10"
     history.csv rve-state.bin)
   # The cavitation scene: the first pore, located, at 1.9288 % strain (1.656 %
   # in the source's frame; 1.943 % unlocated, an overshoot), p_c of the widest

@@ -39,9 +39,8 @@ namespace hottear::coupling
       }
       p.feeding = scene.tension.ideal_feeding ? micro::MacroFeeding::drained : micro::MacroFeeding::undrained;
       p.supply  = scene.macro.supply == "per-vertex" ? micro::SupplyRule::per_vertex : micro::SupplyRule::liquid_area;
-      p.max_strain_increment = scene.steps.max_strain_increment;
-      p.closure_fraction     = scene.steps.closure_fraction;
-      p.tear_velocity_ratio  = scene.steps.tear_velocity_ratio;
+      p.steps          = scene.steps;
+      p.nucleate_pores = scene.tension.cavitation;
       return p;
     }
   } // namespace

@@ -82,8 +82,15 @@ namespace hottear::micro
   void
   MacroLoadCase::set_input(const Eigen::Matrix2d &D, const double P, const double t)
   {
-    strain_begin = strain(t);
+    resume(D, P, t, strain(t));
+  }
+
+  void
+  MacroLoadCase::resume(const Eigen::Matrix2d &D, const double P, const double t, const double strain_at_t)
+  {
+    strain_begin = strain_at_t;
     t_begin      = t;
+    input_D      = D;
     conditions_  = macro_conditions(D, P, feeding, supply);
   }
 

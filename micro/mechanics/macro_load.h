@@ -66,6 +66,31 @@ namespace hottear::micro
     void
     set_input(const Eigen::Matrix2d &D, double P, double t_begin);
 
+    /** A checkpointed input: D, P, its start time and the strain there. */
+    void
+    resume(const Eigen::Matrix2d &D, double P, double t_begin, double strain_begin);
+    /** The input's D as given (before the undrained projection), P, start time and strain there. */
+    const Eigen::Matrix2d &
+    input_strain_rate() const
+    {
+      return input_D;
+    }
+    double
+    input_pressure() const
+    {
+      return conditions_.macro.pressure;
+    }
+    double
+    input_time() const
+    {
+      return t_begin;
+    }
+    double
+    input_strain() const
+    {
+      return strain_begin;
+    }
+
     const BoundaryConditions &
     conditions(double t) const override;
     /** |D|_F L_V, m/s: the tear test's scale. */
@@ -95,5 +120,6 @@ namespace hottear::micro
     double final_strain;
     BoundaryConditions conditions_;
     double t_begin = 0, strain_begin = 0;
+    Eigen::Matrix2d input_D = Eigen::Matrix2d::Zero();
   };
 } // namespace hottear::micro

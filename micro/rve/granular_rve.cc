@@ -1,6 +1,6 @@
 #include <micro/base/binary_io.h>
 #include <micro/base/exceptions.h>
-#include <micro/mechanics/tension_stepping.h>
+#include <micro/mechanics/step_engine.h>
 #include <micro/rve/granular_rve.h>
 #include <micro/tessellation/tessellation.h>
 
@@ -40,8 +40,11 @@ namespace hottear::micro
                { "impregnation factor", p.mechanics.impregnation_factor },
                { "feeding", double(p.feeding) },
                { "supply rule", double(p.supply) },
-               { "max strain increment", p.max_strain_increment },
-               { "closure fraction", p.closure_fraction } };
+               { "scheme", double(p.steps.scheme) },
+               { "step control", double(p.steps.control) },
+               { "max strain increment", p.steps.max_strain_increment },
+               { "closure fraction", p.steps.closure_fraction },
+               { "nucleate pores", double(p.nucleate_pores) } };
     }
 
     void
@@ -52,8 +55,8 @@ namespace hottear::micro
         if (!ok)
           throw InputError(message);
       };
-      require(p.max_strain_increment > 0, "the RVE's max strain increment must be positive");
-      require(p.closure_fraction > 0 && p.closure_fraction < 1,
+      require(p.steps.max_strain_increment > 0, "the RVE's max strain increment must be positive");
+      require(p.steps.closure_fraction > 0 && p.steps.closure_fraction < 1,
               "the RVE's closure fraction must lie in (0, 1)");
       require(p.solidify || (p.solid_fraction > 0 && p.solid_fraction < 1),
               "the RVE's solid fraction must lie in (0, 1)");
@@ -63,59 +66,69 @@ namespace hottear::micro
     }
   } // namespace
 
-  /** Everything advance() changes: restore() and save() work on this. */
-  struct RveMutableState
-  {
-    NetworkState network;
-    std::optional<RveSolidification> solidification;
-    double time         = 0;
-    unsigned n_steps    = 0;
-    double last_step    = 0;
-  };
-
   struct GranularRve::Impl
   {
     GranularRveParameters parameters;
     Nuclei nuclei;
     Topology topology;
     SolidState frozen_solid;
-    RveMutableState now, before;
+    /** The solidification (kept cooling by the engine with solidify_during_load). */
+    std::optional<RveSolidification> solidification;
+    std::unique_ptr<MacroLoadCase> load;
+    std::unique_ptr<StepEngine> engine;
+    /** The state before the last advance (restore()). */
+    StepEngine::Snapshot before;
+    /** Separate systems for the tangent (the factorization at the end state) and K (grains fixed). */
     std::unique_ptr<NetworkSystem> system, fixed;
     NetworkSolution solution;
 
     const SolidState &
     solid() const
     {
-      return now.solidification ? now.solidification->solid_state() : frozen_solid;
+      return solidification ? solidification->solid_state() : frozen_solid;
     }
 
-    /** New network systems for the current solid (after load or solidification). */
-    void
-    rebuild_systems()
+    bool
+    solidifying() const
     {
+      return parameters.solidify_during_load && solidification;
+    }
+
+    /** A new engine (and systems) from the reference state or, for load(), a checkpoint. */
+    void
+    build(const NetworkState &initial)
+    {
+      EngineOptions options;
+      options.cavitation   = parameters.nucleate_pores;
+      options.coalescence  = parameters.solidification.coalescence;
+      options.solidifying  = solidifying() ? &*solidification : nullptr;
+      options.cooling_rate = parameters.cooling_rate;
+      engine = std::make_unique<StepEngine>(
+          topology, solid(), parameters.mechanics, parameters.steps, *load, initial, options);
       system = std::make_unique<NetworkSystem>(topology, solid(), parameters.mechanics);
       fixed  = std::make_unique<NetworkSystem>(topology, solid(), parameters.mechanics);
+      before = engine->snapshot();
     }
 
     MacroOutput
     advance(const MacroInput &input, double dt);
     /** Fills the averages of @p out at the current state (one solve, tangent, permeability). */
     void
-    report(const BoundaryConditions &conditions, MacroOutput &out);
+    report(MacroOutput &out);
   };
 
   GranularRve::GranularRve(const GranularRveParameters &parameters) : impl(std::make_unique<Impl>())
   {
     check_parameters(parameters);
-    Impl &m      = *impl;
-    m.parameters = parameters;
-    m.nuclei     = generate_random_nuclei(parameters.nuclei);
-    m.topology   = tessellate(m.nuclei, BoundaryKind::periodic);
-    m.now.network = reference_state(m.topology);
+    Impl &m       = *impl;
+    m.parameters  = parameters;
+    m.nuclei      = generate_random_nuclei(parameters.nuclei);
+    m.topology    = tessellate(m.nuclei, BoundaryKind::periodic);
+    NetworkState initial = reference_state(m.topology);
     if (parameters.solidify)
     {
-      m.now.solidification.emplace(m.topology, parameters.solidification);
-      RveSolidification &rve = *m.now.solidification;
+      m.solidification.emplace(m.topology, parameters.solidification);
+      RveSolidification &rve = *m.solidification;
       const double step      = std::abs(parameters.temperature_step);
       if (parameters.target_solid_fraction > 0)
       {
@@ -132,12 +145,12 @@ namespace hottear::micro
           const double T = std::max(parameters.initial_temperature, rve.temperature() - step);
           rve.advance(T, (rve.temperature() - T) / -parameters.cooling_rate);
         }
-      m.now.network.bridged = rve.bridged();
+      initial.bridged = rve.bridged();
     }
     else
       m.frozen_solid = uniform_solid_state(m.topology, parameters.solid_fraction);
-    m.rebuild_systems();
-    m.before = m.now;
+    m.load = std::make_unique<MacroLoadCase>(m.topology, parameters.mechanics, parameters.feeding, parameters.supply);
+    m.build(initial);
   }
 
   GranularRve::~GranularRve() = default;
@@ -145,7 +158,7 @@ namespace hottear::micro
   const NetworkState &
   GranularRve::state() const
   {
-    return impl->now.network;
+    return impl->engine->result().final_state;
   }
   const Topology &
   GranularRve::topology() const
@@ -160,18 +173,18 @@ namespace hottear::micro
   double
   GranularRve::temperature() const
   {
-    return impl->now.solidification ? impl->now.solidification->temperature()
-                                    : std::numeric_limits<double>::quiet_NaN();
+    return impl->solidification ? impl->solidification->temperature()
+                                : std::numeric_limits<double>::quiet_NaN();
   }
   double
   GranularRve::time() const
   {
-    return impl->now.time;
+    return impl->engine->time();
   }
   unsigned
   GranularRve::n_steps() const
   {
-    return impl->now.n_steps;
+    return impl->engine->result().n_steps;
   }
 
   MacroOutput
@@ -179,188 +192,96 @@ namespace hottear::micro
   {
     if (!(dt > 0) || !std::isfinite(dt))
       throw std::invalid_argument("GranularRve::advance: the step must be positive and finite");
-    impl->before = impl->now;
     return impl->advance(input, dt);
   }
 
   void
   GranularRve::restore()
   {
-    impl->now = impl->before;
-    impl->system->set_solid_state(impl->solid());
-    impl->fixed->set_solid_state(impl->solid());
+    impl->engine->restore(impl->before);
   }
 
   MacroOutput
   GranularRve::Impl::advance(const MacroInput &input, const double dt)
   {
     MacroOutput out;
-    const Eigen::Matrix2d D = strain_rate_tensor(input.strain_rate);
-    const BoundaryConditions conditions =
-        macro_conditions(D, input.liquid_pressure, parameters.feeding, parameters.supply);
-    const Eigen::Matrix2d &L = conditions.macro.strain_rate;
-    const double rate        = L.norm(); // Frobenius
-    const double d_half      = 0.5 * parameters.mechanics.coalescence_distance;
-    const bool solidifying   = parameters.solidify_during_load && now.solidification;
-    const double t_start     = now.time;
-    double t                 = 0;
-    unsigned n_steps         = 0;
-    std::vector<double> shrinkage;
-    const auto where = [&]()
-    {
-      std::ostringstream s;
-      s << "micro step " << now.n_steps + 1 << " at t = " << now.time << " s";
-      return s.str();
-    };
+    before                 = engine->snapshot();
+    const double t         = engine->time();
+    const unsigned n_start = engine->result().n_steps;
+    load->set_input(strain_rate_tensor(input.strain_rate), input.liquid_pressure, t);
+    if (solidifying())
+      engine->set_cooling_rate((input.temperature_end - input.temperature_start) / dt);
     try
     {
-      while (t < dt * (1 - 1e-12))
+      if (before.state.started)
       {
-        if (solidifying)
-          shrinkage = now.solidification->shrinkage_velocities();
-        system->solve(now.network, conditions, shrinkage, solution);
-        const std::string unbalanced = balance_failure(solution, parameters.balance_tolerance);
-        if (!unbalanced.empty())
-        {
-          out.status = MicroStatus::failed;
-          out.reason = where() + ": " + unbalanced;
-          return out;
-        }
-        // Step: the strain increment, the closure bound, and closure events.
-        double step = dt - t;
-        if (rate > 0)
-          step = std::min(step, parameters.max_strain_increment / rate);
-        const Eigen::Matrix2d F = Eigen::Matrix2d::Identity() + now.network.displacement_gradient;
-        std::vector<char> closing(topology.n_channels(), 0);
-        for (unsigned c = 0; c < topology.n_channels(); ++c)
-        {
-          if (now.network.bridged[c] || is_pore(now.network, c))
-            continue;
-          const Channel &ch = topology.channels[c];
-          const double h    = solution.channel_half_width[c];
-          const double dh   = 0.5 *
-                            (solution.grain_velocity[ch.grains[1]] + L * F * ch.offset -
-                             solution.grain_velocity[ch.grains[0]])
-                                .dot(ch.normal);
-          if (dh >= 0)
-            continue;
-          const double gap = h - d_half;
-          if (gap <= parameters.closure_fraction * h)
-          {
-            // Within reach: land on the closure event.
-            if (gap / -dh <= step)
-            {
-              step       = std::max(gap / -dh, 0.);
-              closing[c] = 1;
-            }
-          }
-          else
-            step = std::min(step, parameters.closure_fraction * h / -dh);
-        }
-        if (!(step > 1e-14 * dt) && std::find(closing.begin(), closing.end(), 1) == closing.end())
-        {
-          out.status = MicroStatus::failed;
-          out.reason = where() + ": step underflow (" + std::to_string(step) + " s)";
-          return out;
-        }
-        if (parameters.tear_velocity_ratio > 0 && rate > 0)
-        {
-          const Point x0 = topology.grains[0].nucleus + now.network.displacement[0];
-          for (unsigned g = 0; g < topology.n_grains(); ++g)
-          {
-            const Point x = topology.grains[g].nucleus + now.network.displacement[g];
-            const double fluctuation = (solution.grain_velocity[g] - L * (x - x0)).norm();
-            if (fluctuation > parameters.tear_velocity_ratio * rate * topology.box.width)
-            {
-              std::ostringstream s;
-              s << where() << ": grain " << g << " moves at " << fluctuation
-                << " m/s beyond the macroscopic motion (more than "
-                << parameters.tear_velocity_ratio << " |D| L): the RVE has torn";
-              out.status = MicroStatus::torn;
-              out.reason = s.str();
-              return out;
-            }
-          }
-        }
-        // Forward Euler on the grains and on F: dF/dt = D F.
-        for (unsigned g = 0; g < topology.n_grains(); ++g)
-          now.network.displacement[g] += step * solution.grain_velocity[g];
-        now.network.displacement_gradient += step * L * F;
-        t += step;
-        now.time = t_start + t;
-        ++n_steps;
-        ++now.n_steps;
-        now.last_step = step;
-        if (solidifying)
-        {
-          const double T = input.temperature_start +
-                           (input.temperature_end - input.temperature_start) * std::min(t / dt, 1.);
-          now.solidification->advance(T,
-                                      step,
-                                      mechanical_openings(topology, now.network),
-                                      1e-7);
-          for (unsigned c = 0; c < topology.n_channels(); ++c)
-            now.network.bridged[c] |= now.solidification->bridged()[c];
-          system->set_solid_state(now.solidification->solid_state());
-          fixed->set_solid_state(now.solidification->solid_state());
-        }
-        // Films at d/2 bridge (the coalescence of films pressed shut).
-        for (unsigned c = 0; c < topology.n_channels(); ++c)
-          if (!now.network.bridged[c] &&
-              (closing[c] ||
-               channel_geometry(topology, solid(), system->faces(), now.network, c).h <=
-                   d_half * (1 + 1e-7)))
-            now.network.bridged[c] = 1;
+        // The engine's last solve was under the previous input: the new
+        // step starts from a solve under this one (a fresh factorization,
+        // as after a restore or a load: the runs repeat bitwise).
+        StepEngine::Snapshot start = before;
+        system->forget_history();
+        system->solve(start.state.result.final_state, load->conditions(t), start.state.shrinkage,
+                      start.state.solution);
+        engine->restore(start);
       }
-      report(conditions, out);
-    }
-    catch (const LockedError &e)
-    {
-      out.status = MicroStatus::locked;
-      out.reason = where() + ": " + e.what();
+      const RunStatus status = engine->advance_to(t + dt);
+      if (status == RunStatus::completed)
+        report(out);
+      else
+      {
+        out.status = status == RunStatus::locked ? MicroStatus::locked :
+                     status == RunStatus::torn   ? MicroStatus::torn :
+                                                   MicroStatus::failed;
+        out.reason = std::string(status_name(status)) + ": " + engine->result().end_reason;
+      }
     }
     catch (const MechanicsError &e)
     {
       out.status = MicroStatus::failed;
-      out.reason = where() + ": " + e.what();
+      out.reason = e.what();
     }
     catch (const SolverError &e)
     {
       out.status = MicroStatus::failed;
-      out.reason = where() + ": " + e.what();
+      out.reason = e.what();
     }
-    out.n_steps = n_steps;
+    out.n_steps = engine->result().n_steps - n_start;
     return out;
   }
 
   void
-  GranularRve::Impl::report(const BoundaryConditions &conditions, MacroOutput &out)
+  GranularRve::Impl::report(MacroOutput &out)
   {
-    std::vector<double> shrinkage;
-    if (parameters.solidify_during_load && now.solidification)
-      shrinkage = now.solidification->shrinkage_velocities();
-    system->solve(now.network, conditions, shrinkage, solution);
+    const NetworkState &state            = engine->result().final_state;
+    const BoundaryConditions &conditions = load->conditions(engine->time());
+    if (solidifying())
+    {
+      system->set_solid_state(solid());
+      fixed->set_solid_state(solid());
+    }
+    system->solve(state, conditions, engine->engine_state().shrinkage, solution);
     const MacroAverages &a = solution.macro;
     const auto voigt = [](const Eigen::Matrix2d &s)
     { return std::array<double, 3>{ { s(0, 0), s(1, 1), s(0, 1) } }; };
-    out.stress            = voigt(a.stress);
-    out.effective_stress  = voigt(a.effective_stress);
-    const Eigen::Matrix3d T = system->macro_tangent(now.network, conditions);
+    out.stress              = voigt(a.stress);
+    out.effective_stress    = voigt(a.effective_stress);
+    const Eigen::Matrix3d T = system->macro_tangent(state, conditions);
     for (unsigned r = 0; r < 3; ++r)
       for (unsigned c = 0; c < 3; ++c)
         out.tangent[r][c] = T(r, c);
     const Eigen::Matrix2d K =
-        periodic_permeability(*fixed, now.network, parameters.mechanics.material.viscosity);
-    out.permeability  = { { K(0, 0), K(1, 1), 0.5 * (K(0, 1) + K(1, 0)) } };
-    out.liquid_supply = a.liquid_supply;
-    out.dissipation   = a.dissipation;
+        periodic_permeability(*fixed, state, parameters.mechanics.material.viscosity);
+    out.permeability   = { { K(0, 0), K(1, 1), 0.5 * (K(0, 1) + K(1, 0)) } };
+    out.liquid_supply  = a.liquid_supply;
+    out.dissipation    = a.dissipation;
     out.solid_fraction = micro::solid_fraction(topology, solid());
-    out.pore_fraction  = 0; // no pores nucleate in the macro load case (cavitation tears instead)
-    double margin      = INFINITY;
-    unsigned worst     = invalid_index;
+    const auto &history = engine->result().history;
+    out.pore_fraction   = history.empty() ? 0. : history.back().pore_area / a.area;
+    double margin       = INFINITY;
+    unsigned worst      = invalid_index;
     for (unsigned c = 0; c < topology.n_channels(); ++c)
     {
-      if (now.network.bridged[c] || is_pore(now.network, c))
+      if (state.bridged[c] || is_pore(state, c))
         continue;
       const Channel &ch = topology.channels[c];
       const double p    = 0.5 * (solution.vertex_pressure[ch.vertices[0]] +
@@ -373,15 +294,65 @@ namespace hottear::micro
       }
     }
     out.cavitation_margin = margin;
-    if (parameters.cavitation_tears && margin < 0)
+    if (parameters.cavitation_tears && !parameters.nucleate_pores && margin < 0)
     {
       std::ostringstream s;
       s << "the liquid of channel " << worst << " is " << -margin
-        << " Pa below its cavitation pressure at t = " << now.time << " s: a pore nucleates (torn)";
+        << " Pa below its cavitation pressure at t = " << engine->time() << " s: a pore nucleates (torn)";
       out.status = MicroStatus::torn;
       out.reason = s.str();
     }
   }
+
+  namespace
+  {
+    void
+    put_points(BinaryWriter &w, const std::vector<Point> &points)
+    {
+      std::vector<double> xy;
+      for (const Point &p : points)
+      {
+        xy.push_back(p.x());
+        xy.push_back(p.y());
+      }
+      w.put_vector(xy);
+    }
+
+    std::vector<Point>
+    get_points(BinaryReader &r, const char *item, const std::size_t n)
+    {
+      const auto xy = r.get_vector<double>(item, 2 * n);
+      std::vector<Point> points(n);
+      for (std::size_t k = 0; k < n; ++k)
+        points[k] = Point(xy[2 * k], xy[2 * k + 1]);
+      return points;
+    }
+
+    void
+    put_events(BinaryWriter &w, const std::vector<std::pair<unsigned, double>> &events)
+    {
+      std::vector<unsigned> which;
+      std::vector<double> when;
+      for (const auto &[c, x] : events)
+      {
+        which.push_back(c);
+        when.push_back(x);
+      }
+      w.put_vector(which);
+      w.put_vector(when);
+    }
+
+    std::vector<std::pair<unsigned, double>>
+    get_events(BinaryReader &r, const char *item, const std::size_t max_size)
+    {
+      const auto which = r.get_vector_up_to<unsigned>(item, max_size);
+      const auto when  = r.get_vector<double>(item, which.size());
+      std::vector<std::pair<unsigned, double>> events;
+      for (std::size_t k = 0; k < which.size(); ++k)
+        events.emplace_back(which[k], when[k]);
+      return events;
+    }
+  } // namespace
 
   void
   GranularRve::save(std::ostream &out) const
@@ -390,32 +361,46 @@ namespace hottear::micro
     BinaryWriter w;
     for (const auto &[name, value] : fingerprint(m.parameters))
       w.put(value);
-    std::vector<double> nuclei;
-    for (const Point &p : m.nuclei.positions)
-    {
-      nuclei.push_back(p.x());
-      nuclei.push_back(p.y());
-    }
-    w.put_vector(nuclei);
+    put_points(w, m.nuclei.positions);
     w.put_vector(m.nuclei.orientations);
-    std::vector<double> displacement;
-    for (const Point &u : m.now.network.displacement)
-    {
-      displacement.push_back(u.x());
-      displacement.push_back(u.y());
-    }
-    w.put_vector(displacement);
+    // The load's last input (the strain measure continues from it).
     for (unsigned k = 0; k < 4; ++k)
-      w.put(m.now.network.displacement_gradient.data()[k]);
-    w.put_vector(m.now.network.bridged);
-    w.put_vector(m.now.network.pore);
-    w.put_vector(m.now.network.pore_pressure);
-    w.put(m.now.time);
-    w.put(m.now.n_steps);
-    w.put(m.now.last_step);
-    w.put<std::uint8_t>(m.now.solidification.has_value());
-    if (m.now.solidification)
-      m.now.solidification->write_state(w);
+      w.put(m.load->input_strain_rate().data()[k]);
+    w.put(m.load->input_pressure());
+    w.put(m.load->input_time());
+    w.put(m.load->input_strain());
+    // Everything the engine changes (EngineState) but its last solve, which
+    // the next advance repeats under its own input.
+    const EngineState &e = m.engine->engine_state();
+    const RunResult &r   = e.result;
+    w.put_vector(r.history);
+    put_points(w, r.final_state.displacement);
+    for (unsigned k = 0; k < 4; ++k)
+      w.put(r.final_state.displacement_gradient.data()[k]);
+    w.put_vector(r.final_state.bridged);
+    w.put_vector(r.final_state.pore);
+    w.put_vector(r.final_state.pore_pressure);
+    w.put<std::uint8_t>(r.ended_early);
+    w.put_string(r.end_reason);
+    w.put(r.status);
+    w.put(r.torn_strain);
+    for (const unsigned n : { r.n_steps, r.n_rejected, r.n_located, r.n_solves })
+      w.put(n);
+    put_events(w, r.closures);
+    put_events(w, r.held);
+    put_events(w, r.slid_faces);
+    put_events(w, r.pores);
+    w.put(r.max_closure_error);
+    w.put(r.max_film_loss);
+    for (const double x : { e.t, e.dt_next, e.last_step, e.pore_supplied, e.last_pore_supply })
+      w.put(x);
+    w.put_vector(e.shrinkage);
+    w.put_vector(e.held);
+    w.put_vector(e.slid);
+    w.put<std::uint8_t>(e.started);
+    w.put<std::uint8_t>(m.solidification.has_value());
+    if (m.solidification)
+      m.solidification->write_state(w);
     write_binary_file(out, state_magic, format_version, HOTTEAR_VERSION, w.data());
   }
 
@@ -434,38 +419,69 @@ namespace hottear::micro
         r.fail(s.str());
       }
     }
-    const unsigned n = m.topology.n_grains();
-    const auto nuclei = r.get_vector<double>("the nuclei", 2 * n);
+    const unsigned n          = m.topology.n_grains();
+    const unsigned n_channels = m.topology.n_channels();
+    const auto nuclei         = get_points(r, "the nuclei", n);
     for (unsigned g = 0; g < n; ++g)
-      if (nuclei[2 * g] != m.nuclei.positions[g].x() || nuclei[2 * g + 1] != m.nuclei.positions[g].y())
+      if (nuclei[g] != m.nuclei.positions[g])
         r.fail("incompatible: nucleus " + std::to_string(g) + " differs from this RVE's");
     if (r.get_vector<double>("the orientations", n) != m.nuclei.orientations)
       r.fail("incompatible: the grain orientations differ from this RVE's");
-    RveMutableState s;
-    const auto displacement = r.get_vector<double>("the displacements", 2 * n);
-    s.network.displacement.resize(n);
-    for (unsigned g = 0; g < n; ++g)
-      s.network.displacement[g] = Point(displacement[2 * g], displacement[2 * g + 1]);
+    Eigen::Matrix2d D;
     for (unsigned k = 0; k < 4; ++k)
-      s.network.displacement_gradient.data()[k] = r.get<double>("the displacement gradient");
-    const unsigned n_channels = m.topology.n_channels();
-    s.network.bridged       = r.get_vector<char>("the bridges", n_channels);
-    s.network.pore          = r.get_vector_up_to<char>("the pores", n_channels);
-    s.network.pore_pressure = r.get_vector_up_to<double>("the pore pressures", n_channels);
-    s.time                  = r.get<double>("the time");
-    s.n_steps               = r.get<unsigned>("the step count");
-    s.last_step             = r.get<double>("the last step");
-    const bool solidifying  = r.get<std::uint8_t>("the solidification flag") != 0;
-    if (solidifying != m.parameters.solidify)
+      D.data()[k] = r.get<double>("the strain rate");
+    const double P            = r.get<double>("the pressure");
+    const double input_time   = r.get<double>("the input's time");
+    const double input_strain = r.get<double>("the input's strain");
+
+    StepEngine::Snapshot snap;
+    EngineState &e = snap.state;
+    RunResult &res = e.result;
+    res.history    = r.get_vector_up_to<StepRecord>("the history", std::size_t(1) << 32);
+    res.final_state.displacement = get_points(r, "the displacements", n);
+    for (unsigned k = 0; k < 4; ++k)
+      res.final_state.displacement_gradient.data()[k] = r.get<double>("the displacement gradient");
+    res.final_state.bridged       = r.get_vector<char>("the bridges", n_channels);
+    res.final_state.pore          = r.get_vector_up_to<char>("the pores", n_channels);
+    res.final_state.pore_pressure = r.get_vector_up_to<double>("the pore pressures", n_channels);
+    res.ended_early               = r.get<std::uint8_t>("the end flag") != 0;
+    res.end_reason                = r.get_string("the end reason");
+    res.status                    = r.get<RunStatus>("the run status");
+    res.torn_strain               = r.get<double>("the tear strain");
+    res.n_steps                   = r.get<unsigned>("the step count");
+    res.n_rejected                = r.get<unsigned>("the rejected steps");
+    res.n_located                 = r.get<unsigned>("the located steps");
+    res.n_solves                  = r.get<unsigned>("the solve count");
+    res.closures                  = get_events(r, "the closures", n_channels);
+    res.held                      = get_events(r, "the held films", n_channels);
+    res.slid_faces                = get_events(r, "the slid faces", n_channels);
+    res.pores                     = get_events(r, "the pores", n_channels);
+    res.max_closure_error         = r.get<double>("the closure error");
+    res.max_film_loss             = r.get<double>("the film loss");
+    e.t                           = r.get<double>("the time");
+    e.dt_next                     = r.get<double>("the next step");
+    e.last_step                   = r.get<double>("the last step");
+    e.pore_supplied               = r.get<double>("the pore supply");
+    e.last_pore_supply            = r.get<double>("the pore supply rate");
+    e.shrinkage                   = r.get_vector_up_to<double>("the shrinkage", n_channels);
+    e.held                        = r.get_vector<char>("the held flags", n_channels);
+    e.slid                        = r.get_vector<char>("the slid flags", n_channels);
+    e.started                     = r.get<std::uint8_t>("the start flag") != 0;
+    const bool solidified         = r.get<std::uint8_t>("the solidification flag") != 0;
+    if (solidified != m.solidification.has_value())
       r.fail("incompatible: the solidification state does not match the parameters");
-    if (solidifying)
+    if (solidified)
     {
-      s.solidification.emplace(*m.now.solidification); // same topology and parameters
-      s.solidification->read_state(r);
+      m.solidification->read_state(r);
+      snap.solidification = *m.solidification;
     }
     r.expect_end();
-    m.now    = std::move(s);
-    m.before = m.now;
-    m.rebuild_systems();
+    m.load->resume(D, P, input_time, input_strain);
+    m.build(reference_state(m.topology)); // the systems take the loaded solid
+    if (!m.solidifying())
+      snap.solidification.reset();
+    m.system->solve(res.final_state, m.load->conditions(e.t), e.shrinkage, e.solution);
+    m.engine->restore(snap);
+    m.before = snap;
   }
 } // namespace hottear::micro

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <micro/mechanics/macro_load.h>
+#include <micro/mechanics/step_parameters.h>
 #include <micro/microstructure/nuclei.h>
 #include <micro/rve/micro_model.h>
 #include <micro/solidification/rve_solidification.h>
@@ -39,18 +40,16 @@ namespace hottear::micro
     MechanicsParameters mechanics;
     MacroFeeding feeding = MacroFeeding::drained;
     SupplyRule supply    = SupplyRule::liquid_area;
-    /** Largest |D|_F dt of one micro step. */
-    double max_strain_increment = 1e-3;
-    /** No film closes by more than this fraction of its half-width in one micro step. */
-    double closure_fraction = 0.3;
-    /** A solve whose mass or force balance is worse than this fails the advance. */
-    double balance_tolerance = 1e-8;
     /**
-     * Torn when a grain's fluctuation velocity exceeds this multiple of
-     * |D|_F L (the strain rate no longer controls the motion); 0: never.
+     * The micro steps: the stepping engine's scheme and step control (Heun,
+     * closure bound 0.3 by default), max_strain_increment bounding |D|_F dt,
+     * the balance tolerance, and tearing when a grain moves faster than
+     * tear_velocity_ratio |D|_F L_V.
      */
-    double tear_velocity_ratio = 100;
-    /** A film whose liquid falls below its cavitation pressure p_gas - I/h tears the RVE. */
+    StepParameters steps;
+    /** Pore nucleation (the engine's, as in the tension test). */
+    bool nucleate_pores = false;
+    /** Without pore nucleation: a film below its cavitation pressure p_gas - I/h tears the RVE. */
     bool cavitation_tears = true;
   };
 
@@ -59,9 +58,10 @@ namespace hottear::micro
    * pressure: micro::MicroModel for the coupling (docs/theory.md section 11,
    * docs/user-guide.md "The RVE under a macroscopic load"). Built from its
    * parameters and seed: nuclei, periodic tessellation, solidification to
-   * the initial temperature. Each advance() sub-steps the network (closure
-   * bound, bridging at d/2, solidification during load) and returns the
-   * averages at the end; restore() goes back to before the last advance;
+   * the initial temperature. Each advance() sub-steps the network on the
+   * shared stepping engine (StepEngine with a MacroLoadCase: step control,
+   * closure events, coalescence, locking, pores, solidification during
+   * load) and returns the averages at the end; restore() goes back to before the last advance;
    * save()/load() write and read the whole state (one versioned binary
    * file with a checksum).
    */
