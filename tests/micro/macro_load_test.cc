@@ -446,3 +446,30 @@ TEST(MacroLoad, TheSteppingEngineRunsTheMacroscopicLoad)
   EXPECT_NEAR((end.effective_stress.array() * D2.array()).sum(), end.dissipation, 1e-10 * end.dissipation);
   EXPECT_NEAR(engine.solution().macro.liquid_supply, D2.trace() * engine.solution().macro.area, 1e-12 * std::abs(D2.trace() * engine.solution().macro.area));
 }
+
+TEST(MacroLoad, AClusterBridgedToItsOwnImageLocksTheRve)
+{
+  const Topology topology = periodic_hexagonal_lattice(6, 6, 100e-6);
+  NetworkSystem system(topology, uniform_solid_state(topology, 0.9), MechanicsParameters());
+  NetworkState state = reference_state(topology);
+  // The horizontal films of the bottom row: a chain of 6 grains around the torus.
+  for (unsigned c = 0; c < topology.n_channels(); ++c)
+  {
+    const Channel &ch = topology.channels[c];
+    if (ch.grains[0] < 6 && ch.grains[1] < 6 && std::abs(ch.normal.y()) < 1e-12)
+      state.bridged[c] = 1;
+  }
+  const BoundaryConditions load = macro_conditions(strain_rate_tensor({ { 1e-3, 0, 0 } }), 0);
+  try
+  {
+    system.solve(state, load);
+    FAIL() << "no LockedError";
+  }
+  catch (const LockedError &e)
+  {
+    EXPECT_STREQ(e.what(),
+                 "the RVE has locked: grain 0 (cluster of 6 grains) is bridged to its own periodic "
+                 "image: a rigid cluster spanning the periodic cell cannot follow the macroscopic "
+                 "strain rate");
+  }
+}
