@@ -19,6 +19,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -56,7 +57,7 @@ main(int argc, char **argv)
   if (sizes.empty())
     sizes = { 200, 1000, 5000, 20000 };
 
-  std::printf("| grains | solve (ms) | tangent (ms) | tangent / solve | advance 0.1 %% (ms) | micro steps | "
+  std::printf("| grains | solve (ms) | tangent (ms) | tangent / solve | advance 0.1 %% (ms) | micro steps (engine solves) | "
               "save + load (ms) | state file (kB) |\n|---|---|---|---|---|---|---|---|\n");
   for (const unsigned n : sizes)
   {
@@ -76,9 +77,9 @@ main(int argc, char **argv)
     const BoundaryConditions conditions = macro_conditions(D, 0);
     NetworkSolution solution;
     system.solve(state, conditions, {}, solution); // layout and analysis once
-    std::vector<double> solve, tangent, advance, io;
+    std::vector<double> solve, tangent, advance, advance_cpu, io, io_cpu;
     std::size_t bytes = 0;
-    unsigned steps    = 0;
+    unsigned steps    = 0, solves = 0;
     for (unsigned r = 0; r < repeat; ++r)
     {
       auto t = Clock::now();
@@ -96,31 +97,42 @@ main(int argc, char **argv)
       MacroInput input;
       input.strain_rate = d;
       rve.advance(input, 1e-3 / rate); // the first advance also builds the layout and analysis
-      auto t                = Clock::now();
-      const MacroOutput out = rve.advance(input, 1e-3 / rate);
+      const unsigned solves_before = rve.n_solves();
+      auto t                       = Clock::now();
+      const std::clock_t c0        = std::clock();
+      const MacroOutput out        = rve.advance(input, 1e-3 / rate);
       advance.push_back(since(t));
-      steps = out.n_steps;
+      advance_cpu.push_back(double(std::clock() - c0) / CLOCKS_PER_SEC);
+      steps  = out.n_steps;
+      solves = rve.n_solves() - solves_before;
       if (out.status != MicroStatus::ok)
         std::fprintf(stderr, "N = %u: %s\n", n, out.reason.c_str());
-      t = Clock::now();
+      t                     = Clock::now();
+      const std::clock_t c1 = std::clock();
       std::stringstream file;
       rve.save(file);
-      const double save_s = since(t);
+      const double save_s   = since(t);
+      const double save_cpu = double(std::clock() - c1) / CLOCKS_PER_SEC;
       bytes               = file.str().size();
       GranularRve copy(p); // its construction (tessellation) is not part of save + load
-      t = Clock::now();
+      t                     = Clock::now();
+      const std::clock_t c2 = std::clock();
       copy.load(file);
       io.push_back(save_s + since(t));
+      io_cpu.push_back(save_cpu + double(std::clock() - c2) / CLOCKS_PER_SEC);
     }
-    std::printf("| %u | %.3g | %.3g | %.2f | %.3g | %u | %.3g | %.0f |\n",
+    std::printf("| %u | %.3g | %.3g | %.2f | %.3g | %u (%u) | %.3g | %.0f |\n",
                 n,
                 1e3 * median(solve),
                 1e3 * median(tangent),
                 median(tangent) / median(solve),
                 1e3 * median(advance),
                 steps,
+                solves,
                 1e3 * median(io),
                 bytes / 1024.);
+    std::printf("<!-- N = %u: process CPU time: advance %.3g ms (wall %.3g), save + load %.3g ms (wall %.3g) -->\n",
+                n, 1e3 * median(advance_cpu), 1e3 * median(advance), 1e3 * median(io_cpu), 1e3 * median(io));
     std::fflush(stdout);
   }
   return 0;

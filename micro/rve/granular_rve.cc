@@ -187,6 +187,12 @@ namespace hottear::micro
     return impl->engine->result().n_steps;
   }
 
+  unsigned
+  GranularRve::n_solves() const
+  {
+    return impl->engine->result().n_solves;
+  }
+
   MacroOutput
   GranularRve::advance(const MacroInput &input, const double dt)
   {

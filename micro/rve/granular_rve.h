@@ -111,6 +111,9 @@ namespace hottear::micro
     /** Micro steps taken so far. */
     unsigned
     n_steps() const;
+    /** The stepping engine's solves so far (trials, events, corrector solves). */
+    unsigned
+    n_solves() const;
 
     /** Format version of save(); load() refuses others. */
     static constexpr std::uint32_t format_version = 1;
