@@ -483,9 +483,17 @@ namespace hottear::micro
     }
     r.expect_end();
     m.load->resume(D, P, input_time, input_strain);
-    m.build(reference_state(m.topology)); // the systems take the loaded solid
     if (!m.solidifying())
       snap.solidification.reset();
+    // The engine and the systems are kept: the engine's restore sets all it
+    // changes (and forgets the solver's history); the systems take the
+    // loaded solid.
+    if (m.solidification)
+    {
+      m.system->set_solid_state(m.solid());
+      m.fixed->set_solid_state(m.solid());
+    }
+    m.system->forget_history();
     m.system->solve(res.final_state, m.load->conditions(e.t), e.shrinkage, e.solution);
     m.engine->restore(snap);
     m.before = snap;
