@@ -159,8 +159,7 @@ namespace hottear::micro
                                const Eigen::Matrix2d &D,
                                const Eigen::VectorXd &value) const
   {
-    const unsigned n_vertices = topo.n_vertices();
-    const Eigen::Matrix2d F   = Eigen::Matrix2d::Identity() + state.displacement_gradient;
+    const Eigen::Matrix2d F = Eigen::Matrix2d::Identity() + state.displacement_gradient;
     MacroMoments m;
     Eigen::Matrix<double, 6, 6> K;
     Eigen::Matrix<double, 6, 1> ignored, u, unit;
@@ -189,7 +188,6 @@ namespace hottear::micro
       if (e < liquid_channels.size())
         m.dissipation += u.dot(w);
     }
-    (void)n_vertices;
     return m;
   }
 
