@@ -398,7 +398,8 @@ namespace hottear::micro
     put_events(w, r.pores);
     w.put(r.max_closure_error);
     w.put(r.max_film_loss);
-    for (const double x : { e.t, e.dt_next, e.last_step, e.pore_supplied, e.last_pore_supply })
+    for (const double x :
+         { e.t, e.dt_next, e.last_step, e.pore_supplied, e.last_pore_supply, e.initial_resistance })
       w.put(x);
     w.put_vector(e.shrinkage);
     w.put_vector(e.held);
@@ -469,6 +470,7 @@ namespace hottear::micro
     e.last_step                   = r.get<double>("the last step");
     e.pore_supplied               = r.get<double>("the pore supply");
     e.last_pore_supply            = r.get<double>("the pore supply rate");
+    e.initial_resistance          = r.get<double>("the initial resistance");
     e.shrinkage                   = r.get_vector_up_to<double>("the shrinkage", n_channels);
     e.held                        = r.get_vector<char>("the held flags", n_channels);
     e.slid                        = r.get_vector<char>("the slid flags", n_channels);
