@@ -224,7 +224,10 @@ namespace hottear::micro
         // The engine's last solve was under the previous input: the new
         // step starts from a solve under this one (a fresh factorization,
         // as after a restore or a load: the runs repeat bitwise).
+        // The system may still hold a rejected advance's solid state.
         StepEngine::Snapshot start = before;
+        if (solidifying())
+          system->set_solid_state(solid());
         system->forget_history();
         system->solve(start.state.result.final_state, load->conditions(t), start.state.shrinkage,
                       start.state.solution);

@@ -112,17 +112,25 @@ TEST(GranularRve, AdvanceReportsTheMacroscopicResponse)
 
 TEST(GranularRve, RestoreThenAdvanceEqualsOneAdvanceBitwise)
 {
-  GranularRve a(small_rve()), b(small_rve());
-  a.advance(load(), 0.1);
-  b.advance(load(), 0.1);
-  const MacroOutput one = a.advance(load(), 0.2);
-  MacroInput other      = load();
-  other.strain_rate     = { { -2e-3, 5e-3, 0 } };
-  b.advance(other, 0.2); // a rejected macro step
-  b.restore();
-  const MacroOutput again = b.advance(load(), 0.2);
-  expect_identical(one, again);
-  expect_identical(a.state(), b.state());
+  // Also for an RVE that solidifies during the load: the rejected step's
+  // solid state must not leak into the redo (it did: 2.2e-6 relative in
+  // sigma'_xx).
+  for (const bool solidify : { false, true })
+  {
+    SCOPED_TRACE(solidify ? "solidifying" : "frozen");
+    GranularRve a(small_rve(solidify)), b(small_rve(solidify));
+    a.advance(load(), 0.1);
+    b.advance(load(), 0.1);
+    const MacroOutput one = a.advance(load(929.4, 929.2), 0.2);
+    ASSERT_EQ(one.status, MicroStatus::ok) << one.reason;
+    MacroInput other      = load(929.4, 928.9);
+    other.strain_rate     = { { -2e-3, 5e-3, 0 } };
+    b.advance(other, 0.2); // a rejected macro step
+    b.restore();
+    const MacroOutput again = b.advance(load(929.4, 929.2), 0.2);
+    expect_identical(one, again);
+    expect_identical(a.state(), b.state());
+  }
 }
 
 TEST(GranularRve, SaveLoadContinuesBitwise)
