@@ -2,6 +2,7 @@
 # SuiteSparse) only -- never on deal.II.
 add_library(hottear_micro
   base/box.cc
+  base/binary_io.cc
   microstructure/nuclei.cc
   tessellation/tessellation.cc
   tessellation/box_tessellation.cc
@@ -13,6 +14,7 @@ add_library(hottear_micro
   solidification/wedge_solidification.cc
   solidification/rve_solidification.cc
   solidification/corner_rounding.cc
+  solidification/solidification_state_io.cc
   output/atomic_file.cc
   output/rve_pictures.cc
   output/network_tables.cc
@@ -30,13 +32,19 @@ add_library(hottear_micro
   mechanics/network_system.cc
   mechanics/network_refinement.cc
   mechanics/network_junctions.cc
+  mechanics/network_periodic.cc
+  mechanics/macro_load.cc
   mechanics/load_cases.cc
   mechanics/tension_stepping.cc
   mechanics/step_engine.cc
   mechanics/step_engine_events.cc
   mechanics/tension_load.cc
   coalescence/coalescence.cc
+  rve/granular_rve.cc
 )
+# The state files name the hottear version that wrote them.
+set_source_files_properties(rve/granular_rve.cc PROPERTIES
+  COMPILE_DEFINITIONS HOTTEAR_VERSION="${PROJECT_VERSION}")
 target_include_directories(hottear_micro PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hottear_micro PUBLIC Eigen3::Eigen CGAL::CGAL)
 target_compile_features(hottear_micro PUBLIC cxx_std_17)
@@ -67,6 +75,8 @@ if(HOTTEAR_BUILD_BENCHMARKS)
   target_link_libraries(bench_solidification PRIVATE hottear_micro)
   add_executable(bench_corner_rounding bench/bench_corner_rounding.cc)
   target_link_libraries(bench_corner_rounding PRIVATE hottear_micro)
+  add_executable(bench_macro_load bench/bench_macro_load.cc)
+  target_link_libraries(bench_macro_load PRIVATE hottear_micro)
   add_executable(study_solidification bench/study_solidification.cc)
   target_link_libraries(study_solidification PRIVATE hottear_micro)
 endif()

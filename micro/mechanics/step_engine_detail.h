@@ -29,9 +29,15 @@ namespace hottear::micro
       return s.str();
     }
 
-    /** Rate of change of every channel's half-width, dh/dt = (V_b - V_a) . n / 2. */
+    /**
+     * Rate of change of every channel's half-width, dh/dt = (V_b - V_a) . n / 2;
+     * under a macroscopic load (@p image = D F, else null) grain b's image
+     * across a periodic side moves by D F o more.
+     */
     inline std::vector<double>
-    closure_rates(const Topology &topology, const NetworkSolution &solution)
+    closure_rates(const Topology &topology,
+                  const NetworkSolution &solution,
+                  const Eigen::Matrix2d *image = nullptr)
     {
       std::vector<double> rate(topology.n_channels());
       for (unsigned c = 0; c < topology.n_channels(); ++c)
@@ -40,6 +46,8 @@ namespace hottear::micro
         rate[c] =
             0.5 * (solution.grain_velocity[ch.grains[1]] - solution.grain_velocity[ch.grains[0]])
                       .dot(ch.normal);
+        if (image && ch.offset.squaredNorm() != 0)
+          rate[c] += 0.5 * (*image * ch.offset).dot(ch.normal);
       }
       return rate;
     }
