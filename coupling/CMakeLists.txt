@@ -9,6 +9,14 @@ add_library(hottear_coupling
   rve/rve_plots.cc
   rve/sweep.cc
   rve/sweep_statistics.cc
+  casting/coupling_parameters.cc
+  casting/dummy_rve.cc
+  casting/rve_factory.cc
+  casting/rve_pool.cc
+  casting/point_fields.cc
+  casting/coupled_laws.cc
+  casting/coupled_casting.cc
+  casting/coupling_output.cc
 )
 # deal_ii_setup_target uses the plain target_link_libraries signature, so do we.
 target_link_libraries(hottear_coupling hottear_micro hottear_macro)

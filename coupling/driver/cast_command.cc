@@ -20,13 +20,19 @@
 #include <macro/thermal/thermal_parameters.h>
 #include <micro/output/atomic_file.h>
 
+#include <coupling/casting/coupled_casting.h>
+#include <coupling/casting/coupling_output.h>
+#include <coupling/casting/coupling_parameters.h>
+#include <coupling/casting/rve_factory.h>
 #include <coupling/driver/commands.h>
 #include <coupling/scene/output_directory.h>
 #include <coupling/scene/scene_io.h>
 #include <coupling/solidification/micro_path.h>
 
 #include <array>
+#include <chrono>
 #include <filesystem>
+#include <functional>
 #include <iomanip>
 #include <iostream>
 #include <limits>
@@ -48,6 +54,7 @@ namespace hottear::coupling
       macro::MechanicsParameters::declare_parameters(prm);
       macro::FeedingParameters::declare_parameters(prm);
       MicroPathParameters::declare_parameters(prm);
+      CouplingParameters::declare_parameters(prm);
       prm.enter_subsection("Checkpoint");
       prm.declare_entry("Interval",
                         "0",
@@ -58,7 +65,8 @@ namespace hottear::coupling
                         "false",
                         dealii::Patterns::Bool(),
                         "Continue the run in Output directory from its checkpoint: the "
-                        "result is the uninterrupted run's, bit for bit (same number of ranks)");
+                        "result is the uninterrupted run's, bit for bit (same number of ranks); "
+                        "`hottear cast SCENE --resume DIR` sets it and Output directory = DIR");
       prm.leave_subsection();
     }
 
@@ -206,10 +214,51 @@ namespace hottear::coupling
                 << p.time.end_time << " s, linear solver " << model.linear_solver_name() << "\n";
     }
 
+    /** What the staggered loop writes and reports besides the thermal writer. */
+    template <int dim> struct StaggeredExtras
+    {
+      CoupledCasting<dim> *coupled        = nullptr;
+      CouplingOutput<dim> *coupling_output = nullptr;
+      /** Called at every checkpoint time (a multiple of Checkpoint/Interval). */
+      std::function<void(double)> checkpoint;
+      double checkpoint_interval = 0.;
+    };
+
+    /** The coupled run's progress line and the events since the last one. */
+    template <int dim>
+    void
+    report_coupling(const CoupledCasting<dim> &coupled,
+                    const double t,
+                    const double t_start,
+                    const double end_time,
+                    const double wall,
+                    std::size_t &events_shown)
+    {
+      const auto &points = coupled.points();
+      unsigned int failed = 0, torn = 0;
+      for (const auto &p : points)
+      {
+        failed += p.failed;
+        torn += p.status == "torn";
+      }
+      const double left = t > t_start ? wall / (t - t_start) * (end_time - t) : 0.;
+      std::cout << std::setprecision(6) << "    coupling: t = " << t << " s, macro step "
+                << coupled.n_macro_steps << ", " << coupled.n_rve_steps() << " RVE steps, "
+                << points.size() << " points (" << torn << " torn, " << failed
+                << " failed), estimated " << std::setprecision(3) << left << " s left\n";
+      for (; events_shown < coupled.events().size(); ++events_shown)
+      {
+        const auto &e = coupled.events()[events_shown];
+        std::cout << "    event: t = " << std::setprecision(6) << e.time << " s, point "
+                  << e.point << ": " << e.reason << " -> " << e.action << "\n";
+      }
+    }
+
     /**
      * The macro-step loop of run_from_current_state() with the mechanics,
-     * feeding and criteria staggered on every step (StaggeredCasting), the
-     * writer and @p report at every output time.
+     * feeding and criteria staggered on every step (StaggeredCasting, and
+     * the RVEs through its StepCheck when coupled), the writer and @p report
+     * at every output time, checkpoints at every Checkpoint/Interval.
      */
     template <int dim, typename Report>
     void
@@ -217,35 +266,81 @@ namespace hottear::coupling
                   macro::ThermalModel<dim> &model,
                   macro::ThermalOutput<dim> &writer,
                   const Report &report,
+                  const StaggeredExtras<dim> &extras,
                   const bool root)
     {
       const auto &time               = model.get_parameters().time;
       const double step              = model.macro_step();
       const unsigned long per_output = std::max(1l, std::lround(time.output_interval / step));
+      const long per_checkpoint =
+          extras.checkpoint_interval > 0. ? std::lround(extras.checkpoint_interval / step) : 0;
+      const double t_start = model.time();
+      const auto wall_start = std::chrono::steady_clock::now();
+      std::size_t events_shown = extras.coupled ? extras.coupled->events().size() : 0;
       for (unsigned long k = std::lround(model.time() / step) + 1; model.time() < time.end_time;
            ++k)
       {
         const bool last     = k * step >= time.end_time * (1. - 1e-12);
         const double t_next = last ? time.end_time : k * step;
         casting.advance_to(t_next);
-        if (!(last || k % per_output == 0))
-          continue;
-        writer.write_step(model);
-        report(model);
-        const auto [brittle, where] = casting.mechanics().largest_brittle_strain();
-        const auto &statistics      = casting.mechanics().statistics();
-        if (root)
+        if (last || k % per_output == 0)
         {
-          std::cout << "    mechanics: " << casting.n_steps() << " steps, " << casting.n_cuts()
-                    << " cut, " << statistics.n_newton_iterations
-                    << " Newton iterations; largest brittle-range strain " << brittle << " at ("
-                    << where << ")";
-          if (const auto *feeding = casting.feeding())
-            std::cout << "; feeding: " << feeding->n_cut_off_nodes()
-                      << " nodes cut off from the feeder";
-          std::cout << "\n";
+          writer.write_step(model);
+          if (extras.coupling_output)
+            extras.coupling_output->write_step(model.time());
+          report(model);
+          const auto [brittle, where] = casting.mechanics().largest_brittle_strain();
+          const auto &statistics      = casting.mechanics().statistics();
+          if (root)
+          {
+            std::cout << "    mechanics: " << casting.n_steps() << " steps, " << casting.n_cuts()
+                      << " cut, " << statistics.n_newton_iterations
+                      << " Newton iterations; largest brittle-range strain " << brittle
+                      << " at (" << where << ")";
+            if (const auto *feeding = casting.feeding())
+              std::cout << "; feeding: " << feeding->n_cut_off_nodes()
+                        << " nodes cut off from the feeder";
+            std::cout << "\n";
+            if (extras.coupled)
+              report_coupling(*extras.coupled,
+                              model.time(),
+                              t_start,
+                              time.end_time,
+                              std::chrono::duration<double>(std::chrono::steady_clock::now() -
+                                                            wall_start)
+                                  .count(),
+                              events_shown);
+          }
         }
+        if (per_checkpoint > 0 && (last || static_cast<long>(k) % per_checkpoint == 0))
+          extras.checkpoint(model.time());
       }
+    }
+
+    /**
+     * The entries a checkpoint must have been written with: resuming with
+     * another value is refused naming the entry.
+     */
+    std::vector<std::pair<std::string, std::string>>
+    checkpoint_settings(dealii::ParameterHandler &prm)
+    {
+      const std::vector<std::pair<std::string, std::vector<std::string>>> entries = {
+        { "Time", { "Macro step" } },
+        { "Mechanics", { "Enabled" } },
+        { "Feeding", { "Enabled" } },
+        { "Coupling",
+          { "Mode", "Selection", "Points", "RVE", "Seed", "Window lower solid fraction",
+            "Window upper solid fraction", "Maximum points", "Reuse threshold", "Threads" } }
+      };
+      std::vector<std::pair<std::string, std::string>> settings;
+      for (const auto &[section, names] : entries)
+      {
+        prm.enter_subsection(section);
+        for (const auto &name : names)
+          settings.emplace_back(section + "/" + name, prm.get(name));
+        prm.leave_subsection();
+      }
+      return settings;
     }
 
     template <int dim>
@@ -279,14 +374,49 @@ namespace hottear::coupling
                                 "feeding flow is staggered with the mechanics)");
       if (mechanics_parameters.enabled)
         check_mechanics_steps(parameters.time);
+      CouplingParameters coupling_parameters;
+      coupling_parameters.parse_parameters(prm);
+      if (coupling_parameters.enabled())
+      {
+        if (!mechanics_parameters.enabled)
+          throw macro::InputError("Coupling/Mode = " + coupling_parameters.mode +
+                                  " needs Mechanics/Enabled = true (the RVEs take the strain "
+                                  "rate of the mechanics)");
+        if (dim != 2)
+          throw macro::InputError("Coupling/Mode = " + coupling_parameters.mode +
+                                  " needs Geometry/Dimension = 2 (the RVEs are 2-D)");
+        check_rve_available(coupling_parameters);
+      }
       std::unique_ptr<macro::StaggeredCasting<dim>> casting;
       std::unique_ptr<macro::MechanicsOutput<dim>> mechanics_output;
+      std::unique_ptr<CoupledCasting<dim>> coupled;
       if (mechanics_parameters.enabled)
       {
         casting = std::make_unique<macro::StaggeredCasting<dim>>(
             model, mechanics_parameters, feeding_parameters);
         casting->setup();
         mechanics_output = std::make_unique<macro::MechanicsOutput<dim>>(*casting);
+      }
+      if (coupling_parameters.enabled())
+      {
+        // The dummy's response is the macro model's own mushy-zone laws.
+        DummyRve::Settings dummy;
+        dummy.shear_viscosity        = mechanics_parameters.mush.liquid_shear_viscosity;
+        dummy.bulk_viscosity         = mechanics_parameters.mush.liquid_bulk_viscosity;
+        dummy.viscosity_factor       = coupling_parameters.dummy.viscosity_factor;
+        dummy.rate_exponent          = coupling_parameters.dummy.rate_exponent;
+        dummy.reference_rate         = coupling_parameters.dummy.reference_rate;
+        dummy.permeability_length    = feeding_parameters.permeability_length;
+        dummy.kozeny_carman_constant = feeding_parameters.kozeny_carman_constant;
+        dummy.cavitation_pressure    = feeding_parameters.cavitation_pressure;
+        dummy.shrinkage              = feeding_parameters.shrinkage;
+        dummy.tear_pore_fraction     = coupling_parameters.dummy.tear_pore_fraction;
+        dummy.size                   = coupling_parameters.dummy.size;
+        const macro::SolidificationPath *path = &model.solidification_path();
+        dummy.solid_fraction = [path](const double T) { return path->solid_fraction(T); };
+        coupled = std::make_unique<CoupledCasting<dim>>(
+            *casting, coupling_parameters, dummy, feeding_parameters);
+        coupled->setup();
       }
       if (command_line.validate)
       {
@@ -298,14 +428,13 @@ namespace hottear::coupling
                             ? ", micro path of " +
                                   std::to_string(micro_path->table->points().size()) + " rows"
                             : std::string())
+                    << (coupled ? ", " + std::to_string(coupled->points().size()) +
+                                      " coupled points"
+                                : std::string())
                     << ").\n";
         return 0;
       }
       const CheckpointSettings checkpoint = parse_checkpoint(prm, model.macro_step());
-      if (casting && (checkpoint.interval > 0. || checkpoint.resume))
-        throw macro::InputError("Checkpoint/Interval and Checkpoint/Resume: checkpoints do not "
-                                "hold the mechanics state yet; use them with Mechanics/Enabled = "
-                                "false");
       OutputDirectory output(prm.get("Output directory"));
       if (root)
         describe(model);
@@ -315,8 +444,36 @@ namespace hottear::coupling
           [&](const std::string &name) { return output.file(name); },
           checkpoint.resume,
           mechanics_output.get());
-      // The checkpoint's components; the mechanics and the RVEs will add theirs.
+      std::unique_ptr<CouplingOutput<dim>> coupling_output;
+      if (coupled)
+        coupling_output = std::make_unique<CouplingOutput<dim>>(
+            *coupled, [&](const std::string &name) { return output.file(name); }, root);
+      // The checkpoint's components, the same list in every run: the
+      // settings first, so a mismatch is named before anything is read.
+      const auto settings = checkpoint_settings(prm);
       const std::vector<macro::CheckpointComponent> components = {
+        { "settings",
+          [&](std::ostream &out)
+          {
+            for (const auto &[entry, value] : settings)
+              out << entry << '\n' << value << '\n';
+          },
+          [&](std::istream &in)
+          {
+            std::string entry, value;
+            for (const auto &[expected_entry, expected_value] : settings)
+            {
+              std::getline(in, entry);
+              std::getline(in, value);
+              if (entry != expected_entry)
+                throw macro::InputError("the checkpoint has no entry " + expected_entry +
+                                        " (written by another version)");
+              if (value != expected_value)
+                throw macro::InputError("it was written with " + entry + " = " + value +
+                                        ", this run has " + entry + " = " + expected_value +
+                                        ": resume with the same setting");
+            }
+          } },
         { "thermal",
           [&](std::ostream &out) { model.save_state().write(out); },
           [&](std::istream &in)
@@ -327,7 +484,35 @@ namespace hottear::coupling
           } },
         { "output",
           [&](std::ostream &out) { writer.save(out); },
-          [&](std::istream &in) { writer.load(in); } }
+          [&](std::istream &in) { writer.load(in); } },
+        { "mechanics",
+          [&](std::ostream &out)
+          {
+            if (casting)
+              casting->save(out);
+          },
+          [&](std::istream &in)
+          {
+            if (casting)
+              casting->load(in);
+          } },
+        { "coupling",
+          [&](std::ostream &out)
+          {
+            if (coupled)
+            {
+              coupled->save(out);
+              coupling_output->save(out);
+            }
+          },
+          [&](std::istream &in)
+          {
+            if (coupled)
+            {
+              coupled->load(in);
+              coupling_output->load(in);
+            }
+          } }
       };
       const std::string checkpoint_directory = output.path() + "/checkpoint";
       unsigned int step = 0;
@@ -356,9 +541,19 @@ namespace hottear::coupling
             writer.write_step(m);
             report(m);
           });
+      const auto wall_start = std::chrono::steady_clock::now();
       if (checkpoint.resume)
       {
-        const double t = macro::read_checkpoint(checkpoint_directory, components, MPI_COMM_WORLD);
+        double t = 0.;
+        try
+        {
+          t = macro::read_checkpoint(checkpoint_directory, components, MPI_COMM_WORLD);
+        }
+        catch (const macro::SolverError &e)
+        {
+          // A checkpoint that does not fit is bad input, not a failed solve.
+          throw macro::InputError(e.what());
+        }
         if (root)
           std::cout << "*** Resumed from " << checkpoint_directory << " at t = " << t << " s\n";
       }
@@ -366,11 +561,25 @@ namespace hottear::coupling
       {
         model.reset_to_initial_state();
         writer.write_step(model);
+        if (coupling_output)
+          coupling_output->write_step(model.time());
         report(model);
       }
       const double macro_step = model.macro_step();
       if (casting)
-        run_staggered(*casting, model, writer, report, root);
+      {
+        StaggeredExtras<dim> extras;
+        extras.coupled             = coupled.get();
+        extras.coupling_output     = coupling_output.get();
+        extras.checkpoint_interval = checkpoint.interval;
+        extras.checkpoint          = [&](const double t)
+        {
+          macro::write_checkpoint(checkpoint_directory, t, components, MPI_COMM_WORLD);
+          if (root)
+            std::cout << "*** Checkpoint at t = " << t << " s\n";
+        };
+        run_staggered(*casting, model, writer, report, extras, root);
+      }
       else
       model.run_from_current_state(
           [&](const macro::ThermalModel<dim> &m)
@@ -387,6 +596,10 @@ namespace hottear::coupling
             }
           });
       writer.finish(model);
+      if (coupling_output)
+        coupling_output->write_summary(
+            model.time(),
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count());
       if (root)
       {
         micro::AtomicFile used(output.file("parameters_used.prm"));
@@ -427,6 +640,13 @@ namespace hottear::coupling
                   << (parameters.output.probe_points.empty() ? "" : ", probes.csv")
                   << (parameters.geometry.type == "slab" ? ", front.csv" : "")
                   << (micro_path ? ", path.csv" : "") << ", parameters_used.prm)\n";
+        if (coupled)
+          std::cout << "*** Coupling (" << coupling_parameters.mode << ", "
+                    << coupled->points().size() << " points, " << coupled->n_rve_steps()
+                    << " RVE steps, " << coupled->n_cuts << " cuts, "
+                    << coupled->events().size() << " events): points.csv, events.csv, "
+                    << "risk.pvd, summary.json\n"
+                    << "    critical point: " << coupling_output->critical_point_text() << "\n";
       }
       return 0;
     }
@@ -449,9 +669,30 @@ namespace hottear::coupling
   } // namespace
 
   int
-  run_cast(const std::vector<std::string> &arguments)
+  run_cast(const std::vector<std::string> &given)
   {
-    const CommandLine command_line = parse_command_line("cast", arguments);
+    // --resume DIR = --output DIR --set Checkpoint/Resume=true.
+    std::vector<std::string> arguments;
+    std::string resume;
+    for (std::size_t k = 0; k < given.size(); ++k)
+      if (given[k] == "--resume")
+      {
+        if (k + 1 >= given.size())
+          throw SceneError("hottear cast: --resume needs a value (the output directory of the "
+                           "run to continue).");
+        resume = given[++k];
+      }
+      else
+        arguments.push_back(given[k]);
+    CommandLine command_line = parse_command_line("cast", arguments);
+    if (!resume.empty())
+    {
+      if (!std::filesystem::exists(resume + "/checkpoint/checkpoint.txt"))
+        throw SceneError("hottear cast --resume " + resume + ": no checkpoint in " + resume +
+                         "/checkpoint (set Checkpoint/Interval > 0 in the run to continue)");
+      command_line.output_directory = resume;
+      command_line.overrides.emplace_back("Checkpoint/Resume", "true");
+    }
     dealii::ParameterHandler prm;
     declare_cast_parameters(prm);
     if (command_line.print_parameters)

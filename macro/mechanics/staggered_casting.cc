@@ -1,7 +1,11 @@
 #include <macro/base/exceptions.h>
 #include <macro/mechanics/staggered_casting.h>
 
+#include <cstdint>
+#include <istream>
+#include <ostream>
 #include <sstream>
+#include <type_traits>
 
 namespace hottear::macro
 {
@@ -52,6 +56,10 @@ namespace hottear::macro
       const double step  = std::min(next_step, t - start);
       const double end   = (t - start - step <= 1e-12 * t) ? t : start + step;
       const ThermalState saved = thermal_model.save_state();
+      // Only a StepCheck can reject a step the mechanics accepted.
+      MechanicsState saved_mechanics;
+      if (step_check)
+        saved_mechanics = mechanics_model->save_state();
       const Vector solid_before = thermal_model.solid_fraction();
       thermal_model.advance_to(end);
       if (!mechanics_model->step(end, thermal_model.temperature(), thermal_model.solid_fraction()))
@@ -87,9 +95,104 @@ namespace hottear::macro
                              &mechanics_model->get_dof_handler(),
                              &mechanics_model->velocity());
       }
+      if (step_check)
+      {
+        const StepVerdict verdict = step_check(start, end);
+        if (verdict.action != StepVerdict::accept)
+        {
+          thermal_model.restore_state(saved);
+          mechanics_model->restore_state(saved_mechanics);
+          if (verdict.action == StepVerdict::redo)
+            continue;
+          ++cuts;
+          next_step = 0.5 * step;
+          if (next_step < minimum)
+            throw SolverError(verdict.reason + "; the step was cut to " + std::to_string(step) +
+                              " s and cannot be halved below Mechanics/Solver/Minimum step = " +
+                              std::to_string(minimum) + " s (the run stops at t = " +
+                              std::to_string(start) + " s)");
+          continue;
+        }
+      }
       csc_tracker.update(end, thermal_model.solid_fraction());
       next_step = std::min(2. * next_step, thermal_model.macro_step());
     }
+  }
+
+  namespace
+  {
+    template <typename T>
+    void
+    put(std::ostream &out, const T &value)
+    {
+      out.write(reinterpret_cast<const char *>(&value), sizeof(T));
+    }
+    template <typename T>
+    T
+    get(std::istream &in)
+    {
+      T value{};
+      in.read(reinterpret_cast<char *>(&value), sizeof(T));
+      return value;
+    }
+    void
+    put_vector(std::ostream &out, const dealii::TrilinosWrappers::MPI::Vector &v)
+    {
+      put(out, static_cast<std::uint64_t>(v.locally_owned_size()));
+      out.write(reinterpret_cast<const char *>(v.begin()), v.locally_owned_size() * sizeof(double));
+    }
+    void
+    get_vector(std::istream &in, dealii::TrilinosWrappers::MPI::Vector &v)
+    {
+      const auto n = get<std::uint64_t>(in);
+      if (!in || n != v.locally_owned_size())
+        throw SolverError("mechanics state: a vector of " + std::to_string(n) +
+                          " entries for a partition of " + std::to_string(v.locally_owned_size()));
+      in.read(reinterpret_cast<char *>(v.begin()), n * sizeof(double));
+    }
+  } // namespace
+
+  template <int dim>
+  void
+  StaggeredCasting<dim>::save(std::ostream &out) const
+  {
+    static_assert(std::is_trivially_copyable_v<MaterialPointState>);
+    const MechanicsState state = mechanics_model->save_state();
+    put(out, state.time);
+    put(out, state.last_step);
+    put(out, static_cast<std::uint64_t>(state.states.size()));
+    out.write(reinterpret_cast<const char *>(state.states.data()),
+              state.states.size() * sizeof(MaterialPointState));
+    put_vector(out, state.displacement);
+    put_vector(out, state.velocity);
+    csc_tracker.save(out);
+    put(out, next_step);
+    put(out, steps);
+    put(out, cuts);
+  }
+
+  template <int dim>
+  void
+  StaggeredCasting<dim>::load(std::istream &in)
+  {
+    MechanicsState state = mechanics_model->save_state();
+    state.time      = get<double>(in);
+    state.last_step = get<double>(in);
+    const auto n    = get<std::uint64_t>(in);
+    if (!in || n != state.states.size())
+      throw SolverError("mechanics state: " + std::to_string(n) +
+                        " quadrature points for a model of " +
+                        std::to_string(state.states.size()));
+    in.read(reinterpret_cast<char *>(state.states.data()), n * sizeof(MaterialPointState));
+    get_vector(in, state.displacement);
+    get_vector(in, state.velocity);
+    csc_tracker.load(in);
+    next_step = get<double>(in);
+    steps     = get<unsigned int>(in);
+    cuts      = get<unsigned int>(in);
+    if (!in)
+      throw SolverError("mechanics state: the file is truncated");
+    mechanics_model->restore_state(state);
   }
 
   template class StaggeredCasting<2>;

@@ -368,3 +368,16 @@ hottear_expect_sweep(solidify_during_load "" "case_000"
 hottear_expect_sweep(cavitation_first_pore "" "case_000;case_001"
   "n_cases=2;groups/0/n_seeds=2;groups/0/quantities/strain_first_pore/n=2;groups/0/quantities/strain_first_pore/mean=0.005..0.04;groups/0/quantities/strain_first_pore/ci95_half_width=0..0.1"
   rve ${PROJECT_SOURCE_DIR}/examples/rve_cavitation.prm --set "Sweep/Seeds=1, 2" --set "Output/Save every=0")
+# The coupled run (issue 15): the dummy RVE and the RVE pool, on 1 rank and on 2.
+add_executable(coupling_rve_pool_test rve_pool_test.cc)
+target_link_libraries(coupling_rve_pool_test hottear_coupling GTest::gtest)
+deal_ii_setup_target(coupling_rve_pool_test)
+gtest_discover_tests(coupling_rve_pool_test
+  PROPERTIES LABELS "coupling"
+  DISCOVERY_TIMEOUT 60
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+if(HOTTEAR_MPIEXEC)
+  add_test(NAME coupling.rve_pool_two_ranks
+    COMMAND ${HOTTEAR_MPIEXEC} --allow-run-as-root --oversubscribe -np 2 $<TARGET_FILE:coupling_rve_pool_test>)
+  set_tests_properties(coupling.rve_pool_two_ranks PROPERTIES LABELS "coupling;mpi" TIMEOUT 120)
+endif()
