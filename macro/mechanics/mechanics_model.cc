@@ -407,6 +407,37 @@ namespace hottear::macro
   }
 
   template <int dim>
+  MechanicsState
+  MechanicsModel<dim>::save_state() const
+  {
+    MechanicsState state;
+    state.time         = current_time;
+    state.last_step    = last_step_size;
+    state.states       = states;
+    state.displacement = displacement_owned;
+    state.velocity.reinit(owned_dofs, communicator);
+    state.velocity = velocity_ghosted;
+    return state;
+  }
+
+  template <int dim>
+  void
+  MechanicsModel<dim>::restore_state(const MechanicsState &state)
+  {
+    if (state.states.size() != states.size())
+      throw SolverError("MechanicsModel::restore_state: a state of " +
+                        std::to_string(state.states.size()) + " quadrature points for a model of " +
+                        std::to_string(states.size()));
+    current_time         = state.time;
+    last_step_size       = state.last_step;
+    states               = state.states;
+    trial_states         = states;
+    displacement_owned   = state.displacement;
+    displacement_ghosted = state.displacement;
+    velocity_ghosted     = state.velocity;
+  }
+
+  template <int dim>
   dealii::Vector<float>
   MechanicsModel<dim>::cell_means(
       const std::function<double(const MaterialPointState &)> &quantity) const

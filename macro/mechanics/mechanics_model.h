@@ -33,6 +33,21 @@ namespace hottear::macro
     std::vector<double> last_residuals;
   };
 
+  /**
+   * Everything the mechanics' future depends on after an accepted step (a
+   * value: copy it to keep a state, give it back to restore_state()). The
+   * quadrature-point states and the owned displacement / velocity entries
+   * are this rank's part; used to reject an accepted step (the coupling's
+   * cuts) and by checkpoints.
+   */
+  struct MechanicsState
+  {
+    double time      = 0.;
+    double last_step = 0.;
+    std::vector<MaterialPointState> states;
+    dealii::TrilinosWrappers::MPI::Vector displacement, velocity;
+  };
+
   /** What the mechanics reports at one probe point. */
   struct MechanicsProbeValue
   {
@@ -108,6 +123,14 @@ namespace hottear::macro
      */
     bool
     step(const double t, const Vector &temperature, const Vector &solid_fraction);
+
+    /** The state after the last accepted step (collective-free copy). */
+    MechanicsState
+    save_state() const;
+
+    /** Reinstates a state from save_state() on the same mesh and ranks. */
+    void
+    restore_state(const MechanicsState &state);
 
     /** Why the last step() failed: time, step size, iterations, residuals. */
     const std::string &
