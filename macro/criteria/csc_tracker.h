@@ -3,6 +3,8 @@
 #include <deal.II/dofs/dof_handler.h>
 #include <deal.II/lac/trilinos_vector.h>
 
+#include <iosfwd>
+
 namespace hottear::macro
 {
   /**
@@ -31,6 +33,13 @@ namespace hottear::macro
     /** Records the crossings between the previous call and time @p t. */
     void
     update(const double t, const Vector &solid_fraction);
+
+    /** This rank's history, binary (a checkpoint); load() continues bit for bit. */
+    void
+    save(std::ostream &out) const;
+    /** Reads what save() wrote after initialize() on the same mesh and ranks (SolverError if not). */
+    void
+    load(std::istream &in);
 
     /** Nodal CSC (ghosted), -1 where not yet defined. */
     const Vector &
