@@ -252,6 +252,9 @@ namespace hottear::coupling
                      << ",\n  \"n_reused_solves\": " << c.n_reused
                      << ",\n  \"two_way_solves\": " << c.n_two_way_solves
                      << ",\n  \"most_two_way_iterations\": " << c.most_two_way_iterations
+                     << ",\n  \"two_way_law_uses\": " << (c.laws() ? c.laws()->n_law_uses : 0)
+                     << ",\n  \"two_way_permeability_uses\": "
+                     << (c.laws() ? c.laws()->n_permeability_uses : 0)
                      << ",\n  \"rve_wall_s\": " << json_number(c.rve_wall_time())
                      << ",\n  \"wall_s\": " << json_number(wall_seconds)
                      << ",\n  \"n_output_steps\": " << risk_files.size()
