@@ -168,6 +168,9 @@ namespace hottear::coupling
     {
       if (cuts_this_step < parameters.maximum_cuts)
       {
+        // The cuts of one failure count until a step gets past where it failed.
+        if (cuts_this_step == 0)
+          failing_until = end;
         ++cuts_this_step;
         ++n_cuts;
         std::string reason;
@@ -198,12 +201,17 @@ namespace hottear::coupling
         n_failed += p.failed;
       const std::size_t n_points = pool.points().size();
       if (n_failed > parameters.maximum_failed_fraction * n_points)
+      {
+        std::string which;
+        for (const unsigned int id : failed)
+          which += "; point " + std::to_string(id) + ": " + pool.trial_output(id).reason;
         throw macro::SolverError(
             "Coupling: " + std::to_string(n_failed) + " of " + std::to_string(n_points) +
             " points failed, more than Coupling/Maximum failed fraction = " +
             seconds(parameters.maximum_failed_fraction) + "; the run stops at t = " +
-            seconds(start) + " s (events.csv lists the failures; the last: point " +
-            std::to_string(failed.back()) + ": " + pool.trial_output(failed.back()).reason + ")");
+            seconds(start) + " s (failing in the step to " + seconds(end) + " s after " +
+            std::to_string(cuts_this_step) + " cuts" + which + ")");
+      }
     }
 
     if (coupled_laws)
@@ -253,8 +261,9 @@ namespace hottear::coupling
     record_risks(end);
     n_two_way_solves += iterations_this_step;
     most_two_way_iterations = std::max(most_two_way_iterations, iterations_this_step);
-    iterations_this_step    = 0;
-    cuts_this_step          = 0;
+    iterations_this_step = 0;
+    if (end >= failing_until * (1. - 1e-12))
+      cuts_this_step = 0;
     ++n_macro_steps;
     return Verdict();
   }

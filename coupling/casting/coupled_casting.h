@@ -152,6 +152,8 @@ namespace hottear::coupling
     std::vector<CouplingEvent> event_log;
     std::vector<RiskHistory> risks;
     unsigned int cuts_this_step = 0, iterations_this_step = 0;
+    /** s: the end of the step whose RVE failure is being cut. */
+    double failing_until = 0.;
     std::size_t n_located = 0;
   };
 } // namespace hottear::coupling
