@@ -218,6 +218,29 @@ namespace hottear::coupling
 
   template <int dim>
   std::string
+  CouplingOutput<dim>::critical_point_flat() const
+  {
+    // The same as top-level keys, for tools that do not walk objects.
+    const std::string j = critical_point_json();
+    if (j == "null")
+      return ",\n  \"critical_point_id\": null";
+    const auto value = [&](const std::string &key)
+    {
+      const auto from = j.find("\"" + key + "\": ") + key.size() + 4;
+      std::size_t to  = from;
+      if (j[from] == '"')
+        to = j.find('"', from + 1) + 1;
+      else
+        to = j.find_first_of(",}", from);
+      return j.substr(from, to - from);
+    };
+    return ",\n  \"critical_point_id\": " + value("point") +
+           ",\n  \"critical_point_time_s\": " + value("time_s") +
+           ",\n  \"critical_point_status\": " + value("status");
+  }
+
+  template <int dim>
+  std::string
   CouplingOutput<dim>::critical_point_text() const
   {
     return critical_point_json();
@@ -258,7 +281,8 @@ namespace hottear::coupling
                      << ",\n  \"rve_wall_s\": " << json_number(c.rve_wall_time())
                      << ",\n  \"wall_s\": " << json_number(wall_seconds)
                      << ",\n  \"n_output_steps\": " << risk_files.size()
-                     << ",\n  \"critical_point\": " << critical_point_json() << "\n}\n";
+                     << ",\n  \"critical_point\": " << critical_point_json()
+                     << critical_point_flat() << "\n}\n";
     summary.commit();
   }
 

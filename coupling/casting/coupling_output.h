@@ -41,6 +41,10 @@ namespace hottear::coupling
     std::string
     critical_point_json() const;
 
+    /** critical_point's id, time and status as top-level summary keys (",\n  ..."). */
+    std::string
+    critical_point_flat() const;
+
     /** A line for the terminal: the critical point so far. */
     std::string
     critical_point_text() const;

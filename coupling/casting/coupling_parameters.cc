@@ -121,8 +121,9 @@ namespace hottear::coupling
     prm.declare_entry("Reuse threshold",
                       str(d.reuse_threshold),
                       Double(0.),
-                      "Points whose inputs (T, g_s, D, P) differ by less than this relative "
-                      "distance share one RVE solve; 0 = every point solves");
+                      "Points whose inputs differ by less than this share one RVE solve (g_s "
+                      "at both ends of the step, D relative to the larger rate, P relative to "
+                      "the larger distance from the cavitation pressure); 0 = every point solves");
     prm.declare_entry("Influence radius",
                       str(d.influence_radius),
                       Double(0.),

@@ -61,18 +61,28 @@ namespace hottear::coupling
       o.n_steps           = static_cast<unsigned int>(v[24]);
     }
 
-    /** Largest relative difference of two inputs (T, D, P): the reuse distance. */
+    /**
+     * The reuse distance of two inputs: the largest of the g_s differences
+     * at both ends of the step, the strain-rate difference relative to the
+     * larger rate, and the pressure difference relative to the larger
+     * distance from the cavitation pressure (what the response depends on).
+     */
     double
-    input_distance(const micro::MacroInput &a, const micro::MacroInput &b)
+    input_distance(const micro::MacroInput &a,
+                   const micro::MacroInput &b,
+                   const DummyRve::Settings &rve)
     {
-      const auto rel = [](const double x, const double y, const double floor)
-      { return std::abs(x - y) / std::max({ std::abs(x), std::abs(y), floor }); };
-      double rate_scale = 1e-12;
+      double rate_scale = 1e-30;
       for (unsigned int i = 0; i < 3; ++i)
         rate_scale = std::max({ rate_scale, std::abs(a.strain_rate[i]), std::abs(b.strain_rate[i]) });
-      double d = std::max({ rel(a.temperature_start, b.temperature_start, 1.),
-                            rel(a.temperature_end, b.temperature_end, 1.),
-                            rel(a.liquid_pressure, b.liquid_pressure, 1.) });
+      const double pressure_scale = std::max({ std::abs(a.liquid_pressure - rve.cavitation_pressure),
+                                               std::abs(b.liquid_pressure - rve.cavitation_pressure),
+                                               1. });
+      double d = std::max({ std::abs(rve.solid_fraction(a.temperature_start) -
+                                     rve.solid_fraction(b.temperature_start)),
+                            std::abs(rve.solid_fraction(a.temperature_end) -
+                                     rve.solid_fraction(b.temperature_end)),
+                            std::abs(a.liquid_pressure - b.liquid_pressure) / pressure_scale });
       for (unsigned int i = 0; i < 3; ++i)
         d = std::max(d, std::abs(a.strain_rate[i] - b.strain_rate[i]) / rate_scale);
       return d;
@@ -235,7 +245,7 @@ namespace hottear::coupling
         unsigned int leader = i;
         if (parameters.reuse_threshold > 0.)
           for (const unsigned int l : leaders)
-            if (input_distance(inputs[i], inputs[l]) < parameters.reuse_threshold)
+            if (input_distance(inputs[i], inputs[l], dummy) < parameters.reuse_threshold)
             {
               leader = l;
               break;

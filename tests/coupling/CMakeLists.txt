@@ -381,3 +381,126 @@ if(HOTTEAR_MPIEXEC)
     COMMAND ${HOTTEAR_MPIEXEC} --allow-run-as-root --oversubscribe -np 2 $<TARGET_FILE:coupling_rve_pool_test>)
   set_tests_properties(coupling.rve_pool_two_ranks PROPERTIES LABELS "coupling;mpi" TIMEOUT 120)
 endif()
+# The coupled casting through `hottear cast` (issue 15, docs/coupling.md):
+# the dummy RVE through selection, one-way, two-way, failures and restart.
+set(CASTING ${PROJECT_SOURCE_DIR}/examples/casting/casting.prm)
+set(CASTING_TWO_WAY ${PROJECT_SOURCE_DIR}/examples/casting/casting_two_way.prm)
+set(COMPARE "python3 ${CMAKE_CURRENT_SOURCE_DIR}/compare_csv.py")
+set(SHORT --set "Time/End time=120" --set "Output/Write fields=false")
+set(SHORT_SH "--set 'Time/End time=120' --set 'Output/Write fields=false'")
+hottear_expect_failure(coupling_unknown_mode
+  "Scene '.*casting.prm': Coupling/Mode = both: unknown mode \\(none, one-way or two-way\\)"
+  cast ${CASTING} --set "Coupling/Mode=both" --output ${RUNS}/coupling_unknown_mode)
+hottear_expect_failure(coupling_point_outside
+  "Scene '.*casting.prm': Coupling/Points: point 0 at \\(0.05, 0.035\\) m is not in the metal of the casting \\(outside the domain or in the mould\\)"
+  cast ${CASTING} --set "Coupling/Points=0.05,0.035" --output ${RUNS}/coupling_point_outside)
+hottear_expect_failure(coupling_window_order
+  "Scene '.*casting.prm': Coupling/Window lower solid fraction = 0.98 and Coupling/Window upper solid fraction = 0.85: the window must satisfy 0 <= lower < upper <= 1"
+  cast ${CASTING} --set "Coupling/Window lower solid fraction=0.98" --set "Coupling/Window upper solid fraction=0.85" --output ${RUNS}/coupling_window_order)
+hottear_expect_failure(coupling_granular_not_yet
+  "Coupling/RVE = granular: the granular RVE under a macroscopic load .* is not available yet in this build; use Coupling/RVE = dummy"
+  cast ${CASTING} --set "Coupling/RVE=granular" --output ${RUNS}/coupling_granular_not_yet)
+hottear_expect_failure(coupling_bad_failure_entry
+  "Coupling/Dummy/Failure: '3:x' is not POINT:TIME:KIND"
+  cast ${CASTING} --set "Coupling/Dummy/Failure=3:x" --output ${RUNS}/coupling_bad_failure_entry)
+hottear_expect_failure(coupling_without_mechanics
+  "Coupling/Mode = one-way needs Mechanics/Enabled = true"
+  cast ${CASTING} --set "Mechanics/Enabled=false" --set "Feeding/Enabled=false" --output ${RUNS}/coupling_without_mechanics)
+hottear_expect_failure(coupling_resume_missing
+  "hottear cast --resume .*no_such_run: no checkpoint in .*no_such_run/checkpoint"
+  cast ${CASTING} --resume ${RUNS}/no_such_run)
+# More than Maximum failed fraction of the points failed: the run stops, no result files.
+add_test(NAME coupling.bad_input.coupling_too_many_failed
+  COMMAND bash -c "R=${RUNS}/coupling_too_many_failed; rm -rf $R; \
+! $<TARGET_FILE:hottear> cast ${CASTING} ${SHORT_SH} --set 'Coupling/Dummy/Failure=3:100:persistent; 5:100:persistent' --set 'Coupling/Maximum failed fraction=0.05' --output $R > /dev/null 2> $R.err; \
+cat $R.err; test -z \"$(ls -A $R 2> /dev/null)\" && echo 'no result files'")
+set_tests_properties(coupling.bad_input.coupling_too_many_failed PROPERTIES LABELS coupling
+  PASS_REGULAR_EXPRESSION "Coupling: 2 of 20 points failed, more than Coupling/Maximum failed fraction = 0.05; the run stops at t = .* point 3: injected failure.*no result files")
+set(COUPLING_FILES "points.csv;events.csv;risk.pvd;risk-00012.vtu;probes.csv;summary.json")
+# One-way: the symmetric bar's mirror points tear at the same step (points 1
+# and 14 at 45 s, 3 and 12 at 65 s); the first tear is the critical point.
+hottear_expect_summary(casting_one_way "${COUPLING_FILES}"
+  "mode=one-way;n_points=20;n_macro_steps=24;n_rve_steps=480;n_torn_points=5;n_cuts=0;n_failed_points=0;critical_point_id=1;critical_point_time_s=45;critical_point_status=torn"
+  cast ${CASTING} ${SHORT})
+# Failures: one fallback each (docs/coupling.md, "Failures").
+hottear_expect_summary(coupling_failure_retry "events.csv"
+  "n_cuts=0;n_failed_points=0;n_events=6;n_rve_steps=483"
+  cast ${CASTING} ${SHORT} --set "Coupling/Dummy/Failure=3:100:retry")
+hottear_expect_summary(coupling_failure_cut "events.csv"
+  "n_cuts=1;n_failed_points=0;n_events=6;n_macro_steps=25"
+  cast ${CASTING} ${SHORT} --set "Coupling/Dummy/Failure=3:100:cut")
+hottear_expect_summary(coupling_failure_interpolated "events.csv"
+  "n_cuts=3;n_failed_points=1;n_events=11"
+  cast ${CASTING} ${SHORT} --set "Coupling/Dummy/Failure=3:100:persistent")
+add_test(NAME coupling.run.coupling_failure_interpolated_rows
+  COMMAND bash -c "test $(grep -c ',3,0.021,.*,interpolated$' ${RUNS}/coupling_failure_interpolated/points.csv) = 3 && grep -q 'still failing after 3 cuts: output interpolated' ${RUNS}/coupling_failure_interpolated/events.csv && echo 'point 3 interpolated from 100 s'")
+set_tests_properties(coupling.run.coupling_failure_interpolated_rows PROPERTIES LABELS coupling
+  DEPENDS coupling.run.coupling_failure_interpolated PASS_REGULAR_EXPRESSION "point 3 interpolated")
+# Automatic selection: the cap keeps the points with the highest brittle-range strain.
+hottear_expect_summary(coupling_automatic_selection "points.csv"
+  "selection=automatic;n_points=8"
+  cast ${CASTING} ${SHORT} --set "Coupling/Selection=automatic" --set "Coupling/Maximum points=8")
+# Two-way with a dummy equal to the macro law (window below the coherency
+# fraction, where the macro mushy law is the linear viscous one)
+# reproduces the uncoupled run; a stiffer dummy does not.
+set(REPRODUCE "--set 'Mechanics/Mush/Coherency solid fraction=0.95' --set 'Coupling/Window upper solid fraction=0.9' --set 'Time/End time=100' --set 'Output/Write fields=false'")
+add_test(NAME coupling.run.two_way_reproduces_uncoupled
+  COMMAND bash -c "set -e; H=$<TARGET_FILE:hottear>; R=${RUNS}/two_way_reproduces; rm -rf $R; \
+$H cast ${CASTING_TWO_WAY} ${REPRODUCE} --set Coupling/Mode=none --output $R/none > /dev/null; \
+$H cast ${CASTING_TWO_WAY} ${REPRODUCE} --set 'Coupling/Dummy/Viscosity factor=1' --set 'Coupling/Dummy/Rate exponent=1' --output $R/same > /dev/null; \
+$H cast ${CASTING_TWO_WAY} ${REPRODUCE} --set 'Coupling/Dummy/Rate exponent=1' --output $R/stiffer > /dev/null; \
+grep -q '\"two_way_law_uses\": [1-9]' $R/same/summary.json; grep -q '\"two_way_permeability_uses\": [1-9]' $R/same/summary.json; \
+${COMPARE} $R/none/probes.csv $R/same/probes.csv 1e-12; ! ${COMPARE} $R/none/probes.csv $R/stiffer/probes.csv 1e-3 strain_rate; echo 'two-way with the macro law = uncoupled'")
+set_tests_properties(coupling.run.two_way_reproduces_uncoupled PROPERTIES LABELS coupling
+  PASS_REGULAR_EXPRESSION "two-way with the macro law = uncoupled")
+# The two-way example: staggered iterations converge (at most Two-way iterations).
+hottear_expect_summary(casting_two_way "points.csv;events.csv;risk.pvd;risk-00010.vtu;summary.json"
+  "mode=two-way;n_points=12;n_macro_steps=20;n_failed_points=0;critical_point_status=torn"
+  cast ${CASTING_TWO_WAY} --set "Time/End time=100" --set "Output/Write fields=false")
+# Restart: a run to 80 s with checkpoints, resumed to 120 s, equals the
+# uninterrupted run byte for byte; resuming with another mode is refused.
+add_test(NAME coupling.run.coupling_restart_bitwise
+  COMMAND bash -c "set -e; H=$<TARGET_FILE:hottear>; R=${RUNS}/coupling_restart; rm -rf $R; \
+$H cast ${CASTING} ${SHORT_SH} --output $R/full > /dev/null; \
+$H cast ${CASTING} --set 'Time/End time=80' --set 'Output/Write fields=false' --set 'Checkpoint/Interval=40' --output $R/part > /dev/null; \
+$H cast ${CASTING} ${SHORT_SH} --resume $R/part > $R/resume.log; grep -q 'Resumed from .* at t = 80 s' $R/resume.log; \
+for f in points.csv events.csv probes.csv energy.csv risk.pvd risk-00012.vtu; do cmp $R/full/$f $R/part/$f; done; \
+diff <(grep -v wall $R/full/summary.json) <(grep -v wall $R/part/summary.json); \
+! $H cast ${CASTING} ${SHORT_SH} --set Coupling/Mode=two-way --resume $R/part 2> $R/incompatible.err; \
+grep -q 'it was written with Coupling/Mode = one-way, this run has Coupling/Mode = two-way' $R/incompatible.err; \
+echo 'resumed run = uninterrupted run'")
+set_tests_properties(coupling.run.coupling_restart_bitwise PROPERTIES LABELS coupling
+  PASS_REGULAR_EXPRESSION "resumed run = uninterrupted run")
+# Threads: the same points.csv, bit for bit, on 1 and 3 threads.
+add_test(NAME coupling.run.coupling_threads_bitwise
+  COMMAND bash -c "set -e; H=$<TARGET_FILE:hottear>; R=${RUNS}/coupling_threads; rm -rf $R; \
+for t in 1 3; do $H cast ${CASTING} ${SHORT_SH} --set Coupling/Threads=$t --output $R/$t > /dev/null; done; \
+cmp $R/1/points.csv $R/3/points.csv; cmp $R/1/events.csv $R/3/events.csv; echo 'same on 1 and 3 threads'")
+set_tests_properties(coupling.run.coupling_threads_bitwise PROPERTIES LABELS coupling
+  PASS_REGULAR_EXPRESSION "same on 1 and 3 threads")
+# Reuse of work: with Reuse threshold = 0.05 (inputs within 5 %, docs/coupling.md)
+# the normal stresses, permeabilities, margins and pore fractions agree with
+# every point solving within 5 % of each column's largest value (the small
+# shear stress does not: docs/coupling.md, "Reuse").
+add_test(NAME coupling.run.coupling_reuse_within_threshold
+  COMMAND bash -c "set -e -o pipefail; H=$<TARGET_FILE:hottear>; R=${RUNS}/coupling_reuse; rm -rf $R; \
+$H cast ${CASTING} ${SHORT_SH} --output $R/off > /dev/null; \
+$H cast ${CASTING} ${SHORT_SH} --set 'Coupling/Reuse threshold=0.05' --output $R/on > /dev/null; \
+grep -q '\"n_reused_solves\": [1-9]' $R/on/summary.json; \
+${COMPARE} $R/off/points.csv $R/on/points.csv 0.05 'stress_xx|stress_yy|K_|margin|pore'; echo 'reuse within the threshold'")
+set_tests_properties(coupling.run.coupling_reuse_within_threshold PROPERTIES LABELS coupling
+  PASS_REGULAR_EXPRESSION "reuse within the threshold")
+if(HOTTEAR_MPIEXEC)
+  # 1 rank against 2: the points' results differ no more than the macro
+  # model's own inputs at the points (T, D, P) do between the rank counts.
+  add_test(NAME coupling.run.coupling_two_ranks
+    COMMAND bash -c "set -e; H=$<TARGET_FILE:hottear>; R=${RUNS}/coupling_two_ranks; rm -rf $R; \
+$H cast ${CASTING} ${SHORT_SH} --output $R/1 > /dev/null; \
+${HOTTEAR_MPIEXEC} --allow-run-as-root --oversubscribe -np 2 $H cast ${CASTING} ${SHORT_SH} --output $R/2 > /dev/null; \
+m=$(${COMPARE} $R/1/points.csv $R/2/points.csv 1 'temperature|strain_rate|liquid_pressure' | sed 's/.*difference \\([^ ]*\\).*/\\1/'); \
+echo \"macro inputs differ by $m\"; \
+${COMPARE} $R/1/points.csv $R/2/points.csv $(python3 -c \"print(max(10*$m, 1e-12))\") 'stress|K_|margin|pore'; \
+cut -d, -f18 $R/1/points.csv > $R/s1; cut -d, -f18 $R/2/points.csv > $R/s2; cmp $R/s1 $R/s2; echo '1 rank = 2 ranks within the macro difference'")
+  set_tests_properties(coupling.run.coupling_two_ranks PROPERTIES LABELS "coupling;mpi" TIMEOUT 300
+    PASS_REGULAR_EXPRESSION "1 rank = 2 ranks within the macro difference")
+endif()
