@@ -38,6 +38,15 @@ build: configure
 
 demo: build
 	$(BUILD_DIR)/bin/hottear demo --output demo-output
+	$(BUILD_DIR)/bin/hottear cast examples/casting/casting.prm --output demo-output/casting
+	@echo ""
+	@echo "The RVE demo is in demo-output/ (rve.svg, history.csv, summary.json)."
+	@echo "The one-way coupled casting is in demo-output/casting/:"
+	@echo "  points.csv    one row per RVE point and output step (T, g_s, D, P, stress, K, margin, pores, status)"
+	@echo "  events.csv    RVE retries, cuts, interpolations and hot tears"
+	@echo "  summary.json  critical_point: which point, when and why"
+	@echo "  risk.pvd      the hot-tear risk at the points beside the classical criteria (paraview demo-output/casting/risk.pvd)"
+	@echo "  fields.pvd    the casting's temperature, stress, pressure and criteria fields"
 
 test-asan: deps
 	@cmake -S . -B $(ASAN_DIR) -DCMAKE_BUILD_TYPE=Debug -DHOTTEAR_WITH_DEALII=OFF -DHOTTEAR_SANITIZE=ON >/dev/null
