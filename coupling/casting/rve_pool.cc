@@ -288,6 +288,7 @@ namespace hottear::coupling
       rves[f]->load(in);
       advanced_this_step[f] = 1;
       trial[f]              = trial[l];
+      trial[f].n_steps      = 0; // no RVE step of its own
       leader_of[f]          = l + 1.;
     }
 
