@@ -17,6 +17,7 @@ add_library(hottear_coupling
   casting/coupled_laws.cc
   casting/coupled_casting.cc
   casting/coupling_output.cc
+  casting/coupling_setup.cc
 )
 # deal_ii_setup_target uses the plain target_link_libraries signature, so do we.
 target_link_libraries(hottear_coupling hottear_micro hottear_macro)

@@ -23,7 +23,7 @@
 #include <coupling/casting/coupled_casting.h>
 #include <coupling/casting/coupling_output.h>
 #include <coupling/casting/coupling_parameters.h>
-#include <coupling/casting/rve_factory.h>
+#include <coupling/casting/coupling_setup.h>
 #include <coupling/driver/commands.h>
 #include <coupling/scene/output_directory.h>
 #include <coupling/scene/scene_io.h>
@@ -343,6 +343,153 @@ namespace hottear::coupling
       return settings;
     }
 
+    /**
+     * The end of a run: parameters_used.prm, path.csv, the cooling-rate
+     * report of a micro path, the output directory committed, the final
+     * screen lines (with the coupling's critical point). Collective.
+     */
+    template <int dim>
+    void
+    finish_run(dealii::ParameterHandler &prm,
+               const CommandLine &command_line,
+               const macro::ThermalModel<dim> &model,
+               OutputDirectory &output,
+               const MicroPath *micro_path,
+               const CoupledCasting<dim> *coupled,
+               const CouplingOutput<dim> *coupling_output)
+    {
+      const bool root = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
+      const auto &parameters = model.get_parameters();
+      if (root)
+      {
+        micro::AtomicFile used(output.file("parameters_used.prm"));
+        used.stream() << "# Parameters used by hottear cast (scene " << command_line.scene_file
+                      << ")\n"
+                      << parameters_as_prm(prm);
+        used.commit();
+        if (micro_path)
+        {
+          micro::AtomicFile table(output.file("path.csv"));
+          write_path_csv(*micro_path->table, table.stream());
+          table.commit();
+        }
+      }
+      if (micro_path)
+      {
+        const auto [low, mean, high, count] = freezing_range_cooling_rates(model);
+        if (root)
+        {
+          std::cout << "*** Micro path computed at " << micro_path->parameters.cooling_rate
+                    << " K/s; ";
+          if (count > 0.)
+            std::cout << "the casting's cooling rate through the freezing range: mean " << mean
+                      << " K/s, range [" << low << ", " << high << "] K/s over " << count
+                      << " solidified nodes\n";
+          else
+            std::cout << "no node has solidified yet\n";
+        }
+      }
+      output.commit();
+      if (root)
+      {
+        std::cout << "*** Done: t = " << model.time() << " s, wall time "
+                  << model.statistics().wall_time << " s\n"
+                  << "    ARKode: " << model.statistics().summary() << "\n"
+                  << "*** Output in " << output.path() << ": " << output.files().size()
+                  << " files (fields.pvd, statistics.csv, energy.csv"
+                  << (parameters.output.probe_points.empty() ? "" : ", probes.csv")
+                  << (parameters.geometry.type == "slab" ? ", front.csv" : "")
+                  << (micro_path ? ", path.csv" : "") << ", parameters_used.prm)\n";
+        if (coupled)
+          std::cout << "*** Coupling (" << coupled->get_parameters().mode << ", "
+                    << coupled->points().size() << " points, " << coupled->n_rve_steps()
+                    << " RVE steps, " << coupled->n_cuts << " cuts, "
+                    << coupled->events().size() << " events): points.csv, events.csv, "
+                    << "risk.pvd, summary.json\n"
+                    << "    critical point: " << coupling_output->critical_point_text() << "\n";
+      }
+    }
+
+    /**
+     * The checkpoint's components, the same list in every run (absent
+     * models write nothing): the settings first, so that a resume with other
+     * settings is refused naming the entry before anything else is read.
+     * The objects must outlive the components.
+     */
+    template <int dim>
+    std::vector<macro::CheckpointComponent>
+    checkpoint_components(const std::vector<std::pair<std::string, std::string>> &settings,
+                          macro::ThermalModel<dim> &model,
+                          macro::ThermalOutput<dim> &writer,
+                          macro::StaggeredCasting<dim> *casting,
+                          CoupledCasting<dim> *coupled,
+                          CouplingOutput<dim> *coupling_output)
+    {
+      return {
+        { "settings",
+          [settings](std::ostream &out)
+          {
+            for (const auto &[entry, value] : settings)
+              out << entry << '\n' << value << '\n';
+          },
+          [settings](std::istream &in)
+          {
+            std::string entry, value;
+            for (const auto &[expected_entry, expected_value] : settings)
+            {
+              std::getline(in, entry);
+              std::getline(in, value);
+              if (entry != expected_entry)
+                throw macro::InputError("the checkpoint has no entry " + expected_entry +
+                                        " (written by another version)");
+              if (value != expected_value)
+                throw macro::InputError("it was written with " + entry + " = " + value +
+                                        ", this run has " + entry + " = " + expected_value +
+                                        ": resume with the same setting");
+            }
+          } },
+        { "thermal",
+          [&model](std::ostream &out) { model.save_state().write(out); },
+          [&model](std::istream &in)
+          {
+            macro::ThermalState state = model.save_state();
+            state.read(in);
+            model.restore_state(state);
+          } },
+        { "output",
+          [&writer](std::ostream &out) { writer.save(out); },
+          [&writer](std::istream &in) { writer.load(in); } },
+        { "mechanics",
+          [casting](std::ostream &out)
+          {
+            if (casting)
+              casting->save(out);
+          },
+          [casting](std::istream &in)
+          {
+            if (casting)
+              casting->load(in);
+          } },
+        { "coupling",
+          [coupled, coupling_output](std::ostream &out)
+          {
+            if (coupled)
+            {
+              coupled->save(out);
+              coupling_output->save(out);
+            }
+          },
+          [coupled, coupling_output](std::istream &in)
+          {
+            if (coupled)
+            {
+              coupled->load(in);
+              coupling_output->load(in);
+            }
+          } }
+      };
+    }
+
     template <int dim>
     int
     run_model(const macro::ThermalParameters &parameters,
@@ -376,17 +523,7 @@ namespace hottear::coupling
         check_mechanics_steps(parameters.time);
       CouplingParameters coupling_parameters;
       coupling_parameters.parse_parameters(prm);
-      if (coupling_parameters.enabled())
-      {
-        if (!mechanics_parameters.enabled)
-          throw macro::InputError("Coupling/Mode = " + coupling_parameters.mode +
-                                  " needs Mechanics/Enabled = true (the RVEs take the strain "
-                                  "rate of the mechanics)");
-        if (dim != 2)
-          throw macro::InputError("Coupling/Mode = " + coupling_parameters.mode +
-                                  " needs Geometry/Dimension = 2 (the RVEs are 2-D)");
-        check_rve_available(coupling_parameters);
-      }
+      check_coupled_scene(coupling_parameters, mechanics_parameters, dim);
       std::unique_ptr<macro::StaggeredCasting<dim>> casting;
       std::unique_ptr<macro::MechanicsOutput<dim>> mechanics_output;
       std::unique_ptr<CoupledCasting<dim>> coupled;
@@ -399,23 +536,14 @@ namespace hottear::coupling
       }
       if (coupling_parameters.enabled())
       {
-        // The dummy's response is the macro model's own mushy-zone laws.
-        DummyRve::Settings dummy;
-        dummy.shear_viscosity        = mechanics_parameters.mush.liquid_shear_viscosity;
-        dummy.bulk_viscosity         = mechanics_parameters.mush.liquid_bulk_viscosity;
-        dummy.viscosity_factor       = coupling_parameters.dummy.viscosity_factor;
-        dummy.rate_exponent          = coupling_parameters.dummy.rate_exponent;
-        dummy.reference_rate         = coupling_parameters.dummy.reference_rate;
-        dummy.permeability_length    = feeding_parameters.permeability_length;
-        dummy.kozeny_carman_constant = feeding_parameters.kozeny_carman_constant;
-        dummy.cavitation_pressure    = feeding_parameters.cavitation_pressure;
-        dummy.shrinkage              = feeding_parameters.shrinkage;
-        dummy.tear_pore_fraction     = coupling_parameters.dummy.tear_pore_fraction;
-        dummy.size                   = coupling_parameters.dummy.size;
-        const macro::SolidificationPath *path = &model.solidification_path();
-        dummy.solid_fraction = [path](const double T) { return path->solid_fraction(T); };
         coupled = std::make_unique<CoupledCasting<dim>>(
-            *casting, coupling_parameters, dummy, feeding_parameters);
+            *casting,
+            coupling_parameters,
+            dummy_settings(coupling_parameters,
+                           mechanics_parameters,
+                           feeding_parameters,
+                           model.solidification_path()),
+            feeding_parameters);
         coupled->setup();
       }
       if (command_line.validate)
@@ -448,72 +576,8 @@ namespace hottear::coupling
       if (coupled)
         coupling_output = std::make_unique<CouplingOutput<dim>>(
             *coupled, [&](const std::string &name) { return output.file(name); }, root);
-      // The checkpoint's components, the same list in every run: the
-      // settings first, so a mismatch is named before anything is read.
-      const auto settings = checkpoint_settings(prm);
-      const std::vector<macro::CheckpointComponent> components = {
-        { "settings",
-          [&](std::ostream &out)
-          {
-            for (const auto &[entry, value] : settings)
-              out << entry << '\n' << value << '\n';
-          },
-          [&](std::istream &in)
-          {
-            std::string entry, value;
-            for (const auto &[expected_entry, expected_value] : settings)
-            {
-              std::getline(in, entry);
-              std::getline(in, value);
-              if (entry != expected_entry)
-                throw macro::InputError("the checkpoint has no entry " + expected_entry +
-                                        " (written by another version)");
-              if (value != expected_value)
-                throw macro::InputError("it was written with " + entry + " = " + value +
-                                        ", this run has " + entry + " = " + expected_value +
-                                        ": resume with the same setting");
-            }
-          } },
-        { "thermal",
-          [&](std::ostream &out) { model.save_state().write(out); },
-          [&](std::istream &in)
-          {
-            macro::ThermalState state = model.save_state();
-            state.read(in);
-            model.restore_state(state);
-          } },
-        { "output",
-          [&](std::ostream &out) { writer.save(out); },
-          [&](std::istream &in) { writer.load(in); } },
-        { "mechanics",
-          [&](std::ostream &out)
-          {
-            if (casting)
-              casting->save(out);
-          },
-          [&](std::istream &in)
-          {
-            if (casting)
-              casting->load(in);
-          } },
-        { "coupling",
-          [&](std::ostream &out)
-          {
-            if (coupled)
-            {
-              coupled->save(out);
-              coupling_output->save(out);
-            }
-          },
-          [&](std::istream &in)
-          {
-            if (coupled)
-            {
-              coupled->load(in);
-              coupling_output->load(in);
-            }
-          } }
-      };
+      const std::vector<macro::CheckpointComponent> components = checkpoint_components(
+          checkpoint_settings(prm), model, writer, casting.get(), coupled.get(), coupling_output.get());
       const std::string checkpoint_directory = output.path() + "/checkpoint";
       unsigned int step = 0;
       const auto report = [&](const macro::ThermalModel<dim> &m)
@@ -600,54 +664,8 @@ namespace hottear::coupling
         coupling_output->write_summary(
             model.time(),
             std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count());
-      if (root)
-      {
-        micro::AtomicFile used(output.file("parameters_used.prm"));
-        used.stream() << "# Parameters used by hottear cast (scene " << command_line.scene_file
-                      << ")\n"
-                      << parameters_as_prm(prm);
-        used.commit();
-        if (micro_path)
-        {
-          micro::AtomicFile table(output.file("path.csv"));
-          write_path_csv(*micro_path->table, table.stream());
-          table.commit();
-        }
-      }
-      if (micro_path)
-      {
-        const auto [low, mean, high, count] = freezing_range_cooling_rates(model);
-        if (root)
-        {
-          std::cout << "*** Micro path computed at " << micro_path->parameters.cooling_rate
-                    << " K/s; ";
-          if (count > 0.)
-            std::cout << "the casting's cooling rate through the freezing range: mean " << mean
-                      << " K/s, range [" << low << ", " << high << "] K/s over " << count
-                      << " solidified nodes\n";
-          else
-            std::cout << "no node has solidified yet\n";
-        }
-      }
-      output.commit();
-      if (root)
-      {
-        std::cout << "*** Done: t = " << model.time() << " s, wall time "
-                  << model.statistics().wall_time << " s\n"
-                  << "    ARKode: " << model.statistics().summary() << "\n"
-                  << "*** Output in " << output.path() << ": " << output.files().size()
-                  << " files (fields.pvd, statistics.csv, energy.csv"
-                  << (parameters.output.probe_points.empty() ? "" : ", probes.csv")
-                  << (parameters.geometry.type == "slab" ? ", front.csv" : "")
-                  << (micro_path ? ", path.csv" : "") << ", parameters_used.prm)\n";
-        if (coupled)
-          std::cout << "*** Coupling (" << coupling_parameters.mode << ", "
-                    << coupled->points().size() << " points, " << coupled->n_rve_steps()
-                    << " RVE steps, " << coupled->n_cuts << " cuts, "
-                    << coupled->events().size() << " events): points.csv, events.csv, "
-                    << "risk.pvd, summary.json\n"
-                    << "    critical point: " << coupling_output->critical_point_text() << "\n";
-      }
+      finish_run(prm, command_line, model, output, micro_path ? &*micro_path : nullptr,
+                 coupled.get(), coupling_output.get());
       return 0;
     }
     /** Everything after the scene is read: parameters, models, the run. */
