@@ -297,7 +297,11 @@ TEST(RvePool, ReuseSharesSolvesOfSimilarPointsOnly)
   ASSERT_EQ(pool.reused().size(), 1u);
   EXPECT_EQ(pool.reused()[0].first, 1u);
   EXPECT_EQ(pool.reused()[0].second, 0u);
-  EXPECT_TRUE(bitwise_equal(numbers(pool.trial_output(0)), numbers(pool.trial_output(1))));
+  // The leader's output, without an RVE step of the follower's own.
+  auto shared    = pool.trial_output(1);
+  EXPECT_EQ(shared.n_steps, 0u);
+  shared.n_steps = pool.trial_output(0).n_steps;
+  EXPECT_TRUE(bitwise_equal(numbers(pool.trial_output(0)), numbers(shared)));
   // The error of the shared solve is within the threshold (a linear response).
   DummyRve own(settings(), 2, 0., 905.);
   const auto exact = own.advance(inputs[1], 1.);
