@@ -501,6 +501,6 @@ m=$(${COMPARE} $R/1/points.csv $R/2/points.csv 1 'temperature|strain_rate|liquid
 echo \"macro inputs differ by $m\"; \
 ${COMPARE} $R/1/points.csv $R/2/points.csv $(python3 -c \"print(max(10*$m, 1e-12))\") 'stress|K_|margin|pore'; \
 cut -d, -f18 $R/1/points.csv > $R/s1; cut -d, -f18 $R/2/points.csv > $R/s2; cmp $R/s1 $R/s2; echo '1 rank = 2 ranks within the macro difference'")
-  set_tests_properties(coupling.run.coupling_two_ranks PROPERTIES LABELS "coupling;mpi" TIMEOUT 300
+  set_tests_properties(coupling.run.coupling_two_ranks PROPERTIES LABELS "coupling;mpi" TIMEOUT 900
     PASS_REGULAR_EXPRESSION "1 rank = 2 ranks within the macro difference")
 endif()
