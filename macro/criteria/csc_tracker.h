@@ -4,6 +4,7 @@
 #include <deal.II/lac/trilinos_vector.h>
 
 #include <macro/thermal/thermal_model.h>
+#include <iosfwd>
 
 namespace hottear::macro
 {
@@ -49,6 +50,13 @@ namespace hottear::macro
      */
     void
     update(const double t, const Vector &solid_fraction);
+
+    /** This rank's history, binary (a checkpoint); load() continues bit for bit. */
+    void
+    save(std::ostream &out) const;
+    /** Reads what save() wrote after initialize() on the same mesh and ranks (SolverError if not). */
+    void
+    load(std::istream &in);
 
     /** Nodal CSC (ghosted), -1 where not yet defined. */
     const Vector &
