@@ -756,7 +756,10 @@ namespace hottear::micro
           known[v]              = work.pore_assigned[v] ? std::max(known[v], p) : p;
           work.pore_assigned[v] = 1;
         }
-      if (!conditions.fix_all_grains)
+      // In the junction frame the pore's end sections are sides of its
+      // vertices' regions too: the pore then enters below as an element
+      // holding the gas at p on its faces and end sections.
+      if (!conditions.fix_all_grains && junction_start.size() <= 1)
         for (unsigned side = 0; side < 2; ++side)
         {
           // Force of grain a on the gas +p L_a n, of grain b -p L_b n (as a film's).
@@ -823,6 +826,44 @@ namespace hottear::micro
         for (unsigned r = 0; r < 2; ++r)
           closure[extended[e][r]] += Point(K(r, 2) + K(r, 4), K(r, 3) + K(r, 5));
     }
+
+    // Junction frame: a pore is a closed contour (its faces and its two end
+    // sections) of gas at its pressure p. Its end sections are sides of the
+    // vertex regions it touches, so they enter those regions' closure (else
+    // a side's gap or a free side's mouth took them, and the side was pushed
+    // by a section no grain felt: issue 12 (b)); the gas presses its faces
+    // and sections, the antisymmetric element at (p, p), a known force that
+    // sums to zero over the two grains.
+    if (junctions)
+      for (const unsigned c : pore_channels)
+      {
+        const Channel &ch              = topo.channels[c];
+        const ChannelGeometry geometry = channel_geometry(topo, solid, solid_faces_, state, c);
+        rotate_to_global(ch, channel_matrix(geometry.h, geometry.overlap, ChannelCoefficients()), K);
+        // The gas at its vertices' pressure: a vertex shared by two pores
+        // takes the higher one (above), and its region presses both.
+        double p[2];
+        for (unsigned r = 0; r < 2; ++r)
+        {
+          const unsigned v = ch.vertices[r];
+          p[r]             = is_imposed[v] && is_liquid_vertex[v] ? known[v]
+                                                                  : state.pore_pressure[c] - reference;
+          if (is_liquid_vertex[v])
+            closure[v] += Point(K(r, 2) + K(r, 4), K(r, 3) + K(r, 5));
+        }
+        for (unsigned side = 0; side < 2; ++side)
+        {
+          const unsigned k = clusters.cluster_of[ch.grains[side]];
+          for (unsigned d = 0; d < 2; ++d)
+          {
+            const unsigned u   = n_vertices + 2 * k + d;
+            const double force = -(K(2 + 2 * side + d, 0) * p[0] + K(2 + 2 * side + d, 1) * p[1]);
+            applied[u] += force;
+            if (row_of[u] >= 0)
+              rhs[row_of[u]] += force;
+          }
+        }
+      }
 
     // Boundary films: half channels between a face and its side (boundary_film.h).
     for (std::size_t e = 0; e < boundary_films.size(); ++e)

@@ -373,3 +373,47 @@ TEST(Frame, BoundaryFilmIsAHalfChannel)
   EXPECT_EQ(film_sweep(film, 0), h * t);
   EXPECT_EQ(film_sweep(film, 1), -h * t);
 }
+
+// Issue 12 (b): the force balance holds with pores, inside the RVE and
+// touching the constrained sides: the forces through the left and right
+// sides are equal and opposite, the bottom carries nothing (measured before:
+// with 5 pores on the sides F_left + F_right = 0.497 F_right).
+TEST(Frame, ExternalForcesSumToZeroWithPoresOnTheSides)
+{
+  const Topology topology = hottear::micro::testing::random_box_rve(200, 1);
+  const SolidState solid  = uniform_solid_state(topology, 0.92);
+  MechanicsParameters mechanics;
+  for (const bool on_sides : { false, true })
+    for (const bool strained : { false, true })
+    {
+      NetworkState state = strained ? strained_state(topology) : reference_state(topology);
+      state.pore.assign(topology.n_channels(), 0);
+      state.pore_pressure.assign(topology.n_channels(), 0);
+      unsigned n_pores = 0, n_side = 0;
+      for (unsigned c = 0; c < topology.n_channels() && n_pores < 10; ++c)
+      {
+        if (state.bridged[c])
+          continue;
+        const auto &v    = topology.channels[c].vertices;
+        const bool side  = (topology.vertices[v[0]].sides | topology.vertices[v[1]].sides) &
+                          (side_bit(Side::left) | side_bit(Side::right) | side_bit(Side::bottom));
+        const bool inner = topology.vertices[v[0]].sides == 0 && topology.vertices[v[1]].sides == 0;
+        if (!(on_sides ? side : inner) || c % 3 != 0)
+          continue;
+        state.pore[c]          = 1;
+        state.pore_pressure[c] = -2e4 - 1e3 * n_pores;
+        ++n_pores;
+        n_side += side;
+      }
+      ASSERT_EQ(n_pores, 10u);
+      NetworkSystem system(topology, solid, mechanics);
+      const NetworkSolution s =
+          system.solve(state, tension_conditions(topology.box, tension(false)));
+      const double right = std::abs(through(s, Side::right));
+      ASSERT_GT(right, 0);
+      EXPECT_NEAR(through(s, Side::left) + through(s, Side::right), 0, 1e-10 * right)
+          << (on_sides ? n_side : 0) << " pores on the sides, strained " << strained;
+      EXPECT_NEAR(through(s, Side::bottom), 0, 1e-10 * right)
+          << (on_sides ? n_side : 0) << " pores on the sides, strained " << strained;
+    }
+}
