@@ -1092,6 +1092,7 @@ namespace hottear::micro
 
     solution.vertex_pressure.resize(n_vertices);
     solution.vertex_supply.assign(n_vertices, 0);
+    solution.sealed_supply.assign(n_vertices, 0);
     solution.vertex_is_liquid = is_liquid_vertex;
     const Point gradient      = conditions.pressure_gradient;
     for (unsigned v = 0; v < n_vertices; ++v)
@@ -1110,6 +1111,8 @@ namespace hottear::micro
         solution.mass_imbalance     = std::abs(total[v]) / magnitude[v];
         solution.worst_mass_vertex  = v;
       }
+      if (n_sealed > 0 && sealed_root[v] == v)
+        solution.sealed_supply[v] = total[v];
     }
     solution.cluster_reaction.assign(n_clusters, Point::Zero());
     for (unsigned k = 0; k < n_clusters; ++k)

@@ -237,6 +237,13 @@ namespace hottear::micro
     unsigned worst_mass_vertex = invalid_index;
     /** Per vertex: the root of its sealed pocket (invalid_index elsewhere). */
     std::vector<unsigned> sealed_root;
+    /**
+     * Per vertex: at the pinned root of a sealed pocket, the liquid the
+     * pocket would need supplied to stay full (its volume rate, m^2/s per
+     * unit depth; > 0 when it grows, which no finite pressure of its
+     * liquid prevents); 0 elsewhere.
+     */
+    std::vector<double> sealed_supply;
     /** Backward error of the linear solve. */
     double backward_error = 0;
     /**

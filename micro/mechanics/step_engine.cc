@@ -78,18 +78,72 @@ namespace hottear::micro
   void
   StepEngine::solve_at(const NetworkState &network, NetworkSolution &into, const double time)
   {
-    ++s.result.n_solves;
-    try
+    // A trial state (a predictor) cavitates a copy; the engine's state keeps its pores.
+    const bool own        = &network == &state;
+    NetworkState cavitated;
+    const NetworkState *current = &network;
+    for (unsigned round = 0;; ++round)
     {
-      system.solve(network, load.conditions(time), s.shrinkage, into);
+      ++s.result.n_solves;
+      try
+      {
+        system.solve(*current, load.conditions(time), s.shrinkage, into);
+      }
+      catch (const MechanicsError &e)
+      {
+        throw MechanicsError(at_step(s.result.n_steps, strain()) + e.what());
+      }
+      const std::string failure = balance_failure(into, steps.balance_tolerance);
+      if (failure.empty())
+        return;
+      // A sealed pocket's volume rate is not enforced by its pinned level
+      // (docs/theory.md section 7): growing, its liquid cavitates, since no
+      // finite pressure keeps it full; shrinking, the incompressible liquid
+      // stops the motion imposed on its enclosure.
+      const unsigned v = into.worst_mass_vertex;
+      const bool pocket = v < into.sealed_root.size() && into.sealed_root[v] == v &&
+                          into.mass_imbalance > steps.balance_tolerance;
+      if (pocket && into.sealed_supply[v] < 0)
+        throw RunEnded{ RunStatus::locked,
+                        at_step(s.result.n_steps, strain()) +
+                            "the RVE has locked: a sealed liquid pocket (vertex " +
+                            std::to_string(v) +
+                            ") must shrink, and its liquid cannot leave" };
+      const unsigned c = pocket ? cavitating_pocket_film(*current, into) : invalid_index;
+      if (c == invalid_index || round >= topology.n_channels())
+        throw RunEnded{ RunStatus::unbalanced, at_step(s.result.n_steps, strain()) + failure };
+      NetworkState &target = own ? state : cavitated;
+      if (!own && current != &cavitated)
+        cavitated = network;
+      if (target.pore.empty())
+      {
+        target.pore.assign(topology.n_channels(), 0);
+        target.pore_pressure.assign(topology.n_channels(), 0);
+      }
+      target.pore[c]          = 1;
+      target.pore_pressure[c] = cavitation_pressure(mechanics, into.channel_half_width[c]);
+      if (own)
+        s.result.pores.emplace_back(c, strain());
+      current = &target;
     }
-    catch (const MechanicsError &e)
+  }
+
+  unsigned
+  StepEngine::cavitating_pocket_film(const NetworkState &network, const NetworkSolution &solved) const
+  {
+    // The widest film of the pocket has the highest p_c: it cavitates first.
+    const unsigned root = solved.worst_mass_vertex;
+    unsigned which      = invalid_index;
+    for (unsigned c = 0; c < topology.n_channels(); ++c)
     {
-      throw MechanicsError(at_step(s.result.n_steps, strain()) + e.what());
+      const auto &ends = topology.channels[c].vertices;
+      if (network.bridged[c] || is_pore(network, c) || solved.sealed_root[ends[0]] != root ||
+          solved.sealed_root[ends[1]] != root)
+        continue;
+      if (which == invalid_index || solved.channel_half_width[c] > solved.channel_half_width[which])
+        which = c;
     }
-    const std::string failure = balance_failure(into, steps.balance_tolerance);
-    if (!failure.empty())
-      throw RunEnded{ RunStatus::unbalanced, at_step(s.result.n_steps, strain()) + failure };
+    return which;
   }
 
   void

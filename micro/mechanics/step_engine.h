@@ -228,8 +228,18 @@ namespace hottear::micro
     {
       return load.strain(s.t);
     }
+    /**
+     * Solves @p network at @p time into @p into and checks the balances. A
+     * sealed pocket that must grow cavitates (a pore at p_c in its widest
+     * film; persistent when @p network is the engine's state) and is solved
+     * again; one that must shrink locks the RVE; other failures end the run
+     * as unbalanced.
+     */
     void
     solve_at(const NetworkState &network, NetworkSolution &into, double time);
+    /** The film of the growing sealed pocket of @p solved that cavitates first, or invalid_index. */
+    unsigned
+    cavitating_pocket_film(const NetworkState &network, const NetworkSolution &solved) const;
     void
     nucleate(NetworkSolution &solved);
     double

@@ -316,3 +316,33 @@ TEST(TensionStepping, TearEndsTheRunWithItsStrainAndKeepsThatRecord)
       topology, solid, MechanicsParameters(), no_feeding(0.002), low, reference_state(topology));
   EXPECT_EQ(intact.status, TensionStatus::completed) << intact.end_reason;
 }
+
+// Issue 12 (i): a sealed pocket whose volume must change. Its pinned level
+// does not enforce its volume rate; growing, its liquid cavitates (a pore at
+// p_c in its widest film), even without Load/Cavitation, since no finite
+// pressure keeps it full. Before, the square lattice's run (repulsive,
+// unfed) ended `unbalanced` at 1.672 % strain.
+TEST(TensionStepping, GrowingSealedPocketCavitates)
+{
+  MechanicsParameters mechanics;
+  mechanics.coalescence_distance = 50e-9;
+  TensionParameters t            = no_feeding(0.2);
+  StepParameters steps;
+  steps.closure_fraction  = 0.2;
+  const Topology topology = closing_lattice(true);
+  const SolidState solid  = uniform_solid_state(topology, 0.96);
+  const TensionResult r =
+      run_tension_test(topology, solid, mechanics, t, steps, reference_state(topology));
+  EXPECT_NE(r.status, RunStatus::unbalanced) << r.end_reason;
+  ASSERT_FALSE(r.pores.empty()) << r.end_reason;
+  for (const auto &[c, strain] : r.pores)
+  {
+    EXPECT_GT(strain, 0.0167);
+    EXPECT_TRUE(is_pore(r.final_state, c));
+    EXPECT_LT(r.final_state.pore_pressure[c], -mechanics.impregnation_factor / 1e-5)
+        << "p_c = p_gas - I/h of a film thinner than 10 um";
+  }
+  for (const StepRecord &record : r.history)
+    EXPECT_LE(record.mass_imbalance, steps.balance_tolerance);
+  EXPECT_EQ(r.status, RunStatus::completed) << r.end_reason;
+}
