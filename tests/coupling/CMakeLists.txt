@@ -279,7 +279,7 @@ add_test(NAME coupling.run.cavitation_steps
   COMMAND ${CMAKE_COMMAND} -DHOTTEAR=$<TARGET_FILE:hottear>
           "-DARGS=rve;${PROJECT_SOURCE_DIR}/examples/rve_cavitation.prm;--set;Output/Save every=30;--set;Output/Step pictures=svg"
           "-DEXPECT=15 pores \\(first at strain 0.01928.*saved 6 steps"
-          "-DFILES=pores.csv;history.csv;steps/step_000121.svg;summary.json"
+          "-DFILES=pores.csv;history.csv;steps/step_000122.svg;summary.json"
           "-DHEADER=channel,grain_a,grain_b,strain,pore_pressure_Pa"
           -DOUTDIR=${RUNS}/cavitation_steps -P ${CMAKE_CURRENT_SOURCE_DIR}/check_cast.cmake)
 set_tests_properties(coupling.run.cavitation_steps PROPERTIES LABELS coupling)
