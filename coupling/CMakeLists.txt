@@ -13,6 +13,7 @@ add_library(hottear_coupling
   casting/coupling_parameters.cc
   casting/dummy_rve.cc
   casting/rve_factory.cc
+  casting/granular_point.cc
   casting/rve_pool.cc
   casting/point_fields.cc
   casting/coupled_laws.cc

@@ -12,43 +12,40 @@
 
 namespace hottear::coupling
 {
-  namespace
+  micro::GranularRveParameters
+  granular_rve_parameters(const RveScene &scene)
   {
-    micro::GranularRveParameters
-    rve_parameters(const RveScene &scene)
+    micro::GranularRveParameters p;
+    p.nuclei    = scene.random_nuclei;
+    p.mechanics = scene.mechanics;
+    if (scene.model == "uniform")
     {
-      micro::GranularRveParameters p;
-      p.nuclei    = scene.random_nuclei;
-      p.mechanics = scene.mechanics;
-      if (scene.model == "uniform")
-      {
-        p.solidify       = false;
-        p.solid_fraction = scene.solid_fraction;
-      }
-      else
-      {
-        p.solidify              = true;
-        p.solidification        = scene.solidification;
-        p.solidification.model  = scene.model == "scheil" ? micro::SolidificationModel::scheil :
-                                  scene.model == "lever"  ? micro::SolidificationModel::lever :
-                                                            micro::SolidificationModel::back_diffusion;
-        p.target_solid_fraction = scene.solid_fraction;
-        p.cooling_rate          = scene.cooling.cooling_rate;
-        p.temperature_step      = scene.cooling.temperature_step;
-        p.solidify_during_load  = scene.solidify_during_load;
-      }
-      p.feeding = scene.tension.ideal_feeding ? micro::MacroFeeding::drained : micro::MacroFeeding::undrained;
-      p.supply  = scene.macro.supply == "per-vertex" ? micro::SupplyRule::per_vertex : micro::SupplyRule::liquid_area;
-      p.steps          = scene.steps;
-      p.nucleate_pores = scene.tension.cavitation;
-      return p;
+      p.solidify       = false;
+      p.solid_fraction = scene.solid_fraction;
     }
-  } // namespace
+    else
+    {
+      p.solidify              = true;
+      p.solidification        = scene.solidification;
+      p.solidification.model  = scene.model == "scheil" ? micro::SolidificationModel::scheil :
+                                scene.model == "lever"  ? micro::SolidificationModel::lever :
+                                                          micro::SolidificationModel::back_diffusion;
+      p.target_solid_fraction = scene.solid_fraction;
+      p.cooling_rate          = scene.cooling.cooling_rate;
+      p.temperature_step      = scene.cooling.temperature_step;
+      p.solidify_during_load  = scene.solidify_during_load;
+    }
+    p.feeding = scene.tension.ideal_feeding ? micro::MacroFeeding::drained : micro::MacroFeeding::undrained;
+    p.supply  = scene.macro.supply == "per-vertex" ? micro::SupplyRule::per_vertex : micro::SupplyRule::liquid_area;
+    p.steps          = scene.steps;
+    p.nucleate_pores = scene.tension.cavitation;
+    return p;
+  }
 
   std::vector<std::pair<std::string, std::string>>
   run_macro(const RveScene &scene, OutputDirectory &output)
   {
-    micro::GranularRve rve(rve_parameters(scene));
+    micro::GranularRve rve(granular_rve_parameters(scene));
     if (!scene.macro.initial_state.empty())
     {
       std::ifstream in(scene.macro.initial_state, std::ios::binary);

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <micro/rve/granular_rve.h>
+
 #include <coupling/rve/rve_scene.h>
 #include <coupling/scene/output_directory.h>
 
@@ -18,6 +20,18 @@ namespace hottear::coupling
    * cannot be read throws SceneError naming the entry, the file and what is
    * wrong.
    */
+  /**
+   * The GranularRve an RVE scene describes (the same for `hottear rve`'s
+   * Load/Case = macro and the coupled casting's Coupling/RVE = granular):
+   * its random nuclei (seed included), mechanics, micro steps, feeding
+   * (Load/Feeding = ideal: drained), supply rule, pore nucleation and
+   * solidification (Model = uniform: frozen at Solid fraction; otherwise
+   * solidified to Solid fraction as target, with the scene's cooling rate
+   * and Solidify during load). The caller may change any field.
+   */
+  micro::GranularRveParameters
+  granular_rve_parameters(const RveScene &scene);
+
   std::vector<std::pair<std::string, std::string>>
   run_macro(const RveScene &scene, OutputDirectory &output);
 } // namespace hottear::coupling
