@@ -1,6 +1,7 @@
 #include <deal.II/base/parameter_handler.h>
 
 #include <macro/base/exceptions.h>
+#include <macro/base/parameter_checks.h>
 
 #include <coupling/casting/granular_point.h>
 #include <coupling/casting/rve_factory.h>
@@ -65,7 +66,7 @@ namespace hottear::coupling
       throw macro::InputError("Coupling/RVE = granular needs Coupling/Granular/RVE scene (an RVE "
                               "scene file in the format of hottear rve)");
     if (parameters.reuse_threshold > 0.)
-      throw macro::InputError("Coupling/Reuse threshold = " + std::to_string(parameters.reuse_threshold) +
+      throw macro::InputError("Coupling/Reuse threshold = " + macro::parameter_checks::str(parameters.reuse_threshold) +
                               " with Coupling/RVE = granular: a point cannot take another point's "
                               "granular state (another seed, another tessellation); use 0");
     granular_scene(parameters.rve_scene);

@@ -443,9 +443,18 @@ hottear_expect_failure(coupling_point_outside
 hottear_expect_failure(coupling_window_order
   "Scene '.*casting.prm': Coupling/Window lower solid fraction = 0.98 and Coupling/Window upper solid fraction = 0.85: the window must satisfy 0 <= lower < upper <= 1"
   cast ${CASTING} --set "Coupling/Window lower solid fraction=0.98" --set "Coupling/Window upper solid fraction=0.85" --output ${RUNS}/coupling_window_order)
-hottear_expect_failure(coupling_granular_not_yet
-  "Coupling/RVE = granular: the granular RVE under a macroscopic load .* is not available yet in this build; use Coupling/RVE = dummy"
-  cast ${CASTING} --set "Coupling/RVE=granular" --output ${RUNS}/coupling_granular_not_yet)
+hottear_expect_failure(coupling_granular_without_scene
+  "Coupling/RVE = granular needs Coupling/Granular/RVE scene"
+  cast ${CASTING} --set "Coupling/RVE=granular" --output ${RUNS}/coupling_granular_without_scene)
+hottear_expect_failure(coupling_granular_missing_scene
+  "Coupling/Granular/RVE scene = .*no_such_rve.prm: Scene file '.*no_such_rve.prm' cannot be opened for reading"
+  cast ${CASTING} --set "Coupling/RVE=granular" --set "Coupling/Granular/RVE scene=${RUNS}/no_such_rve.prm" --output ${RUNS}/coupling_granular_missing_scene)
+hottear_expect_failure(coupling_granular_bad_scene
+  "Coupling/Granular/RVE scene = .*unknown_entry.prm: Line 2 of file .*unknown_entry.prm: No entry with name Number of grain was declared"
+  cast ${CASTING} --set "Coupling/RVE=granular" --set "Coupling/Granular/RVE scene=${SCENES}/unknown_entry.prm" --output ${RUNS}/coupling_granular_bad_scene)
+hottear_expect_failure(coupling_granular_reuse
+  "Coupling/Reuse threshold = 0.05 with Coupling/RVE = granular: a point cannot take another point's granular state"
+  cast ${CASTING} --set "Coupling/RVE=granular" --set "Coupling/Granular/RVE scene=${PROJECT_SOURCE_DIR}/examples/casting/granular_rve.prm" --set "Coupling/Reuse threshold=0.05" --output ${RUNS}/coupling_granular_reuse)
 hottear_expect_failure(coupling_bad_failure_entry
   "Coupling/Dummy/Failure: '3:x' is not POINT:TIME:KIND"
   cast ${CASTING} --set "Coupling/Dummy/Failure=3:x" --output ${RUNS}/coupling_bad_failure_entry)
@@ -550,3 +559,11 @@ cut -d, -f18 $R/1/points.csv > $R/s1; cut -d, -f18 $R/2/points.csv > $R/s2; cmp 
   set_tests_properties(coupling.run.coupling_two_ranks PROPERTIES LABELS "coupling;mpi" TIMEOUT 300
     PASS_REGULAR_EXPRESSION "1 rank = 2 ranks within the macro difference")
 endif()
+# The granular RVE of a coupled point (Coupling/RVE = granular).
+add_executable(coupling_granular_point_test granular_point_test.cc)
+target_link_libraries(coupling_granular_point_test hottear_coupling GTest::gtest_main)
+deal_ii_setup_target(coupling_granular_point_test)
+gtest_discover_tests(coupling_granular_point_test
+  PROPERTIES LABELS "coupling"
+  DISCOVERY_TIMEOUT 60
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
