@@ -157,14 +157,13 @@ TEST(GranularPoint, SolidifiesFromTheLiquidusToThePointsTemperature)
   rve.temperature_step                        = 1.;
   rve.solidify_during_load                    = true;
   GranularPoint point(rve, liquid_settings(), 0.85, 0., 925.);
-  // Cooling at 1 K/s through the liquidus (918 K at t = 7 s) down to 853 K at t = 72 s.
-  double t = 0., T = 925.;
+  // Cooling at 1 K/s through the liquidus (918 K at t = 7 s) to 853 K (g_s = 0.854) at t = 72 s.
+  double T = 925.;
   while (scheil(T) < 0.85)
   {
-    const micro::MacroOutput out = point.advance(input(1e-3, -1e-3, 1e5, T, T - 5.), 5.);
+    const micro::MacroOutput out = point.advance(input(1e-3, -1e-3, 1e5, T, T - 2.), 2.);
     EXPECT_EQ(out.n_steps, 0u);
-    t += 5.;
-    T -= 5.;
+    T -= 2.;
   }
   const micro::MacroOutput first = point.advance(input(1e-3, -1e-3, 1e5, T, T - 0.5), 0.5);
   ASSERT_EQ(first.status, micro::MicroStatus::ok) << first.reason;
