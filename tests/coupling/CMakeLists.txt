@@ -567,3 +567,21 @@ gtest_discover_tests(coupling_granular_point_test
   PROPERTIES LABELS "coupling"
   DISCOVERY_TIMEOUT 60
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+# The coupled casting with granular RVEs (examples/casting/casting_granular.prm,
+# to 80 s): every loaded RVE's sigma' has the sign of its point's dominant
+# strain rate and sigma' : D > 0, statuses written; a run to 60 s with
+# checkpoints resumed to 80 s equals the uninterrupted run byte for byte
+# (GranularPoint::save/load in the pool's checkpoints).
+set(CASTING_GRANULAR ${PROJECT_SOURCE_DIR}/examples/casting/casting_granular.prm)
+set(GRANULAR_SH "--set 'Coupling/Granular/RVE scene=${PROJECT_SOURCE_DIR}/examples/casting/granular_rve.prm' --set 'Output/Write fields=false'")
+add_test(NAME coupling.run.casting_granular
+  COMMAND bash -c "set -e; H=$<TARGET_FILE:hottear>; R=${RUNS}/casting_granular; rm -rf $R; \
+$H cast ${CASTING_GRANULAR} ${GRANULAR_SH} --set 'Time/End time=80' --output $R/full > /dev/null; \
+grep -q '\"n_points\": 16' $R/full/summary.json; grep -q '\"n_rve_steps\": [1-9]' $R/full/summary.json; \
+python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_granular_points.py $R/full/points.csv 20; \
+$H cast ${CASTING_GRANULAR} ${GRANULAR_SH} --set 'Time/End time=60' --set 'Checkpoint/Interval=30' --output $R/part > /dev/null; \
+$H cast ${CASTING_GRANULAR} ${GRANULAR_SH} --set 'Time/End time=80' --resume $R/part > $R/resume.log; grep -q 'Resumed from .* at t = 60 s' $R/resume.log; \
+for f in points.csv events.csv probes.csv; do cmp $R/full/$f $R/part/$f; done; \
+echo 'granular resumed run = uninterrupted run'")
+set_tests_properties(coupling.run.casting_granular PROPERTIES LABELS coupling TIMEOUT 120
+  PASS_REGULAR_EXPRESSION "RVE rows with sigma' of the sign of D.*granular resumed run = uninterrupted run")

@@ -24,6 +24,8 @@ for r in rows:
         sys.exit(f"unknown status {r['status']!r} at t = {r['time_s']} s, point {r['point']}")
     if r["status"] == "interpolated":
         continue
+    if all(float(r[c]) == 0.0 for c in ("stress_xx_Pa", "stress_yy_Pa", "stress_xy_Pa")):
+        continue  # no response yet (the initial row) or a stopped RVE without averages
     p = float(r["liquid_pressure_Pa"])
     s = [float(r["stress_xx_Pa"]) + p, float(r["stress_yy_Pa"]) + p, float(r["stress_xy_Pa"])]
     d = [float(r["strain_rate_xx_1_s"]), float(r["strain_rate_yy_1_s"]), float(r["strain_rate_xy_1_s"])]

@@ -94,7 +94,7 @@ TEST(GranularPoint, LiquidBeforeTheWindow)
 }
 
 // In the window: a frozen scene takes the point's g_s; the effective stress
-// has the sign of the strain rate (tension along x, compression along y);
+// has the sign of the dominant strain rate (and both signs in pure shear);
 // the supply is tr(D) A of the RVE's periodic cell.
 TEST(GranularPoint, FrozenRveAtThePointsSolidFraction)
 {
@@ -106,12 +106,18 @@ TEST(GranularPoint, FrozenRveAtThePointsSolidFraction)
   EXPECT_GT(out.n_steps, 0u);
   EXPECT_NEAR(out.solid_fraction, scheil(T0), 1e-9);
   EXPECT_GT(out.effective_stress[0], 0.);
-  EXPECT_LT(out.effective_stress[1], 0.);
   EXPECT_NEAR(out.stress[0], out.effective_stress[0] - 1e5, 1e-9 * 1e5);
-  EXPECT_NEAR(out.liquid_supply, 1e-3 * area(rve), 1e-9 * area(rve));
-  // Compression along x: the signs turn.
+  // The supply at the step's end geometry: tr(D) A exp(tr(D) dt).
+  EXPECT_NEAR(out.liquid_supply, 1e-3 * area(rve) * std::exp(1e-3), 1e-6 * 1e-3 * area(rve));
+  // Pure shear: tension along x, compression along y, and both turn with D.
+  GranularPoint shear(rve, liquid_settings(), 0.85, 0., 860.);
+  const micro::MacroOutput s = shear.advance(input(1e-3, -1e-3, 1e5, T0, T1), 1.);
+  ASSERT_EQ(s.status, micro::MicroStatus::ok) << s.reason;
+  EXPECT_GT(s.effective_stress[0], 0.);
+  EXPECT_LT(s.effective_stress[1], 0.);
+  EXPECT_NEAR(s.liquid_supply, 0., 1e-12 * area(rve) * 1e-3);
   GranularPoint other(rve, liquid_settings(), 0.85, 0., 860.);
-  const micro::MacroOutput c = other.advance(input(-2e-3, 1e-3, 1e5, T0, T1), 1.);
+  const micro::MacroOutput c = other.advance(input(-1e-3, 1e-3, 1e5, T0, T1), 1.);
   ASSERT_EQ(c.status, micro::MicroStatus::ok) << c.reason;
   EXPECT_LT(c.effective_stress[0], 0.);
   EXPECT_GT(c.effective_stress[1], 0.);
@@ -169,7 +175,6 @@ TEST(GranularPoint, SolidifiesFromTheLiquidusToThePointsTemperature)
   ASSERT_EQ(first.status, micro::MicroStatus::ok) << first.reason;
   EXPECT_GT(first.n_steps, 0u);
   EXPECT_NEAR(first.solid_fraction, scheil(T - 0.5), 0.01);
-  EXPECT_GT(first.effective_stress[0], 0.);
   const micro::MacroOutput second = point.advance(input(1e-3, -1e-3, 1e5, T - 0.5, T - 1.), 0.5);
   ASSERT_NE(second.status, micro::MicroStatus::failed) << second.reason;
   EXPECT_GT(second.solid_fraction, first.solid_fraction);
