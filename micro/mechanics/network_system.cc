@@ -362,7 +362,8 @@ namespace hottear::micro
     }
     sealed_vertex.assign(n_vertices, 0);
     sealed_root.assign(n_vertices, invalid_index);
-    n_sealed = 0;
+    n_sealed     = 0;
+    datum_vertex = invalid_index;
     for (unsigned v = 0; v < n_vertices; ++v)
       if (is_liquid_vertex[v] && components.find(v) == v && !referenced[v])
       {
@@ -377,6 +378,8 @@ namespace hottear::micro
           // component is not a sealed pocket.
           if (!(periodic && v == components.find(0)))
             ++n_sealed;
+          else
+            datum_vertex = v;
         }
       }
     for (unsigned v = 0; v < n_vertices; ++v)
@@ -1082,6 +1085,13 @@ namespace hottear::micro
     solution.vertex_supply.assign(n_vertices, 0);
     solution.vertex_is_liquid = is_liquid_vertex;
     const Point gradient      = conditions.pressure_gradient;
+    // A root's row is the sum of its network's rows (mass conservation):
+    // its residual is measured against their summed magnitudes, not its
+    // own (which made round-off in a dense network look like imbalance).
+    std::vector<double> network_magnitude(n_vertices, 0);
+    for (unsigned v = 0; v < n_vertices; ++v)
+      if (is_liquid_vertex[v] && sealed_root[v] != invalid_index)
+        network_magnitude[sealed_root[v]] += magnitude[v];
     for (unsigned v = 0; v < n_vertices; ++v)
     {
       solution.vertex_pressure[v] = reference + value[v] + gradient.dot(topo.vertices[v].position);
@@ -1091,12 +1101,16 @@ namespace hottear::micro
         solution.pore_supply += total[v];
       else if (is_imposed[v] && !sealed_vertex[v])
         solution.vertex_supply[v] = total[v];
-      else if (magnitude[v] > 0 && std::abs(total[v]) / magnitude[v] > solution.mass_imbalance)
+      else
       {
         // Free vertices, and the pinned root of each sealed pocket: its
         // balance is the pocket's volume rate, which pinning does not enforce.
-        solution.mass_imbalance     = std::abs(total[v]) / magnitude[v];
-        solution.worst_mass_vertex  = v;
+        const double scale = sealed_root[v] == v ? network_magnitude[v] : magnitude[v];
+        if (scale > 0 && std::abs(total[v]) / scale > solution.mass_imbalance)
+        {
+          solution.mass_imbalance    = std::abs(total[v]) / scale;
+          solution.worst_mass_vertex = v;
+        }
       }
     }
     solution.cluster_reaction.assign(n_clusters, Point::Zero());
@@ -1123,6 +1137,7 @@ namespace hottear::micro
     solution.backward_error   = direct_backward_error; // of the direct solve (the refinement's corrections have their own)
     solution.n_sealed_pockets = n_sealed;
     solution.sealed_root      = sealed_root;
+    solution.datum_vertex     = datum_vertex;
     if (conditions.macro.active)
       macro_balances(state, conditions, solution);
     for (const double p : solution.vertex_pressure)

@@ -269,6 +269,12 @@ namespace hottear::micro
     unsigned worst_mass_vertex = invalid_index;
     /** Per vertex: the root of its sealed pocket (invalid_index elsewhere). */
     std::vector<unsigned> sealed_root;
+    /**
+     * The vertex pinned as the periodic pressure datum (invalid_index
+     * elsewhere). Its balance, like a sealed pocket root's, is the sum of
+     * its network's balances, measured against their summed magnitudes.
+     */
+    unsigned datum_vertex = invalid_index;
     /** Backward error of the linear solve. */
     double backward_error = 0;
     /**
@@ -584,6 +590,8 @@ namespace hottear::micro
     std::vector<int> imposing_side; ///< per extended velocity unknown: side imposing it, or -1
     unsigned n_rows   = 0;
     unsigned n_sealed = 0;
+    /** The periodic network's pressure datum (invalid_index unless periodic and pinned). */
+    unsigned datum_vertex = invalid_index;
     std::vector<char> sealed_vertex;
     /** Per vertex: the smallest vertex of its sealed pocket, invalid_index outside sealed pockets.
      */

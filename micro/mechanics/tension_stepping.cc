@@ -58,7 +58,10 @@ namespace hottear::micro
     if (solution.mass_imbalance > tolerance && v != invalid_index)
     {
       m << " at vertex " << v;
-      if (v < solution.sealed_root.size() && solution.sealed_root[v] == v)
+      if (v == solution.datum_vertex)
+        m << ", the pressure datum of the periodic network: its balance is the volume rate of "
+             "the whole network";
+      else if (v < solution.sealed_root.size() && solution.sealed_root[v] == v)
         m << ", the pinned root of a sealed liquid pocket: the pocket's volume changes although "
              "its pressure moves no grain";
     }

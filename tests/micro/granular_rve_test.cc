@@ -202,3 +202,36 @@ TEST(GranularRve, CavitationTearsAndFailuresAreStatusesNotExceptions)
   EXPECT_NE(out.reason.find("below its cavitation pressure"), std::string::npos) << out.reason;
   EXPECT_THROW(rve.advance(in, 0), std::invalid_argument);
 }
+
+TEST(GranularRve, DenseRveAdvancesWhereThePressureDatumLookedUnbalanced)
+{
+  // The datum's balance is the sum of its network's balances: measured
+  // against its own row's magnitude, round-off looked like 2.5e-8 imbalance
+  // and this RVE failed at step 0.
+  GranularRveParameters p;
+  p.nuclei.n_grains = 120;
+  p.nuclei.seed     = 5;
+  p.solid_fraction  = 0.9;
+  GranularRve rve(p);
+  const MacroOutput out = rve.advance(load(), 0.25);
+  EXPECT_EQ(out.status, MicroStatus::ok) << out.reason;
+  EXPECT_GT(out.n_steps, 1u);
+}
+
+TEST(GranularRve, DenseUndrainedRveLocks)
+{
+  // An undrained dense cell cannot follow a dilating D: it jams (it used to
+  // end "unbalanced" at vertex 0, the datum, with mass imbalance 1.4e-10).
+  GranularRveParameters p;
+  p.nuclei.n_grains = 60;
+  p.solid_fraction  = 0.98;
+  p.feeding         = MacroFeeding::undrained;
+  GranularRve rve(p);
+  MacroInput in;
+  in.strain_rate = { { 4e-3, -1e-3, 1e-3 } };
+  MacroOutput out;
+  for (unsigned k = 0; k < 40 && out.status == MicroStatus::ok; ++k)
+    out = rve.advance(in, 0.5);
+  ASSERT_EQ(out.status, MicroStatus::locked) << out.reason;
+  EXPECT_NE(out.reason.find("the RVE has jammed"), std::string::npos) << out.reason;
+}
