@@ -80,6 +80,10 @@ namespace hottear::coupling
         fail("Load/Case = macro draws its nuclei from Microstructure/Number of grains and Seed "
              "(the state file records them): Microstructure/Nuclei file = " + result.nuclei_file +
              " is not supported.");
+      if (result.tension.cavitation)
+        fail("Load/Cavitation = true is not supported with Load/Case = macro: pore nucleation "
+             "under a macroscopic load is not implemented (a film below its cavitation pressure "
+             "tears the RVE instead).");
       if (!(result.macro.strain_increment > 0))
         fail("Load/Macro strain increment = " + format_number(result.macro.strain_increment) +
              ": it must be positive.");

@@ -50,6 +50,10 @@ namespace hottear::micro
     void
     check_parameters(const GranularRveParameters &p)
     {
+      const char *const kNoPoresUnderMacroLoad =
+          "pore nucleation under a macroscopic load is not implemented (the pores' gauge shift "
+          "balances only the liquid vertices, and the first step after a nucleation cannot be "
+          "balanced): nucleate pores must be false";
       const auto require = [](const bool ok, const std::string &message)
       {
         if (!ok)
@@ -63,6 +67,7 @@ namespace hottear::micro
       require(!p.solidify || p.cooling_rate < 0, "the RVE's cooling rate must be negative");
       require(!p.solidify_during_load || p.solidify,
               "Solidify during load needs an RVE solidified from the liquid (solidify = true)");
+      require(!p.nucleate_pores, kNoPoresUnderMacroLoad);
     }
   } // namespace
 

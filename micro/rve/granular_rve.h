@@ -47,7 +47,12 @@ namespace hottear::micro
      * tear_velocity_ratio |D|_F L_V.
      */
     StepParameters steps;
-    /** Pore nucleation (the engine's, as in the tension test). */
+    /**
+     * Pore nucleation (the engine's, as in the tension test). Not supported
+     * under a macroscopic load: the constructor refuses true (the pores'
+     * gauge shift balances only the liquid vertices, so the first step
+     * after a nucleation failed with a force imbalance of 3e-9..2e-8).
+     */
     bool nucleate_pores = false;
     /** Without pore nucleation: a film below its cavitation pressure p_gas - I/h tears the RVE. */
     bool cavitation_tears = true;

@@ -92,6 +92,9 @@ hottear_expect_failure(macro_tensor_word
 hottear_expect_failure(macro_box
   "Scene '.*macro_small.prm': Load/Case = macro needs Microstructure/Boundary = periodic: the strain rate tensor acts through the periodic sides, and a box RVE cannot be made periodic"
   rve ${SCENES}/macro_small.prm --set "Microstructure/Boundary=box" --output ${RUNS}/macro_box)
+hottear_expect_failure(macro_cavitation
+  "Scene '.*macro_small.prm': Load/Cavitation = true is not supported with Load/Case = macro: pore nucleation under a macroscopic load is not implemented"
+  rve ${SCENES}/macro_small.prm --set "Load/Cavitation=true" --output ${RUNS}/macro_cavitation)
 hottear_expect_failure(macro_corrupt_state
   "Load/Initial state = .*corrupt_state.bin: not a HTRVEST1 file \\(wrong magic bytes\\)"
   rve ${SCENES}/macro_small.prm --set "Load/Initial state=corrupt_state.bin" --output ${RUNS}/macro_corrupt_state)

@@ -2,6 +2,7 @@
 // save/load bitwise, bad state files, statuses.
 
 #include <micro/base/binary_io.h>
+#include <micro/base/exceptions.h>
 #include <micro/rve/granular_rve.h>
 
 #include <gtest/gtest.h>
@@ -234,4 +235,24 @@ TEST(GranularRve, DenseUndrainedRveLocks)
     out = rve.advance(in, 0.5);
   ASSERT_EQ(out.status, MicroStatus::locked) << out.reason;
   EXPECT_NE(out.reason.find("the RVE has jammed"), std::string::npos) << out.reason;
+}
+
+TEST(GranularRve, RefusesPoreNucleation)
+{
+  // Nucleation under the macro load failed at step 1 (force imbalance
+  // 3e-9..2e-8): refused with a message instead.
+  GranularRveParameters p = small_rve();
+  p.nucleate_pores        = true;
+  try
+  {
+    GranularRve rve(p);
+    FAIL() << "nucleate_pores = true was accepted";
+  }
+  catch (const InputError &e)
+  {
+    EXPECT_STREQ(e.what(),
+                 "pore nucleation under a macroscopic load is not implemented (the pores' gauge "
+                 "shift balances only the liquid vertices, and the first step after a nucleation "
+                 "cannot be balanced): nucleate pores must be false");
+  }
 }
