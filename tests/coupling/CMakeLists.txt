@@ -493,14 +493,17 @@ set_tests_properties(coupling.run.coupling_reuse_within_threshold PROPERTIES LAB
 if(HOTTEAR_MPIEXEC)
   # 1 rank against 2: the points' results differ no more than the macro
   # model's own inputs at the points (T, D, P) do between the rank counts.
+  # 60 s of casting (every point loaded, none torn yet) keeps this fast test
+  # short: the 2-rank run is the slow half on the 2 shared CI cores.
+  set(MPI_SH "--set 'Time/End time=60' --set 'Output/Write fields=false'")
   add_test(NAME coupling.run.coupling_two_ranks
     COMMAND bash -c "set -e; H=$<TARGET_FILE:hottear>; R=${RUNS}/coupling_two_ranks; rm -rf $R; \
-$H cast ${CASTING} ${SHORT_SH} --output $R/1 > /dev/null; \
-${HOTTEAR_MPIEXEC} --allow-run-as-root --oversubscribe -np 2 $H cast ${CASTING} ${SHORT_SH} --output $R/2 > /dev/null; \
+$H cast ${CASTING} ${MPI_SH} --output $R/1 > /dev/null; \
+${HOTTEAR_MPIEXEC} --allow-run-as-root --oversubscribe -np 2 $H cast ${CASTING} ${MPI_SH} --output $R/2 > /dev/null; \
 m=$(${COMPARE} $R/1/points.csv $R/2/points.csv 1 'temperature|strain_rate|liquid_pressure' | sed 's/.*difference \\([^ ]*\\).*/\\1/'); \
 echo \"macro inputs differ by $m\"; \
 ${COMPARE} $R/1/points.csv $R/2/points.csv $(python3 -c \"print(max(10*$m, 1e-12))\") 'stress|K_|margin|pore'; \
 cut -d, -f18 $R/1/points.csv > $R/s1; cut -d, -f18 $R/2/points.csv > $R/s2; cmp $R/s1 $R/s2; echo '1 rank = 2 ranks within the macro difference'")
-  set_tests_properties(coupling.run.coupling_two_ranks PROPERTIES LABELS "coupling;mpi" TIMEOUT 900
+  set_tests_properties(coupling.run.coupling_two_ranks PROPERTIES LABELS "coupling;mpi" TIMEOUT 300
     PASS_REGULAR_EXPRESSION "1 rank = 2 ranks within the macro difference")
 endif()
