@@ -50,6 +50,10 @@ namespace hottear::micro
     void
     check_parameters(const GranularRveParameters &p)
     {
+      const char *const kNoPoresUnderMacroLoad =
+          "pore nucleation under a macroscopic load is not implemented (the pores' gauge shift "
+          "balances only the liquid vertices, and the first step after a nucleation cannot be "
+          "balanced): nucleate pores must be false";
       const auto require = [](const bool ok, const std::string &message)
       {
         if (!ok)
@@ -63,6 +67,7 @@ namespace hottear::micro
       require(!p.solidify || p.cooling_rate < 0, "the RVE's cooling rate must be negative");
       require(!p.solidify_during_load || p.solidify,
               "Solidify during load needs an RVE solidified from the liquid (solidify = true)");
+      require(!p.nucleate_pores, kNoPoresUnderMacroLoad);
     }
   } // namespace
 
@@ -224,7 +229,10 @@ namespace hottear::micro
         // The engine's last solve was under the previous input: the new
         // step starts from a solve under this one (a fresh factorization,
         // as after a restore or a load: the runs repeat bitwise).
+        // The system may still hold a rejected advance's solid state.
         StepEngine::Snapshot start = before;
+        if (solidifying())
+          system->set_solid_state(solid());
         system->forget_history();
         system->solve(start.state.result.final_state, load->conditions(t), start.state.shrinkage,
                       start.state.solution);
@@ -398,7 +406,8 @@ namespace hottear::micro
     put_events(w, r.pores);
     w.put(r.max_closure_error);
     w.put(r.max_film_loss);
-    for (const double x : { e.t, e.dt_next, e.last_step, e.pore_supplied, e.last_pore_supply })
+    for (const double x :
+         { e.t, e.dt_next, e.last_step, e.pore_supplied, e.last_pore_supply, e.initial_resistance })
       w.put(x);
     w.put_vector(e.shrinkage);
     w.put_vector(e.held);
@@ -469,6 +478,7 @@ namespace hottear::micro
     e.last_step                   = r.get<double>("the last step");
     e.pore_supplied               = r.get<double>("the pore supply");
     e.last_pore_supply            = r.get<double>("the pore supply rate");
+    e.initial_resistance          = r.get<double>("the initial resistance");
     e.shrinkage                   = r.get_vector_up_to<double>("the shrinkage", n_channels);
     e.held                        = r.get_vector<char>("the held flags", n_channels);
     e.slid                        = r.get_vector<char>("the slid flags", n_channels);

@@ -92,6 +92,9 @@ hottear_expect_failure(macro_tensor_word
 hottear_expect_failure(macro_box
   "Scene '.*macro_small.prm': Load/Case = macro needs Microstructure/Boundary = periodic: the strain rate tensor acts through the periodic sides, and a box RVE cannot be made periodic"
   rve ${SCENES}/macro_small.prm --set "Microstructure/Boundary=box" --output ${RUNS}/macro_box)
+hottear_expect_failure(macro_cavitation
+  "Scene '.*macro_small.prm': Load/Cavitation = true is not supported with Load/Case = macro: pore nucleation under a macroscopic load is not implemented"
+  rve ${SCENES}/macro_small.prm --set "Load/Cavitation=true" --output ${RUNS}/macro_cavitation)
 hottear_expect_failure(macro_corrupt_state
   "Load/Initial state = .*corrupt_state.bin: not a HTRVEST1 file \\(wrong magic bytes\\)"
   rve ${SCENES}/macro_small.prm --set "Load/Initial state=corrupt_state.bin" --output ${RUNS}/macro_corrupt_state)
@@ -548,10 +551,13 @@ set_tests_properties(coupling.run.coupling_reuse_within_threshold PROPERTIES LAB
 if(HOTTEAR_MPIEXEC)
   # 1 rank against 2: the points' results differ no more than the macro
   # model's own inputs at the points (T, D, P) do between the rank counts.
+  # 60 s of casting (every point loaded, none torn yet) keeps this fast test
+  # short: the 2-rank run is the slow half on the 2 shared CI cores.
+  set(MPI_SH "--set 'Time/End time=60' --set 'Output/Write fields=false'")
   add_test(NAME coupling.run.coupling_two_ranks
     COMMAND bash -c "set -e; H=$<TARGET_FILE:hottear>; R=${RUNS}/coupling_two_ranks; rm -rf $R; \
-$H cast ${CASTING} ${SHORT_SH} --output $R/1 > /dev/null; \
-${HOTTEAR_MPIEXEC} --allow-run-as-root --oversubscribe -np 2 $H cast ${CASTING} ${SHORT_SH} --output $R/2 > /dev/null; \
+$H cast ${CASTING} ${MPI_SH} --output $R/1 > /dev/null; \
+${HOTTEAR_MPIEXEC} --allow-run-as-root --oversubscribe -np 2 $H cast ${CASTING} ${MPI_SH} --output $R/2 > /dev/null; \
 m=$(${COMPARE} $R/1/points.csv $R/2/points.csv 1 'temperature|strain_rate|liquid_pressure' | sed 's/.*difference \\([^ ]*\\).*/\\1/'); \
 echo \"macro inputs differ by $m\"; \
 ${COMPARE} $R/1/points.csv $R/2/points.csv $(python3 -c \"print(max(10*$m, 1e-12))\") 'stress|K_|margin|pore'; \

@@ -2,6 +2,7 @@
 // save/load bitwise, bad state files, statuses.
 
 #include <micro/base/binary_io.h>
+#include <micro/base/exceptions.h>
 #include <micro/rve/granular_rve.h>
 
 #include <gtest/gtest.h>
@@ -112,17 +113,25 @@ TEST(GranularRve, AdvanceReportsTheMacroscopicResponse)
 
 TEST(GranularRve, RestoreThenAdvanceEqualsOneAdvanceBitwise)
 {
-  GranularRve a(small_rve()), b(small_rve());
-  a.advance(load(), 0.1);
-  b.advance(load(), 0.1);
-  const MacroOutput one = a.advance(load(), 0.2);
-  MacroInput other      = load();
-  other.strain_rate     = { { -2e-3, 5e-3, 0 } };
-  b.advance(other, 0.2); // a rejected macro step
-  b.restore();
-  const MacroOutput again = b.advance(load(), 0.2);
-  expect_identical(one, again);
-  expect_identical(a.state(), b.state());
+  // Also for an RVE that solidifies during the load: the rejected step's
+  // solid state must not leak into the redo (it did: 2.2e-6 relative in
+  // sigma'_xx).
+  for (const bool solidify : { false, true })
+  {
+    SCOPED_TRACE(solidify ? "solidifying" : "frozen");
+    GranularRve a(small_rve(solidify)), b(small_rve(solidify));
+    a.advance(load(), 0.1);
+    b.advance(load(), 0.1);
+    const MacroOutput one = a.advance(load(929.4, 929.2), 0.2);
+    ASSERT_EQ(one.status, MicroStatus::ok) << one.reason;
+    MacroInput other      = load(929.4, 928.9);
+    other.strain_rate     = { { -2e-3, 5e-3, 0 } };
+    b.advance(other, 0.2); // a rejected macro step
+    b.restore();
+    const MacroOutput again = b.advance(load(929.4, 929.2), 0.2);
+    expect_identical(one, again);
+    expect_identical(a.state(), b.state());
+  }
 }
 
 TEST(GranularRve, SaveLoadContinuesBitwise)
@@ -193,4 +202,57 @@ TEST(GranularRve, CavitationTearsAndFailuresAreStatusesNotExceptions)
   EXPECT_LT(out.cavitation_margin, 0);
   EXPECT_NE(out.reason.find("below its cavitation pressure"), std::string::npos) << out.reason;
   EXPECT_THROW(rve.advance(in, 0), std::invalid_argument);
+}
+
+TEST(GranularRve, DenseRveAdvancesWhereThePressureDatumLookedUnbalanced)
+{
+  // The datum's balance is the sum of its network's balances: measured
+  // against its own row's magnitude, round-off looked like 2.5e-8 imbalance
+  // and this RVE failed at step 0.
+  GranularRveParameters p;
+  p.nuclei.n_grains = 120;
+  p.nuclei.seed     = 5;
+  p.solid_fraction  = 0.9;
+  GranularRve rve(p);
+  const MacroOutput out = rve.advance(load(), 0.25);
+  EXPECT_EQ(out.status, MicroStatus::ok) << out.reason;
+  EXPECT_GT(out.n_steps, 1u);
+}
+
+TEST(GranularRve, DenseUndrainedRveLocks)
+{
+  // An undrained dense cell cannot follow a dilating D: it jams (it used to
+  // end "unbalanced" at vertex 0, the datum, with mass imbalance 1.4e-10).
+  GranularRveParameters p;
+  p.nuclei.n_grains = 60;
+  p.solid_fraction  = 0.98;
+  p.feeding         = MacroFeeding::undrained;
+  GranularRve rve(p);
+  MacroInput in;
+  in.strain_rate = { { 4e-3, -1e-3, 1e-3 } };
+  MacroOutput out;
+  for (unsigned k = 0; k < 40 && out.status == MicroStatus::ok; ++k)
+    out = rve.advance(in, 0.5);
+  ASSERT_EQ(out.status, MicroStatus::locked) << out.reason;
+  EXPECT_NE(out.reason.find("the RVE has jammed"), std::string::npos) << out.reason;
+}
+
+TEST(GranularRve, RefusesPoreNucleation)
+{
+  // Nucleation under the macro load failed at step 1 (force imbalance
+  // 3e-9..2e-8): refused with a message instead.
+  GranularRveParameters p = small_rve();
+  p.nucleate_pores        = true;
+  try
+  {
+    GranularRve rve(p);
+    FAIL() << "nucleate_pores = true was accepted";
+  }
+  catch (const InputError &e)
+  {
+    EXPECT_STREQ(e.what(),
+                 "pore nucleation under a macroscopic load is not implemented (the pores' gauge "
+                 "shift balances only the liquid vertices, and the first step after a nucleation "
+                 "cannot be balanced): nucleate pores must be false");
+  }
 }
