@@ -226,8 +226,10 @@ namespace hottear::coupling
       put(out, static_cast<std::uint8_t>(s->stopped));
       put_output(out, s->held);
     }
+    // A stopped (locked or torn) RVE is never advanced again: its held
+    // output is the state (and micro refuses to load a locked network).
     std::ostringstream bytes;
-    if (rve)
+    if (rve && !state.stopped)
       rve->save(bytes);
     put_string(out, bytes.str());
   }
@@ -259,7 +261,7 @@ namespace hottear::coupling
     if (!in)
       throw std::runtime_error("granular point state: truncated");
     rve_advanced = false;
-    if (!state.built)
+    if (!state.built || state.stopped)
     {
       rve.reset();
       return;

@@ -26,7 +26,8 @@ namespace hottear::coupling
    * advanced any more: its last output (and status) is held.
    *
    * save()/load() hold the wrapper's state and the GranularRve's own binary
-   * state; load() rebuilds the RVE from the recorded construction
+   * state (none once it stopped: its held output is all that is left);
+   * load() rebuilds the RVE from the recorded construction
    * (temperature, cooling rate, g_s) before reading it, so that a resumed
    * run continues bitwise.
    */
