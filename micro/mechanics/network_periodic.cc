@@ -316,6 +316,17 @@ namespace hottear::micro
     {
       T.col(2) = T.col(1);
       T.col(1) = -T.col(0);
+      // The rows as well: the deviatoric response to dev D. The mean of
+      // sigma' is the liquid pressure's (P fixes the total pressure), so the
+      // full rows are no tangent of a potential (asymmetric by 0.45 after
+      // 2 s), while the deviatoric part is symmetric: it is d sigma / d e at
+      // fixed P (sigma = dev sigma' - P I undrained).
+      for (unsigned c = 0; c < 3; ++c)
+      {
+        const double deviatoric = 0.5 * (T(0, c) - T(1, c));
+        T(0, c)                 = deviatoric;
+        T(1, c)                 = -deviatoric;
+      }
     }
     return T;
   }

@@ -212,8 +212,15 @@ TEST(MacroLoad, UndrainedRveTakesTheDeviatoricPartAndExchangesNoLiquid)
   EXPECT_EQ(s.macro.liquid_supply, 0);
   EXPECT_LT(s.mass_imbalance, 1e-10);
   EXPECT_LT((T * Eigen::Vector3d(1, 1, 0)).norm(), 1e-12 * T.norm()) << "a volumetric rate does nothing";
-  const Eigen::Vector3d stress = voigt(s.macro.effective_stress);
+  // Undrained the tangent is the deviatoric response to dev D (d sigma / d e
+  // at fixed P): symmetric and positive semi-definite.
+  const Eigen::Matrix2d deviatoric_stress =
+      s.macro.effective_stress - 0.5 * s.macro.effective_stress.trace() * Eigen::Matrix2d::Identity();
+  const Eigen::Vector3d stress = voigt(deviatoric_stress);
   EXPECT_LT((T * engineering(D) - stress).norm(), 1e-10 * stress.norm());
+  EXPECT_LT((T - T.transpose()).norm(), 1e-10 * T.norm()) << "symmetric";
+  EXPECT_GT(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(0.5 * (T + T.transpose())).eigenvalues().minCoeff(),
+            -1e-10 * T.norm()) << "positive semi-definite";
   EXPECT_NEAR(0.5 * s.macro.stress.trace(), -P, 1e-10 * std::abs(P)) << "P is the mean total pressure";
   const double power = (s.macro.effective_stress.array() * c.macro.strain_rate.array()).sum();
   EXPECT_NEAR(power, s.macro.dissipation, 1e-10 * s.macro.dissipation);
