@@ -190,7 +190,10 @@ namespace hottear::micro
   void
   StepEngine::record()
   {
-    s.result.history.push_back(load.record(system, state, s.solution, s.t, s.result.n_steps));
+    auto &history = s.result.history;
+    if (options.history_limit > 0 && history.size() >= options.history_limit)
+      history.erase(history.begin(), history.end() - (options.history_limit - 1));
+    history.push_back(load.record(system, state, s.solution, s.t, s.result.n_steps));
     StepRecord &r = s.result.history.back();
     r.n_held      = static_cast<unsigned>(std::count(s.held.begin(), s.held.end(), 1));
     for (unsigned c = 0; c < topology.n_channels(); ++c)

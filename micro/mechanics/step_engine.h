@@ -35,6 +35,11 @@ namespace hottear::micro
     RveSolidification *solidifying = nullptr;
     /** Cooling rate of a solidifying RVE, K/s (< 0); StepEngine::set_cooling_rate changes it. */
     double cooling_rate = 0;
+    /**
+     * Keep only the last this many records in the history (0: all). A
+     * component advanced thousands of steps (GranularRve) needs only the last.
+     */
+    std::size_t history_limit = 0;
     /** Sees every record as it is made; optional. */
     std::function<void(const StepRecord &)> on_step;
     /** Sees the state with every record (pictures); optional. */

@@ -108,6 +108,7 @@ namespace hottear::micro
       options.coalescence  = parameters.solidification.coalescence;
       options.solidifying  = solidifying() ? &*solidification : nullptr;
       options.cooling_rate = parameters.cooling_rate;
+      options.history_limit = parameters.history_records;
       engine = std::make_unique<StepEngine>(
           topology, solid(), parameters.mechanics, parameters.steps, *load, initial, options);
       system = std::make_unique<NetworkSystem>(topology, solid(), parameters.mechanics);
@@ -283,6 +284,21 @@ namespace hottear::micro
     for (unsigned r = 0; r < 3; ++r)
       for (unsigned c = 0; c < 3; ++c)
         out.tangent[r][c] = T(r, c);
+    // The response is affine in D: sigma' = T e + sigma'_0, sigma'_0 the
+    // stress of the shrinkage flow alone (D = 0, same geometry and P).
+    const std::vector<double> &shrinkage = engine->engine_state().shrinkage;
+    if (solidifying() && !shrinkage.empty())
+    {
+      BoundaryConditions still = conditions;
+      still.macro.strain_rate.setZero();
+      NetworkSolution alone;
+      system->solve(state, still, shrinkage, alone);
+      out.shrinkage_stress = voigt(alone.macro.effective_stress);
+    }
+    // Hill-Mandel holds for the part driven by D: what the micro scale
+    // dissipates beyond sigma' : D is the shrinkage flow's.
+    const Eigen::Matrix2d &D = conditions.macro.strain_rate;
+    out.shrinkage_power      = a.dissipation - (a.effective_stress.cwiseProduct(D)).sum();
     const Eigen::Matrix2d K =
         periodic_permeability(*fixed, state, parameters.mechanics.material.viscosity);
     out.permeability   = { { K(0, 0), K(1, 1), 0.5 * (K(0, 1) + K(1, 0)) } };

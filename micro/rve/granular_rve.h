@@ -56,6 +56,12 @@ namespace hottear::micro
     bool nucleate_pores = false;
     /** Without pore nucleation: a film below its cavitation pressure p_gas - I/h tears the RVE. */
     bool cavitation_tears = true;
+    /**
+     * Micro step records the engine keeps (0: all). The component needs
+     * only the last; a coupled casting advances an RVE thousands of steps,
+     * and every record kept is also in the state file.
+     */
+    std::size_t history_records = 1;
   };
 
   /**

@@ -76,7 +76,8 @@ namespace hottear::micro
     std::array<double, 3> effective_stress{{0., 0., 0.}};
     /**
      * Tangent d sigma' / d [D_xx, D_yy, 2 D_xy] at the step's end geometry,
-     * rows and columns in Voigt order, Pa s.
+     * rows and columns in Voigt order, Pa s. sigma' = T e + shrinkage_stress
+     * (sigma' = T e only without solidification during the load).
      */
     std::array<std::array<double, 3>, 3> tangent{};
     /** Permeability tensor (K_xx, K_yy, K_xy) at the step's end geometry, m^2. */
@@ -92,8 +93,20 @@ namespace hottear::micro
     double pore_fraction = 0.;
     /** Solid fraction at the step's end. */
     double solid_fraction = 0.;
-    /** Micro dissipation per unit area, W/m^2 (Hill–Mandel: sigma' : D). */
+    /**
+     * Micro dissipation per unit area, W/m^2. Hill–Mandel: sigma' : D plus
+     * shrinkage_power (zero unless the RVE solidifies during the load).
+     */
     double dissipation = 0.;
+    /**
+     * The stress sigma'_0 (xx, yy, xy) of the solidification shrinkage flow
+     * alone (D = 0 at the step's end geometry), Pa: the response is affine,
+     * effective_stress = tangent [D_xx, D_yy, 2 D_xy] + shrinkage_stress.
+     * Zero for a frozen RVE.
+     */
+    std::array<double, 3> shrinkage_stress{{0., 0., 0.}};
+    /** dissipation - sigma' : D, W/m^2: the shrinkage flow's share (zero for a frozen RVE). */
+    double shrinkage_power = 0.;
     /** Micro steps taken in this advance. */
     unsigned int n_steps = 0;
   };

@@ -3,12 +3,16 @@
 
 #include <micro/base/binary_io.h>
 #include <micro/base/exceptions.h>
+#include <micro/mechanics/step_record.h>
 #include <micro/rve/granular_rve.h>
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
+
 #include <cmath>
 #include <cstring>
+#include <iostream>
 #include <sstream>
 
 using namespace hottear::micro;
@@ -255,4 +259,100 @@ TEST(GranularRve, RefusesPoreNucleation)
                  "shift balances only the liquid vertices, and the first step after a nucleation "
                  "cannot be balanced): nucleate pores must be false");
   }
+}
+
+TEST(GranularRve, StressIsTangentTimesStrainRatePlusTheShrinkageStress)
+{
+  // Solidifying during the load, the shrinkage flow adds an affine part:
+  // sigma' = T e + sigma'_0 (sigma' - T e was 1.15 of sigma'), and the
+  // dissipation beyond sigma' : D is the shrinkage power. Frozen: sigma'_0 = 0
+  // and Hill-Mandel holds exactly.
+  const double e[3] = { 4e-3, -1e-3, 2e-3 }; // [D_xx, D_yy, 2 D_xy] of load()
+  for (const bool solidify : { false, true })
+  {
+    SCOPED_TRACE(solidify ? "solidifying" : "frozen");
+    GranularRve rve(small_rve(solidify));
+    MacroOutput out;
+    for (unsigned k = 0; k < 3; ++k)
+    {
+      out = rve.advance(load(929.5 - 0.1 * k, 929.4 - 0.1 * k), 0.1);
+      ASSERT_EQ(out.status, MicroStatus::ok) << out.reason;
+    }
+    const double scale = std::abs(out.effective_stress[0]) + std::abs(out.effective_stress[1]);
+    double affine      = 0; // |sigma' - T e| / |sigma'|
+    for (unsigned r = 0; r < 3; ++r)
+    {
+      double s = out.shrinkage_stress[r];
+      for (unsigned c = 0; c < 3; ++c)
+        s += out.tangent[r][c] * e[c];
+      EXPECT_NEAR(out.effective_stress[r], s, 1e-10 * scale) << "component " << r;
+      affine = std::max(affine, std::abs(out.shrinkage_stress[r]) / scale);
+    }
+    const double work = out.effective_stress[0] * e[0] + out.effective_stress[1] * e[1] +
+                        out.effective_stress[2] * e[2];
+    EXPECT_DOUBLE_EQ(out.dissipation, work + out.shrinkage_power);
+    std::cout << "[ measured ] " << (solidify ? "solidifying" : "frozen")
+              << ": |sigma'_0| / |sigma'| = " << affine << ", shrinkage power "
+              << out.shrinkage_power << " of dissipation " << out.dissipation << " W/m^2\n";
+    if (solidify)
+    {
+      EXPECT_GT(affine, 1e-2) << "the shrinkage stress is not negligible here";
+      EXPECT_GT(std::abs(out.shrinkage_power), 1e-3 * out.dissipation);
+    }
+    else
+    {
+      EXPECT_EQ(affine, 0);
+      EXPECT_NEAR(out.shrinkage_power, 0, 1e-10 * out.dissipation) << "Hill-Mandel";
+    }
+  }
+}
+
+TEST(GranularRve, StateFileDoesNotGrowWithTheNumberOfAdvances)
+{
+  // The engine kept every micro step's record (in memory and in the state
+  // file): a coupled casting advances an RVE thousands of steps.
+  GranularRve rve(small_rve());
+  std::size_t size_after[2] = { 0, 0 };
+  unsigned steps_after[2]   = { 0, 0 };
+  for (unsigned k = 0, n = 0; k < 2; ++k)
+  {
+    for (; n < 2 + 6 * k; ++n)
+      ASSERT_EQ(rve.advance(load(), 0.1).status, MicroStatus::ok);
+    std::ostringstream out;
+    rve.save(out);
+    size_after[k]  = out.str().size();
+    steps_after[k] = rve.n_steps();
+  }
+  ASSERT_GE(steps_after[1], steps_after[0] + 6);
+  // Only events (closures, held films: physics, not steps) may add to it.
+  EXPECT_LT(size_after[1] - size_after[0], sizeof(StepRecord)) << "a record per micro step";
+  std::cout << "[ measured ] state file " << size_after[0] << " bytes after " << steps_after[0]
+            << " micro steps, " << size_after[1] << " after " << steps_after[1] << "\n";
+}
+
+TEST(GranularRve, UndrainedTangentIsTheSymmetricDeviatoricResponse)
+{
+  // The undrained tangent's rows held the full sigma' (its mean is the
+  // liquid pressure's): asymmetric by 0.45 after 2 s. Now the deviatoric
+  // response to dev D: symmetric, PSD, dev sigma' = T e.
+  GranularRveParameters p = small_rve();
+  p.feeding               = MacroFeeding::undrained;
+  GranularRve rve(p);
+  MacroOutput out;
+  for (unsigned k = 0; k < 8; ++k)
+  {
+    out = rve.advance(load(), 0.25);
+    ASSERT_EQ(out.status, MicroStatus::ok) << out.reason;
+  }
+  Eigen::Matrix3d T;
+  for (unsigned r = 0; r < 3; ++r)
+    for (unsigned c = 0; c < 3; ++c)
+      T(r, c) = out.tangent[r][c];
+  EXPECT_LT((T - T.transpose()).norm(), 1e-10 * T.norm()) << "symmetric";
+  EXPECT_GT(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(T).eigenvalues().minCoeff(), -1e-10 * T.norm());
+  const double mean = 0.5 * (out.effective_stress[0] + out.effective_stress[1]);
+  const Eigen::Vector3d deviatoric(out.effective_stress[0] - mean, out.effective_stress[1] - mean,
+                                   out.effective_stress[2]);
+  const Eigen::Vector3d e(4e-3, -1e-3, 2e-3);
+  EXPECT_LT((T * e - deviatoric).norm(), 1e-10 * deviatoric.norm());
 }
