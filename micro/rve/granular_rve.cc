@@ -44,7 +44,32 @@ namespace hottear::micro
                { "step control", double(p.steps.control) },
                { "max strain increment", p.steps.max_strain_increment },
                { "closure fraction", p.steps.closure_fraction },
-               { "nucleate pores", double(p.nucleate_pores) } };
+               { "nucleate pores", double(p.nucleate_pores) },
+               { "cavitation tears", double(p.cavitation_tears) },
+               { "tear velocity ratio", p.steps.tear_velocity_ratio },
+               { "lock resistance ratio", p.steps.lock_resistance_ratio },
+               { "balance tolerance", p.steps.balance_tolerance },
+               { "closure tolerance", p.steps.closure_tolerance },
+               { "nucleation tolerance", p.steps.nucleation_tolerance },
+               { "step tolerance", p.steps.tolerance },
+               { "max steps", double(p.steps.max_steps) },
+               { "temperature step", p.solidify ? p.temperature_step : 0. },
+               { "pipe radius", p.mechanics.material.pipe_radius },
+               { "minimum overlap", p.mechanics.material.minimum_overlap },
+               { "pore gas pressure", p.mechanics.pore_gas_pressure },
+               { "constraints", double(p.mechanics.constraints) },
+               { "flux frame", double(p.mechanics.flux_frame) },
+               { "penalty factor", p.mechanics.penalty_factor },
+               { "partition coefficient", p.solidification.alloy.partition_coefficient },
+               { "liquidus slope", p.solidification.alloy.liquidus_slope },
+               { "nominal composition", p.solidification.alloy.nominal_composition },
+               { "melting temperature", p.solidification.alloy.melting_temperature },
+               { "solid diffusivity", p.solidification.alloy.solid_diffusivity },
+               { "shrinkage", p.solidification.alloy.shrinkage },
+               { "solidification model", double(p.solidification.model) },
+               { "wedge cells", double(p.solidification.grid.n_cells) },
+               { "boundary thickness", p.solidification.coalescence.boundary_thickness },
+               { "high-angle energy", p.solidification.coalescence.high_angle_energy } };
     }
 
     void

@@ -194,6 +194,18 @@ TEST(GranularRve, BadStateFilesGiveClearErrors)
   other.nuclei.seed           = 2;
   GranularRve different(other);
   EXPECT_EQ(error_of(different, good), "state.bin: incompatible: written for seed = 1, this RVE has 2");
+
+  // Parameters the fingerprint missed (only viscosity of the mechanics).
+  GranularRveParameters tolerance = small_rve();
+  tolerance.steps.balance_tolerance = 1e-9;
+  GranularRve looser(tolerance);
+  EXPECT_EQ(error_of(looser, good),
+            "state.bin: incompatible: written for balance tolerance = 1e-10, this RVE has 1e-09");
+  GranularRveParameters tear = small_rve();
+  tear.steps.tear_velocity_ratio = 50;
+  GranularRve slower(tear);
+  EXPECT_EQ(error_of(slower, good),
+            "state.bin: incompatible: written for tear velocity ratio = 100, this RVE has 50");
 }
 
 TEST(GranularRve, CavitationTearsAndFailuresAreStatusesNotExceptions)
