@@ -102,7 +102,9 @@ namespace hottear::coupling
   CoupledCasting<dim>::risk(const unsigned int id) const
   {
     const CoupledPoint &p = pool.points()[id];
-    if (p.output.status == micro::MicroStatus::torn)
+    // A point that tore stays torn (its risk never goes down).
+    if (p.output.status == micro::MicroStatus::torn ||
+        (id < risks.size() && risks[id].torn_time >= 0.))
       return 1.;
     return std::min(1., p.output.pore_fraction / parameters.risk_pore_fraction);
   }

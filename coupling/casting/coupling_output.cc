@@ -254,10 +254,11 @@ namespace hottear::coupling
       return;
     const auto &points = coupled.points();
     unsigned int n_failed = 0, n_torn = 0;
-    for (const auto &p : points)
+    // A point that tore counts as torn to the end, whatever it answers later.
+    for (unsigned int i = 0; i < points.size(); ++i)
     {
-      n_failed += p.failed;
-      n_torn += p.status == "torn";
+      n_failed += points[i].failed;
+      n_torn += i < coupled.risk_histories().size() && coupled.risk_histories()[i].torn_time >= 0.;
     }
     const auto &c = coupled;
     micro::AtomicFile summary(file("summary.json"));

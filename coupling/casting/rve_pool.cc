@@ -394,6 +394,22 @@ namespace hottear::coupling
     return out;
   }
 
+  micro::MacroOutput
+  RvePool::keep_history(const micro::MacroOutput &own, micro::MacroOutput interpolated)
+  {
+    // Only the step's response comes from the other points: a pore fraction
+    // or a tear is this point's history (its pores do not close because its
+    // RVE stopped answering), so it stays at the point's last own value.
+    interpolated.pore_fraction = own.pore_fraction;
+    if (own.status == micro::MicroStatus::torn)
+    {
+      interpolated.status = micro::MicroStatus::torn;
+      interpolated.reason =
+        own.reason.substr(0, own.reason.find("; interpolated")) + "; " + interpolated.reason;
+    }
+    return interpolated;
+  }
+
   void
   RvePool::accept_step()
   {
@@ -404,7 +420,7 @@ namespace hottear::coupling
       p.temperature   = trial_input[i].temperature_end;
       if (p.failed)
       {
-        p.output = interpolate(i);
+        p.output = keep_history(p.output, interpolate(i));
         p.status = "interpolated";
         continue;
       }

@@ -134,12 +134,17 @@ namespace hottear::coupling
     /** Advances one owned point with retries; fills trial[id]; returns false if it still failed. */
     bool
     advance_point(const unsigned int id, const micro::MacroInput &input, const double dt);
-    /** Shares the owners' trial outputs with every rank. */
-    void
-    share_trial_outputs(const std::vector<unsigned int> &advanced);
     /** Output of a failed point from the up to three ok points nearest in g_s. */
     micro::MacroOutput
     interpolate(const unsigned int id) const;
+
+    /**
+     * @p interpolated (the step's response from similar points) with the
+     * history of the point's own last output @p own kept: its pore fraction
+     * and, if it had torn, its torn status and reason.
+     */
+    static micro::MacroOutput
+    keep_history(const micro::MacroOutput &own, micro::MacroOutput interpolated);
     std::unique_ptr<micro::MicroModel>
     make(const CoupledPoint &point) const;
 

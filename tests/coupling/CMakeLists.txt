@@ -436,6 +436,12 @@ add_test(NAME coupling.run.coupling_failure_interpolated_rows
   COMMAND bash -c "test $(grep -c ',3,0.021,.*,interpolated$' ${RUNS}/coupling_failure_interpolated/points.csv) = 3 && grep -q 'still failing after 3 cuts: output interpolated' ${RUNS}/coupling_failure_interpolated/events.csv && echo 'point 3 interpolated from 100 s'")
 set_tests_properties(coupling.run.coupling_failure_interpolated_rows PROPERTIES LABELS coupling
   DEPENDS coupling.run.coupling_failure_interpolated PASS_REGULAR_EXPRESSION "point 3 interpolated")
+# Interpolation gives the step's response only: point 3 (torn at 65 s) stays
+# torn with its own pore fraction after its failure at 100 s.
+add_test(NAME coupling.run.coupling_failure_keeps_tear
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_tear_history.py ${RUNS}/coupling_failure_interpolated)
+set_tests_properties(coupling.run.coupling_failure_keeps_tear PROPERTIES LABELS coupling
+  DEPENDS coupling.run.coupling_failure_interpolated PASS_REGULAR_EXPRESSION "torn points keep their history")
 # Automatic selection: the cap keeps the points with the highest brittle-range strain.
 hottear_expect_summary(coupling_automatic_selection "points.csv"
   "selection=automatic;n_points=8"
