@@ -88,6 +88,24 @@ namespace hottear::coupling
       return d;
     }
 
+    /**
+     * Whether two points' histories (their last accepted outputs) are alike
+     * enough to share one RVE state: both torn or both not, pore fractions
+     * within @p threshold of the tear pore fraction. A solve shared between
+     * unlike histories would tear or un-tear the follower.
+     */
+    bool
+    states_alike(const micro::MacroOutput &a,
+                 const micro::MacroOutput &b,
+                 const double threshold,
+                 const DummyRve::Settings &rve)
+    {
+      const bool torn_a = a.status == micro::MicroStatus::torn;
+      const bool torn_b = b.status == micro::MicroStatus::torn;
+      return torn_a == torn_b &&
+             std::abs(a.pore_fraction - b.pore_fraction) <= threshold * rve.tear_pore_fraction;
+    }
+
     template <typename T>
     void
     put(std::ostream &out, const T &value)
@@ -245,7 +263,8 @@ namespace hottear::coupling
         unsigned int leader = i;
         if (parameters.reuse_threshold > 0.)
           for (const unsigned int l : leaders)
-            if (input_distance(inputs[i], inputs[l], dummy) < parameters.reuse_threshold)
+            if (input_distance(inputs[i], inputs[l], dummy) < parameters.reuse_threshold &&
+                states_alike(records[i].output, records[l].output, parameters.reuse_threshold, dummy))
             {
               leader = l;
               break;

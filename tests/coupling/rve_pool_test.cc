@@ -311,6 +311,29 @@ TEST(RvePool, ReuseSharesSolvesOfSimilarPointsOnly)
   EXPECT_EQ(pool.points()[1].status, "reused");
 }
 
+TEST(RvePool, ReuseNeedsAlikeHistories)
+{
+  CouplingParameters p;
+  p.reuse_threshold = 0.05;
+  RvePool pool(p, settings(), MPI_COMM_SELF);
+  for (unsigned int i = 0; i < 2; ++i)
+    pool.add_point({ { 0.01 * i, 0.005, 0. } }, 0., 905.);
+  pool.accept_points();
+  // Point 1 pulled apart under a low liquid pressure: it forms pores, point 0 does not.
+  pool.advance({ input(1e-3, -1e-3, 0., 1e5, 900.), input(5e-2, 5e-2, 0., 0.5e5, 900.) }, 1.);
+  pool.accept_step();
+  ASSERT_EQ(pool.points()[0].output.pore_fraction, 0.);
+  ASSERT_GT(pool.points()[1].output.pore_fraction, 0.05 * settings().tear_pore_fraction);
+  const double pores = pool.points()[1].output.pore_fraction;
+  // The same inputs now, but unlike histories: each keeps its own solve and pores.
+  const auto same = input(1e-3, -1e-3, 0., 1e5, 899.);
+  pool.advance({ same, same }, 1.);
+  EXPECT_TRUE(pool.reused().empty());
+  pool.accept_step();
+  EXPECT_GE(pool.points()[1].output.pore_fraction, pores);
+  EXPECT_EQ(pool.points()[0].output.pore_fraction, 0.);
+}
+
 int
 main(int argc, char **argv)
 {
