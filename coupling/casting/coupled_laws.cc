@@ -158,6 +158,9 @@ namespace hottear::coupling
       out.write(reinterpret_cast<const char *>(&e.tangent), sizeof(e.tangent));
       out.write(reinterpret_cast<const char *>(&e.permeability_ratio), sizeof(e.permeability_ratio));
     }
+    // The use counts are summary.json's: a resumed run continues them.
+    for (const unsigned long uses : { n_law_uses, n_permeability_uses })
+      out.write(reinterpret_cast<const char *>(&uses), sizeof(uses));
   }
 
   template <int dim>
@@ -178,6 +181,8 @@ namespace hottear::coupling
       in.read(reinterpret_cast<char *>(&e.tangent), sizeof(e.tangent));
       in.read(reinterpret_cast<char *>(&e.permeability_ratio), sizeof(e.permeability_ratio));
     }
+    for (unsigned long *uses : { &n_law_uses, &n_permeability_uses })
+      in.read(reinterpret_cast<char *>(uses), sizeof(*uses));
     if (!in)
       throw macro::SolverError("two-way exchange: the file is truncated");
     set(exchanges);

@@ -477,6 +477,20 @@ grep -q 'it was written with Coupling/Mode = one-way, this run has Coupling/Mode
 echo 'resumed run = uninterrupted run'")
 set_tests_properties(coupling.run.coupling_restart_bitwise PROPERTIES LABELS coupling
   PASS_REGULAR_EXPRESSION "resumed run = uninterrupted run")
+# Two-way restart: the exchange and its use counts continue (summary.json's
+# two_way_law_uses / two_way_permeability_uses included).
+set(TWO_WAY_SH "--set 'Time/End time=60' --set 'Output/Write fields=false'")
+add_test(NAME coupling.run.two_way_restart_bitwise
+  COMMAND bash -c "set -e; H=$<TARGET_FILE:hottear>; R=${RUNS}/two_way_restart; rm -rf $R; \
+$H cast ${CASTING_TWO_WAY} ${TWO_WAY_SH} --output $R/full > /dev/null; \
+$H cast ${CASTING_TWO_WAY} --set 'Time/End time=30' --set 'Output/Write fields=false' --set 'Checkpoint/Interval=30' --output $R/part > /dev/null; \
+$H cast ${CASTING_TWO_WAY} ${TWO_WAY_SH} --resume $R/part > $R/resume.log; grep -q 'Resumed from .* at t = 30 s' $R/resume.log; \
+for f in points.csv events.csv probes.csv energy.csv; do cmp $R/full/$f $R/part/$f; done; \
+grep -q '\"two_way_law_uses\": [1-9]' $R/full/summary.json; \
+diff <(grep -v wall $R/full/summary.json) <(grep -v wall $R/part/summary.json); \
+echo 'two-way resumed run = uninterrupted run'")
+set_tests_properties(coupling.run.two_way_restart_bitwise PROPERTIES LABELS coupling
+  PASS_REGULAR_EXPRESSION "two-way resumed run = uninterrupted run")
 # Threads: the same points.csv, bit for bit, on 1 and 3 threads.
 add_test(NAME coupling.run.coupling_threads_bitwise
   COMMAND bash -c "set -e; H=$<TARGET_FILE:hottear>; R=${RUNS}/coupling_threads; rm -rf $R; \
