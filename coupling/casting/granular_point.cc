@@ -62,6 +62,8 @@ namespace hottear::coupling
       put(out, o.solid_fraction);
       put(out, o.dissipation);
       put(out, o.n_steps);
+      put(out, o.shrinkage_stress);
+      put(out, o.shrinkage_power);
     }
     void
     get_output(std::istream &in, micro::MacroOutput &o)
@@ -80,6 +82,8 @@ namespace hottear::coupling
       get(in, o.solid_fraction);
       get(in, o.dissipation);
       get(in, o.n_steps);
+      get(in, o.shrinkage_stress);
+      get(in, o.shrinkage_power);
     }
   } // namespace
 
