@@ -44,12 +44,41 @@ namespace hottear::micro
                { "step control", double(p.steps.control) },
                { "max strain increment", p.steps.max_strain_increment },
                { "closure fraction", p.steps.closure_fraction },
-               { "nucleate pores", double(p.nucleate_pores) } };
+               { "nucleate pores", double(p.nucleate_pores) },
+               { "cavitation tears", double(p.cavitation_tears) },
+               { "tear velocity ratio", p.steps.tear_velocity_ratio },
+               { "lock resistance ratio", p.steps.lock_resistance_ratio },
+               { "balance tolerance", p.steps.balance_tolerance },
+               { "closure tolerance", p.steps.closure_tolerance },
+               { "nucleation tolerance", p.steps.nucleation_tolerance },
+               { "step tolerance", p.steps.tolerance },
+               { "max steps", double(p.steps.max_steps) },
+               { "temperature step", p.solidify ? p.temperature_step : 0. },
+               { "pipe radius", p.mechanics.material.pipe_radius },
+               { "minimum overlap", p.mechanics.material.minimum_overlap },
+               { "pore gas pressure", p.mechanics.pore_gas_pressure },
+               { "constraints", double(p.mechanics.constraints) },
+               { "flux frame", double(p.mechanics.flux_frame) },
+               { "penalty factor", p.mechanics.penalty_factor },
+               { "partition coefficient", p.solidification.alloy.partition_coefficient },
+               { "liquidus slope", p.solidification.alloy.liquidus_slope },
+               { "nominal composition", p.solidification.alloy.nominal_composition },
+               { "melting temperature", p.solidification.alloy.melting_temperature },
+               { "solid diffusivity", p.solidification.alloy.solid_diffusivity },
+               { "shrinkage", p.solidification.alloy.shrinkage },
+               { "solidification model", double(p.solidification.model) },
+               { "wedge cells", double(p.solidification.grid.n_cells) },
+               { "boundary thickness", p.solidification.coalescence.boundary_thickness },
+               { "high-angle energy", p.solidification.coalescence.high_angle_energy } };
     }
 
     void
     check_parameters(const GranularRveParameters &p)
     {
+      const char *const kNoPoresUnderMacroLoad =
+          "pore nucleation under a macroscopic load is not implemented (the pores' gauge shift "
+          "balances only the liquid vertices, and the first step after a nucleation cannot be "
+          "balanced): nucleate pores must be false";
       const auto require = [](const bool ok, const std::string &message)
       {
         if (!ok)
@@ -63,6 +92,7 @@ namespace hottear::micro
       require(!p.solidify || p.cooling_rate < 0, "the RVE's cooling rate must be negative");
       require(!p.solidify_during_load || p.solidify,
               "Solidify during load needs an RVE solidified from the liquid (solidify = true)");
+      require(!p.nucleate_pores, kNoPoresUnderMacroLoad);
     }
   } // namespace
 
@@ -103,6 +133,7 @@ namespace hottear::micro
       options.coalescence  = parameters.solidification.coalescence;
       options.solidifying  = solidifying() ? &*solidification : nullptr;
       options.cooling_rate = parameters.cooling_rate;
+      options.history_limit = parameters.history_records;
       engine = std::make_unique<StepEngine>(
           topology, solid(), parameters.mechanics, parameters.steps, *load, initial, options);
       system = std::make_unique<NetworkSystem>(topology, solid(), parameters.mechanics);
@@ -278,6 +309,21 @@ namespace hottear::micro
     for (unsigned r = 0; r < 3; ++r)
       for (unsigned c = 0; c < 3; ++c)
         out.tangent[r][c] = T(r, c);
+    // The response is affine in D: sigma' = T e + sigma'_0, sigma'_0 the
+    // stress of the shrinkage flow alone (D = 0, same geometry and P).
+    const std::vector<double> &shrinkage = engine->engine_state().shrinkage;
+    if (solidifying() && !shrinkage.empty())
+    {
+      BoundaryConditions still = conditions;
+      still.macro.strain_rate.setZero();
+      NetworkSolution alone;
+      system->solve(state, still, shrinkage, alone);
+      out.shrinkage_stress = voigt(alone.macro.effective_stress);
+    }
+    // Hill-Mandel holds for the part driven by D: what the micro scale
+    // dissipates beyond sigma' : D is the shrinkage flow's.
+    const Eigen::Matrix2d &D = conditions.macro.strain_rate;
+    out.shrinkage_power      = a.dissipation - (a.effective_stress.cwiseProduct(D)).sum();
     const Eigen::Matrix2d K =
         periodic_permeability(*fixed, state, parameters.mechanics.material.viscosity);
     out.permeability   = { { K(0, 0), K(1, 1), 0.5 * (K(0, 1) + K(1, 0)) } };

@@ -92,6 +92,9 @@ hottear_expect_failure(macro_tensor_word
 hottear_expect_failure(macro_box
   "Scene '.*macro_small.prm': Load/Case = macro needs Microstructure/Boundary = periodic: the strain rate tensor acts through the periodic sides, and a box RVE cannot be made periodic"
   rve ${SCENES}/macro_small.prm --set "Microstructure/Boundary=box" --output ${RUNS}/macro_box)
+hottear_expect_failure(macro_cavitation
+  "Scene '.*macro_small.prm': Load/Cavitation = true is not supported with Load/Case = macro: pore nucleation under a macroscopic load is not implemented"
+  rve ${SCENES}/macro_small.prm --set "Load/Cavitation=true" --output ${RUNS}/macro_cavitation)
 hottear_expect_failure(macro_corrupt_state
   "Load/Initial state = .*corrupt_state.bin: not a HTRVEST1 file \\(wrong magic bytes\\)"
   rve ${SCENES}/macro_small.prm --set "Load/Initial state=corrupt_state.bin" --output ${RUNS}/macro_corrupt_state)
@@ -443,9 +446,18 @@ hottear_expect_failure(coupling_point_outside
 hottear_expect_failure(coupling_window_order
   "Scene '.*casting.prm': Coupling/Window lower solid fraction = 0.98 and Coupling/Window upper solid fraction = 0.85: the window must satisfy 0 <= lower < upper <= 1"
   cast ${CASTING} --set "Coupling/Window lower solid fraction=0.98" --set "Coupling/Window upper solid fraction=0.85" --output ${RUNS}/coupling_window_order)
-hottear_expect_failure(coupling_granular_not_yet
-  "Coupling/RVE = granular: the granular RVE under a macroscopic load .* is not available yet in this build; use Coupling/RVE = dummy"
-  cast ${CASTING} --set "Coupling/RVE=granular" --output ${RUNS}/coupling_granular_not_yet)
+hottear_expect_failure(coupling_granular_without_scene
+  "Coupling/RVE = granular needs Coupling/Granular/RVE scene"
+  cast ${CASTING} --set "Coupling/RVE=granular" --output ${RUNS}/coupling_granular_without_scene)
+hottear_expect_failure(coupling_granular_missing_scene
+  "Coupling/Granular/RVE scene = .*no_such_rve.prm: Scene file '.*no_such_rve.prm' cannot be opened for reading"
+  cast ${CASTING} --set "Coupling/RVE=granular" --set "Coupling/Granular/RVE scene=${RUNS}/no_such_rve.prm" --output ${RUNS}/coupling_granular_missing_scene)
+hottear_expect_failure(coupling_granular_bad_scene
+  "Coupling/Granular/RVE scene = .*unknown_entry.prm: Line 2 of file .*unknown_entry.prm: No entry with name Number of grain was declared"
+  cast ${CASTING} --set "Coupling/RVE=granular" --set "Coupling/Granular/RVE scene=${SCENES}/unknown_entry.prm" --output ${RUNS}/coupling_granular_bad_scene)
+hottear_expect_failure(coupling_granular_reuse
+  "Coupling/Reuse threshold = 0.05 with Coupling/RVE = granular: a point cannot take another point's granular state"
+  cast ${CASTING} --set "Coupling/RVE=granular" --set "Coupling/Granular/RVE scene=${PROJECT_SOURCE_DIR}/examples/casting/granular_rve.prm" --set "Coupling/Reuse threshold=0.05" --output ${RUNS}/coupling_granular_reuse)
 hottear_expect_failure(coupling_bad_failure_entry
   "Coupling/Dummy/Failure: '3:x' is not POINT:TIME:KIND"
   cast ${CASTING} --set "Coupling/Dummy/Failure=3:x" --output ${RUNS}/coupling_bad_failure_entry)
@@ -482,6 +494,12 @@ add_test(NAME coupling.run.coupling_failure_interpolated_rows
   COMMAND bash -c "test $(grep -c ',3,0.021,.*,interpolated$' ${RUNS}/coupling_failure_interpolated/points.csv) = 3 && grep -q 'still failing after 3 cuts: output interpolated' ${RUNS}/coupling_failure_interpolated/events.csv && echo 'point 3 interpolated from 100 s'")
 set_tests_properties(coupling.run.coupling_failure_interpolated_rows PROPERTIES LABELS coupling
   DEPENDS coupling.run.coupling_failure_interpolated PASS_REGULAR_EXPRESSION "point 3 interpolated")
+# Interpolation gives the step's response only: point 3 (torn at 65 s) stays
+# torn with its own pore fraction after its failure at 100 s.
+add_test(NAME coupling.run.coupling_failure_keeps_tear
+  COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_tear_history.py ${RUNS}/coupling_failure_interpolated)
+set_tests_properties(coupling.run.coupling_failure_keeps_tear PROPERTIES LABELS coupling
+  DEPENDS coupling.run.coupling_failure_interpolated PASS_REGULAR_EXPRESSION "torn points keep their history")
 # Automatic selection: the cap keeps the points with the highest brittle-range strain.
 hottear_expect_summary(coupling_automatic_selection "points.csv"
   "selection=automatic;n_points=8"
@@ -517,6 +535,20 @@ grep -q 'it was written with Coupling/Mode = one-way, this run has Coupling/Mode
 echo 'resumed run = uninterrupted run'")
 set_tests_properties(coupling.run.coupling_restart_bitwise PROPERTIES LABELS coupling
   PASS_REGULAR_EXPRESSION "resumed run = uninterrupted run")
+# Two-way restart: the exchange and its use counts continue (summary.json's
+# two_way_law_uses / two_way_permeability_uses included).
+set(TWO_WAY_SH "--set 'Time/End time=60' --set 'Output/Write fields=false'")
+add_test(NAME coupling.run.two_way_restart_bitwise
+  COMMAND bash -c "set -e; H=$<TARGET_FILE:hottear>; R=${RUNS}/two_way_restart; rm -rf $R; \
+$H cast ${CASTING_TWO_WAY} ${TWO_WAY_SH} --output $R/full > /dev/null; \
+$H cast ${CASTING_TWO_WAY} --set 'Time/End time=30' --set 'Output/Write fields=false' --set 'Checkpoint/Interval=30' --output $R/part > /dev/null; \
+$H cast ${CASTING_TWO_WAY} ${TWO_WAY_SH} --resume $R/part > $R/resume.log; grep -q 'Resumed from .* at t = 30 s' $R/resume.log; \
+for f in points.csv events.csv probes.csv energy.csv; do cmp $R/full/$f $R/part/$f; done; \
+grep -q '\"two_way_law_uses\": [1-9]' $R/full/summary.json; \
+diff <(grep -v wall $R/full/summary.json) <(grep -v wall $R/part/summary.json); \
+echo 'two-way resumed run = uninterrupted run'")
+set_tests_properties(coupling.run.two_way_restart_bitwise PROPERTIES LABELS coupling
+  PASS_REGULAR_EXPRESSION "two-way resumed run = uninterrupted run")
 # Threads: the same points.csv, bit for bit, on 1 and 3 threads.
 add_test(NAME coupling.run.coupling_threads_bitwise
   COMMAND bash -c "set -e; H=$<TARGET_FILE:hottear>; R=${RUNS}/coupling_threads; rm -rf $R; \
@@ -539,14 +571,43 @@ set_tests_properties(coupling.run.coupling_reuse_within_threshold PROPERTIES LAB
 if(HOTTEAR_MPIEXEC)
   # 1 rank against 2: the points' results differ no more than the macro
   # model's own inputs at the points (T, D, P) do between the rank counts.
+  # 60 s of casting (every point loaded, none torn yet) keeps this fast test
+  # short: the 2-rank run is the slow half on the 2 shared CI cores.
+  set(MPI_SH "--set 'Time/End time=60' --set 'Output/Write fields=false'")
   add_test(NAME coupling.run.coupling_two_ranks
     COMMAND bash -c "set -e; H=$<TARGET_FILE:hottear>; R=${RUNS}/coupling_two_ranks; rm -rf $R; \
-$H cast ${CASTING} ${SHORT_SH} --output $R/1 > /dev/null; \
-${HOTTEAR_MPIEXEC} --allow-run-as-root --oversubscribe -np 2 $H cast ${CASTING} ${SHORT_SH} --output $R/2 > /dev/null; \
+$H cast ${CASTING} ${MPI_SH} --output $R/1 > /dev/null; \
+${HOTTEAR_MPIEXEC} --allow-run-as-root --oversubscribe -np 2 $H cast ${CASTING} ${MPI_SH} --output $R/2 > /dev/null; \
 m=$(${COMPARE} $R/1/points.csv $R/2/points.csv 1 'temperature|strain_rate|liquid_pressure' | sed 's/.*difference \\([^ ]*\\).*/\\1/'); \
 echo \"macro inputs differ by $m\"; \
 ${COMPARE} $R/1/points.csv $R/2/points.csv $(python3 -c \"print(max(10*$m, 1e-12))\") 'stress|K_|margin|pore'; \
 cut -d, -f18 $R/1/points.csv > $R/s1; cut -d, -f18 $R/2/points.csv > $R/s2; cmp $R/s1 $R/s2; echo '1 rank = 2 ranks within the macro difference'")
-  set_tests_properties(coupling.run.coupling_two_ranks PROPERTIES LABELS "coupling;mpi" TIMEOUT 900
+  set_tests_properties(coupling.run.coupling_two_ranks PROPERTIES LABELS "coupling;mpi" TIMEOUT 300
     PASS_REGULAR_EXPRESSION "1 rank = 2 ranks within the macro difference")
 endif()
+# The granular RVE of a coupled point (Coupling/RVE = granular).
+add_executable(coupling_granular_point_test granular_point_test.cc)
+target_link_libraries(coupling_granular_point_test hottear_coupling GTest::gtest_main)
+deal_ii_setup_target(coupling_granular_point_test)
+gtest_discover_tests(coupling_granular_point_test
+  PROPERTIES LABELS "coupling"
+  DISCOVERY_TIMEOUT 60
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+# The coupled casting with granular RVEs (examples/casting/casting_granular.prm,
+# to 80 s): every loaded RVE's sigma' has the sign of its point's dominant
+# strain rate and sigma' : D > 0, statuses written; a run to 60 s with
+# checkpoints resumed to 80 s equals the uninterrupted run byte for byte
+# (GranularPoint::save/load in the pool's checkpoints).
+set(CASTING_GRANULAR ${PROJECT_SOURCE_DIR}/examples/casting/casting_granular.prm)
+set(GRANULAR_SH "--set 'Coupling/Granular/RVE scene=${PROJECT_SOURCE_DIR}/examples/casting/granular_rve.prm' --set 'Output/Write fields=false'")
+add_test(NAME coupling.run.casting_granular
+  COMMAND bash -c "set -e; H=$<TARGET_FILE:hottear>; R=${RUNS}/casting_granular; rm -rf $R; \
+$H cast ${CASTING_GRANULAR} ${GRANULAR_SH} --set 'Time/End time=80' --output $R/full > /dev/null; \
+grep -q '\"n_points\": 16' $R/full/summary.json; grep -q '\"n_rve_steps\": [1-9]' $R/full/summary.json; \
+python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_granular_points.py $R/full/points.csv 20; \
+$H cast ${CASTING_GRANULAR} ${GRANULAR_SH} --set 'Time/End time=60' --set 'Checkpoint/Interval=30' --output $R/part > /dev/null; \
+$H cast ${CASTING_GRANULAR} ${GRANULAR_SH} --set 'Time/End time=80' --resume $R/part > $R/resume.log; grep -q 'Resumed from .* at t = 60 s' $R/resume.log; \
+for f in points.csv events.csv probes.csv; do cmp $R/full/$f $R/part/$f; done; \
+echo 'granular resumed run = uninterrupted run'")
+set_tests_properties(coupling.run.casting_granular PROPERTIES LABELS coupling TIMEOUT 120
+  PASS_REGULAR_EXPRESSION "RVE rows with sigma' of the sign of D.*granular resumed run = uninterrupted run")
