@@ -9,6 +9,8 @@
 #include <cmath>
 #include <fstream>
 #include <iostream>
+#include <sstream>
+#include <stdexcept>
 
 namespace hottear::coupling
 {
@@ -125,6 +127,14 @@ namespace hottear::coupling
       }
     }
     history.commit();
+    // A failed RVE has no result: its zeros must not read as one.
+    if (last.status == micro::MicroStatus::failed)
+    {
+      std::ostringstream m;
+      m << "Load/Case = macro: the RVE failed in macro step " << n_macro << " (t = " << t
+        << " s, |D| t = " << rate * (t - t_begin) << "): " << last.reason;
+      throw std::runtime_error(m.str());
+    }
     std::cout << "    " << n_macro << " macro steps, " << n_micro << " micro steps to |D| t = "
               << rate * (t - t_begin) << ": sigma'_xx = " << last.effective_stress[0] << " Pa\n";
     if (!scene.macro.state_file.empty())

@@ -95,6 +95,10 @@ hottear_expect_failure(macro_box
 hottear_expect_failure(macro_cavitation
   "Scene '.*macro_small.prm': Load/Cavitation = true is not supported with Load/Case = macro: pore nucleation under a macroscopic load is not implemented"
   rve ${SCENES}/macro_small.prm --set "Load/Cavitation=true" --output ${RUNS}/macro_cavitation)
+# A failed RVE is no result (it exited 0 with a summary of zeros).
+hottear_expect_failure(macro_rve_failed
+  "Load/Case = macro: the RVE failed in macro step 2 \\(t = [0-9.e+-]+ s, \\|D\\| t = 0.001\\): step limit: the step limit was reached"
+  rve ${SCENES}/macro_small.prm --set "Time stepping/Maximum steps=1" --output ${RUNS}/macro_rve_failed)
 hottear_expect_failure(macro_corrupt_state
   "Load/Initial state = .*corrupt_state.bin: not a HTRVEST1 file \\(wrong magic bytes\\)"
   rve ${SCENES}/macro_small.prm --set "Load/Initial state=corrupt_state.bin" --output ${RUNS}/macro_corrupt_state)
