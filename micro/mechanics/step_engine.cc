@@ -22,10 +22,10 @@ namespace hottear::micro
     };
 
     std::string
-    at_step(const unsigned step, const double strain)
+    at_step(const unsigned step, const double strain, const double time)
     {
       std::ostringstream s;
-      s << "step " << step << " (strain " << strain << "): ";
+      s << "step " << step << " (t = " << time << " s, strain " << strain << "): ";
       return s.str();
     }
 
@@ -131,11 +131,11 @@ namespace hottear::micro
     }
     catch (const MechanicsError &e)
     {
-      throw MechanicsError(at_step(s.result.n_steps, strain()) + e.what());
+      throw MechanicsError(at_step(s.result.n_steps, strain(), s.t) + e.what());
     }
     const std::string failure = balance_failure(into, steps.balance_tolerance);
     if (!failure.empty())
-      throw RunEnded{ RunStatus::unbalanced, at_step(s.result.n_steps, strain()) + failure };
+      throw RunEnded{ RunStatus::unbalanced, at_step(s.result.n_steps, strain(), s.t) + failure };
   }
 
   void
@@ -602,10 +602,10 @@ namespace hottear::micro
         bracket = fresh;
       }
       else if (++s.result.n_located, ++located > max_location_trials)
-        throw MechanicsError(at_step(s.result.n_steps, strain()) +
+        throw MechanicsError(at_step(s.result.n_steps, strain(), s.t) +
                              "a closure could not be located within the closure tolerance");
       if (dt < dt_min)
-        throw MechanicsError(at_step(s.result.n_steps, strain()) +
+        throw MechanicsError(at_step(s.result.n_steps, strain(), s.t) +
                              "the step length underflowed: films close faster than the step "
                              "control can follow");
     }
@@ -628,7 +628,7 @@ namespace hottear::micro
                                              mechanics.material.mean_grain_diameter);
     if (!too_far.empty())
       throw RunEnded{ RunStatus::neighbours_changed,
-                      at_step(s.result.n_steps, strain()) + too_far };
+                      at_step(s.result.n_steps, strain(), s.t) + too_far };
     solve_at(state, s.solution, s.t);
     s.last_step = dt;
     return dt;
