@@ -101,7 +101,7 @@ namespace hottear::micro
       }
       catch (const MechanicsError &e)
       {
-        throw MechanicsError(at_step(s.result.n_steps, strain()) + e.what());
+        throw MechanicsError(at_step(s.result.n_steps, strain(), s.t) + e.what());
       }
       const std::string failure = balance_failure(into, steps.balance_tolerance);
       if (failure.empty())
@@ -115,13 +115,13 @@ namespace hottear::micro
                           into.mass_imbalance > steps.balance_tolerance;
       if (pocket && into.sealed_supply[v] < 0)
         throw RunEnded{ RunStatus::locked,
-                        at_step(s.result.n_steps, strain()) +
+                        at_step(s.result.n_steps, strain(), s.t) +
                             "the RVE has locked: a sealed liquid pocket (vertex " +
                             std::to_string(v) +
                             ") must shrink, and its liquid cannot leave" };
       const unsigned c = pocket ? cavitating_pocket_film(*current, into) : invalid_index;
       if (c == invalid_index || round >= topology.n_channels())
-        throw RunEnded{ RunStatus::unbalanced, at_step(s.result.n_steps, strain()) + failure };
+        throw RunEnded{ RunStatus::unbalanced, at_step(s.result.n_steps, strain(), s.t) + failure };
       NetworkState &target = own ? state : cavitated;
       if (!own && current != &cavitated)
         cavitated = network;
@@ -482,10 +482,10 @@ namespace hottear::micro
         bracket = fresh;
       }
       else if (++s.result.n_located, ++located > max_location_trials)
-        throw MechanicsError(at_step(s.result.n_steps, strain()) +
+        throw MechanicsError(at_step(s.result.n_steps, strain(), s.t) +
                              "a closure could not be located within the closure tolerance");
       if (dt < dt_min)
-        throw MechanicsError(at_step(s.result.n_steps, strain()) +
+        throw MechanicsError(at_step(s.result.n_steps, strain(), s.t) +
                              "the step length underflowed: films close faster than the step "
                              "control can follow");
     }
@@ -508,7 +508,7 @@ namespace hottear::micro
                                              mechanics.material.mean_grain_diameter);
     if (!too_far.empty())
       throw RunEnded{ RunStatus::neighbours_changed,
-                      at_step(s.result.n_steps, strain()) + too_far };
+                      at_step(s.result.n_steps, strain(), s.t) + too_far };
     solve_at(state, s.solution, s.t);
     s.last_step = dt;
     return dt;

@@ -22,10 +22,10 @@ namespace hottear::micro
     };
 
     inline std::string
-    at_step(const unsigned step, const double strain)
+    at_step(const unsigned step, const double strain, const double time)
     {
       std::ostringstream s;
-      s << "step " << step << " (strain " << strain << "): ";
+      s << "step " << step << " (t = " << time << " s, strain " << strain << "): ";
       return s.str();
     }
 
