@@ -318,27 +318,45 @@ namespace hottear::coupling
     }
 
     /**
-     * The entries a checkpoint must have been written with: resuming with
-     * another value is refused naming the entry.
+     * The entries a checkpoint must have been written with: every entry of
+     * the scene that can change a result, i.e. all but Time/End time, the
+     * Output/* and Checkpoint/* entries and Coupling/Threads (bitwise
+     * neutral). Resuming with another value is refused naming the entry.
      */
     std::vector<std::pair<std::string, std::string>>
     checkpoint_settings(dealii::ParameterHandler &prm)
     {
-      const std::vector<std::pair<std::string, std::vector<std::string>>> entries = {
-        { "Time", { "Macro step" } },
-        { "Mechanics", { "Enabled" } },
-        { "Feeding", { "Enabled" } },
-        { "Coupling",
-          { "Mode", "Selection", "Points", "RVE", "Seed", "Window lower solid fraction",
-            "Window upper solid fraction", "Maximum points", "Reuse threshold", "Threads" } }
-      };
+      std::ostringstream all;
+      prm.print_parameters(all, dealii::ParameterHandler::ShortPRM);
       std::vector<std::pair<std::string, std::string>> settings;
-      for (const auto &[section, names] : entries)
+      std::vector<std::string> path;
+      std::istringstream in(all.str());
+      for (std::string line; std::getline(in, line);)
       {
-        prm.enter_subsection(section);
-        for (const auto &name : names)
-          settings.emplace_back(section + "/" + name, prm.get(name));
-        prm.leave_subsection();
+        const auto first = line.find_first_not_of(" \t");
+        if (first == std::string::npos)
+          continue;
+        line = line.substr(first);
+        if (line.rfind("subsection ", 0) == 0)
+          path.push_back(line.substr(11));
+        else if (line == "end" && !path.empty())
+          path.pop_back();
+        else if (line.rfind("set ", 0) == 0)
+        {
+          const auto eq = line.find(" = ");
+          std::string entry;
+          for (const auto &section : path)
+            entry += section + "/";
+          std::string name = line.substr(4, eq == std::string::npos ? std::string::npos : eq - 4);
+          name.erase(name.find_last_not_of(' ') + 1); // ShortPRM aligns the " = "
+          entry += name;
+          const std::string value = eq == std::string::npos ? "" : line.substr(eq + 3);
+          // Output/*, Output directory, Checkpoint/*: where and what is written.
+          if (entry == "Time/End time" || entry.rfind("Output", 0) == 0 ||
+              entry.rfind("Checkpoint", 0) == 0 || entry == "Coupling/Threads")
+            continue;
+          settings.emplace_back(entry, value);
+        }
       }
       return settings;
     }

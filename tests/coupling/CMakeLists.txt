@@ -472,8 +472,13 @@ $H cast ${CASTING} --set 'Time/End time=80' --set 'Output/Write fields=false' --
 $H cast ${CASTING} ${SHORT_SH} --resume $R/part > $R/resume.log; grep -q 'Resumed from .* at t = 80 s' $R/resume.log; \
 for f in points.csv events.csv probes.csv energy.csv risk.pvd risk-00012.vtu; do cmp $R/full/$f $R/part/$f; done; \
 diff <(grep -v wall $R/full/summary.json) <(grep -v wall $R/part/summary.json); \
+$H cast ${CASTING} ${SHORT_SH} --set Coupling/Threads=2 --resume $R/part > /dev/null; \
 ! $H cast ${CASTING} ${SHORT_SH} --set Coupling/Mode=two-way --resume $R/part 2> $R/incompatible.err; \
 grep -q 'it was written with Coupling/Mode = one-way, this run has Coupling/Mode = two-way' $R/incompatible.err; \
+! $H cast ${CASTING} ${SHORT_SH} --set 'Coupling/Dummy/Tear pore fraction=0.5' --resume $R/part 2> $R/incompatible2.err; \
+grep -q 'it was written with Coupling/Dummy/Tear pore fraction = 0.01, this run has Coupling/Dummy/Tear pore fraction = 0.5: resume with the same setting' $R/incompatible2.err; \
+! $H cast ${CASTING} ${SHORT_SH} --set 'Mechanics/Mush/Liquid shear viscosity=1e5' --resume $R/part 2> $R/incompatible3.err; \
+grep -q 'it was written with Mechanics/Mush/Liquid shear viscosity = 1000, this run has Mechanics/Mush/Liquid shear viscosity = 1e5' $R/incompatible3.err; \
 echo 'resumed run = uninterrupted run'")
 set_tests_properties(coupling.run.coupling_restart_bitwise PROPERTIES LABELS coupling
   PASS_REGULAR_EXPRESSION "resumed run = uninterrupted run")
