@@ -220,6 +220,11 @@ namespace hottear::coupling
     if (mode != "none" && selection == "list" && points.empty())
       throw InputError("Coupling/Mode = " + mode +
                        " with Coupling/Selection = list needs Coupling/Points (x,y; x,y; ... in m)");
+    // sigma' scales with (max(|D|, D_0) / D_0)^(n - 1): D_0 = 0 would divide by zero.
+    if (dummy.rate_exponent != 1. && !(dummy.reference_rate > 0.))
+      throw InputError("Coupling/Dummy/Reference rate = " + str(dummy.reference_rate) +
+                       " with Coupling/Dummy/Rate exponent = " + str(dummy.rate_exponent) +
+                       ": the reference rate must be positive when the exponent is not 1");
     if (mode != "none" && rve == "dummy" && !(dummy.tear_pore_fraction > 0.))
       throw InputError("Coupling/Dummy/Tear pore fraction = " + str(dummy.tear_pore_fraction) +
                        ": it must be positive");

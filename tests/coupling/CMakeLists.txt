@@ -406,6 +406,9 @@ hottear_expect_failure(coupling_bad_failure_entry
 hottear_expect_failure(coupling_without_mechanics
   "Coupling/Mode = one-way needs Mechanics/Enabled = true"
   cast ${CASTING} --set "Mechanics/Enabled=false" --set "Feeding/Enabled=false" --output ${RUNS}/coupling_without_mechanics)
+hottear_expect_failure(coupling_zero_reference_rate
+  "Scene '.*casting.prm': Coupling/Dummy/Reference rate = 0 with Coupling/Dummy/Rate exponent = 0.8: the reference rate must be positive when the exponent is not 1"
+  cast ${CASTING} --set "Coupling/Dummy/Reference rate=0" --set "Coupling/Dummy/Rate exponent=0.8" --output ${RUNS}/coupling_zero_reference_rate)
 hottear_expect_failure(coupling_resume_missing
   "hottear cast --resume .*no_such_run: no checkpoint in .*no_such_run/checkpoint"
   cast ${CASTING} --resume ${RUNS}/no_such_run)
