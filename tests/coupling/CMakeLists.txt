@@ -468,6 +468,9 @@ hottear_expect_failure(coupling_bad_failure_entry
 hottear_expect_failure(coupling_without_mechanics
   "Coupling/Mode = one-way needs Mechanics/Enabled = true"
   cast ${CASTING} --set "Mechanics/Enabled=false" --set "Feeding/Enabled=false" --output ${RUNS}/coupling_without_mechanics)
+hottear_expect_failure(coupling_zero_reference_rate
+  "Scene '.*casting.prm': Coupling/Dummy/Reference rate = 0 with Coupling/Dummy/Rate exponent = 0.8: the reference rate must be positive when the exponent is not 1"
+  cast ${CASTING} --set "Coupling/Dummy/Reference rate=0" --set "Coupling/Dummy/Rate exponent=0.8" --output ${RUNS}/coupling_zero_reference_rate)
 hottear_expect_failure(coupling_resume_missing
   "hottear cast --resume .*no_such_run: no checkpoint in .*no_such_run/checkpoint"
   cast ${CASTING} --resume ${RUNS}/no_such_run)
@@ -534,8 +537,13 @@ $H cast ${CASTING} --set 'Time/End time=80' --set 'Output/Write fields=false' --
 $H cast ${CASTING} ${SHORT_SH} --resume $R/part > $R/resume.log; grep -q 'Resumed from .* at t = 80 s' $R/resume.log; \
 for f in points.csv events.csv probes.csv energy.csv risk.pvd risk-00012.vtu; do cmp $R/full/$f $R/part/$f; done; \
 diff <(grep -v wall $R/full/summary.json) <(grep -v wall $R/part/summary.json); \
+$H cast ${CASTING} ${SHORT_SH} --set Coupling/Threads=2 --resume $R/part > /dev/null; \
 ! $H cast ${CASTING} ${SHORT_SH} --set Coupling/Mode=two-way --resume $R/part 2> $R/incompatible.err; \
 grep -q 'it was written with Coupling/Mode = one-way, this run has Coupling/Mode = two-way' $R/incompatible.err; \
+! $H cast ${CASTING} ${SHORT_SH} --set 'Coupling/Dummy/Tear pore fraction=0.5' --resume $R/part 2> $R/incompatible2.err; \
+grep -q 'it was written with Coupling/Dummy/Tear pore fraction = 0.01, this run has Coupling/Dummy/Tear pore fraction = 0.5: resume with the same setting' $R/incompatible2.err; \
+! $H cast ${CASTING} ${SHORT_SH} --set 'Mechanics/Mush/Liquid shear viscosity=1e5' --resume $R/part 2> $R/incompatible3.err; \
+grep -q 'it was written with Mechanics/Mush/Liquid shear viscosity = 1000, this run has Mechanics/Mush/Liquid shear viscosity = 1e5' $R/incompatible3.err; \
 echo 'resumed run = uninterrupted run'")
 set_tests_properties(coupling.run.coupling_restart_bitwise PROPERTIES LABELS coupling
   PASS_REGULAR_EXPRESSION "resumed run = uninterrupted run")
