@@ -582,6 +582,8 @@ namespace hottear::coupling
       }
       const CheckpointSettings checkpoint = parse_checkpoint(prm, model.macro_step());
       OutputDirectory output(prm.get("Output directory"));
+      if (checkpoint.resume)
+        output.keep_existing_files();
       if (root)
         describe(model);
 

@@ -28,9 +28,11 @@ namespace hottear::coupling
   OutputDirectory::~OutputDirectory()
   {
     if (!committed)
-      for (const auto &name : written)
+      for (std::size_t i = 0; i < written.size(); ++i)
       {
-        const std::string full = directory + "/" + name;
+        if (!remove_on_failure[i])
+          continue;
+        const std::string full = directory + "/" + written[i];
         std::remove(full.c_str());
         std::remove((full + ".partial").c_str());
       }
@@ -39,7 +41,9 @@ namespace hottear::coupling
   std::string
   OutputDirectory::file(const std::string &file_name)
   {
+    const std::string full = directory + "/" + file_name;
     written.push_back(file_name);
-    return directory + "/" + file_name;
+    remove_on_failure.push_back(!(keep_existing && std::filesystem::exists(full)));
+    return full;
   }
 } // namespace hottear::coupling

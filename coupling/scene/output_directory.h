@@ -26,6 +26,18 @@ namespace hottear::coupling
     std::string
     file(const std::string &file_name);
 
+    /**
+     * A resumed run (hottear cast --resume) continues files of an earlier
+     * run: those that exist when registered are kept even if this run fails
+     * (a refused resume must not delete the earlier run's results); files it
+     * creates are still removed.
+     */
+    void
+    keep_existing_files()
+    {
+      keep_existing = true;
+    }
+
     /** Keeps every registered file. */
     void
     commit()
@@ -49,6 +61,9 @@ namespace hottear::coupling
   private:
     std::string directory;
     std::vector<std::string> written;
-    bool committed = false;
+    /** Per registered file: remove it if the run fails. */
+    std::vector<char> remove_on_failure;
+    bool committed     = false;
+    bool keep_existing = false;
   };
 } // namespace hottear::coupling

@@ -276,6 +276,7 @@ namespace hottear::micro
      * liquid prevents); 0 elsewhere.
      */
     std::vector<double> sealed_supply;
+    /**
      * The vertex pinned as the periodic pressure datum (invalid_index
      * elsewhere). Its balance, like a sealed pocket root's, is the sum of
      * its network's balances, measured against their summed magnitudes.

@@ -544,9 +544,11 @@ grep -q 'it was written with Coupling/Mode = one-way, this run has Coupling/Mode
 grep -q 'it was written with Coupling/Dummy/Tear pore fraction = 0.01, this run has Coupling/Dummy/Tear pore fraction = 0.5: resume with the same setting' $R/incompatible2.err; \
 ! $H cast ${CASTING} ${SHORT_SH} --set 'Mechanics/Mush/Liquid shear viscosity=1e5' --resume $R/part 2> $R/incompatible3.err; \
 grep -q 'it was written with Mechanics/Mush/Liquid shear viscosity = 1000, this run has Mechanics/Mush/Liquid shear viscosity = 1e5' $R/incompatible3.err; \
+for f in points.csv events.csv probes.csv energy.csv; do cmp $R/full/$f $R/part/$f; done; \
 echo 'resumed run = uninterrupted run'")
 set_tests_properties(coupling.run.coupling_restart_bitwise PROPERTIES LABELS coupling
   PASS_REGULAR_EXPRESSION "resumed run = uninterrupted run")
+# (the refused resumes leave the earlier run's files as they were).
 # Two-way restart: the exchange and its use counts continue (summary.json's
 # two_way_law_uses / two_way_permeability_uses included).
 set(TWO_WAY_SH "--set 'Time/End time=60' --set 'Output/Write fields=false'")
