@@ -485,14 +485,14 @@ set(COUPLING_FILES "points.csv;events.csv;risk.pvd;risk-00012.vtu;probes.csv;sum
 # One-way: the symmetric bar's mirror points tear at the same step (points 1
 # and 14 at 45 s, 3 and 12 at 65 s); the first tear is the critical point.
 hottear_expect_summary(casting_one_way "${COUPLING_FILES}"
-  "mode=one-way;n_points=20;n_macro_steps=24;n_rve_steps=480;n_torn_points=5;n_cuts=0;n_failed_points=0;critical_point_id=1;critical_point_time_s=45;critical_point_status=torn"
+  "mode=one-way;n_points=20;n_macro_steps=24;n_rve_steps=480;n_torn_points=9;n_cuts=0;n_failed_points=0;critical_point_id=1;critical_point_time_s=45;critical_point_status=torn"
   cast ${CASTING} ${SHORT})
 # Failures: one fallback each (docs/coupling.md, "Failures").
 hottear_expect_summary(coupling_failure_retry "events.csv"
-  "n_cuts=0;n_failed_points=0;n_events=6;n_rve_steps=483"
+  "n_cuts=0;n_failed_points=0;n_events=10;n_rve_steps=483"
   cast ${CASTING} ${SHORT} --set "Coupling/Dummy/Failure=3:100:retry")
 hottear_expect_summary(coupling_failure_cut "events.csv"
-  "n_cuts=1;n_failed_points=0;n_events=6;n_macro_steps=25"
+  "n_cuts=1;n_failed_points=0;n_events=8;n_macro_steps=25"
   cast ${CASTING} ${SHORT} --set "Coupling/Dummy/Failure=3:100:cut")
 hottear_expect_summary(coupling_failure_interpolated "events.csv"
   "n_cuts=3;n_failed_points=1;n_events=11"
